@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(bulbfarm VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Pixels must not depend on the compiler's mood: no contraction into FMA, no fast-math.
+# The baseline is x86-64-v2 (SSE4.2); AVX2 and AVX-512 kernels come from Highway's dynamic dispatch.
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_compile_options(-march=x86-64-v2)
+endif()
+# Highway 1.0.3: SSSE3 is superseded by SSE4 on every machine we target; skipping it saves compile time.
+add_compile_definitions(HWY_DISABLED_TARGETS=HWY_SSSE3)
+
+option(BULBFARM_TESTS "Build the tests" ON)
+option(BULBFARM_BENCH "Build the benchmark" ON)
+
+include(cmake/Dependencies.cmake)
+
+add_subdirectory(renderer)
+add_subdirectory(farm)
+add_subdirectory(app)
+if(BULBFARM_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BULBFARM_BENCH)
+  add_subdirectory(bench)
+endif()

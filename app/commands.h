@@ -1,0 +1,12 @@
+// Each group of subcommands registers itself on the CLI11 app; main.cpp owns parsing and the one place
+// where errors become messages and exit codes.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace bulbfarm::cli {
+
+void add_render_commands(CLI::App& app);  // render, check, bench (commands_render.cpp)
+void add_farm_commands(CLI::App& app);    // run, resume, status, verify, hashes, worker (commands_farm.cpp)
+
+}  // namespace bulbfarm::cli

@@ -1,0 +1,76 @@
+// `bulbfarm render` (one frame to an EXR or PNG) and `bulbfarm check` (validate, summarise).
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "app/commands.h"
+#include "renderer/core/build_info.h"
+#include "renderer/core/error.h"
+#include "renderer/image/image_io.h"
+#include "renderer/render/renderer.h"
+#include "renderer/scene/scene_json.h"
+#include "renderer/scene/timeline.h"
+
+namespace bulbfarm::cli {
+namespace {
+
+struct RenderArgs {
+  std::string file;
+  int frame = -1;  // -1: the timeline's first frame
+  std::string out;
+  int threads = 0;
+  int width = 0, height = 0, samples = 0;
+  std::string simd = "auto";
+  std::string display, view;
+};
+
+void run_render(const RenderArgs& a) {
+  const Timeline timeline = Timeline::load(a.file);
+  const int frame = a.frame >= 0 ? a.frame : timeline.first_frame();
+  Scene scene = timeline.evaluate(frame);
+  if (a.width > 0) scene.output.width = a.width;
+  if (a.height > 0) scene.output.height = a.height;
+  if (a.samples > 0) scene.output.samples = a.samples;
+  const std::string out = a.out.empty() ? std::filesystem::path(a.file).stem().string() + ".png" : a.out;
+
+  RenderStats stats;
+  const Film film = render_frame(scene, frame, RenderOptions{a.threads, a.simd}, &stats);
+  FrameMetadata meta;
+  meta.frame = frame;
+  meta.fps = scene.output.fps;
+  meta.scene_hash = json_sha1(timeline.evaluate_json(frame));
+  meta.build_fingerprint = build_fingerprint(stats.simd_target, stats.precision);
+  write_image(film, meta, DisplayOptions{a.display, a.view}, out);
+  std::printf("rendered frame %d (%dx%d, %d spp) in %.2f s [%s, %s] -> %s\n", frame, scene.output.width,
+              scene.output.height, scene.output.samples, stats.seconds, stats.simd_target.c_str(),
+              stats.precision.c_str(), out.c_str());
+  std::printf("pixel sha1 %s\n", film_pixel_hash(film).c_str());
+}
+
+}  // namespace
+
+void add_render_commands(CLI::App& app) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* render = app.add_subcommand("render", "Render one frame of a scene or timeline to an EXR or PNG");
+  render->add_option("file", args->file, "Scene or timeline JSON")->required();
+  render->add_option("--frame", args->frame, "Frame number (default: the first frame)")->check(CLI::NonNegativeNumber);
+  render->add_option("--out", args->out, "Output image: .exr (scene-linear, passes) or .png (display)");
+  render->add_option("--threads", args->threads, "Render threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  render->add_option("--width", args->width, "Override output.width")->check(CLI::Range(1, 16384));
+  render->add_option("--height", args->height, "Override output.height")->check(CLI::Range(1, 16384));
+  render->add_option("--samples", args->samples, "Override output.samples")->check(CLI::Range(1, 1024));
+  render->add_option("--simd", args->simd, "SIMD path: auto, scalar, or a target name (see --version)");
+  render->add_option("--display", args->display, "OCIO display for PNG output (default: sRGB)");
+  render->add_option("--view", args->view, "OCIO view for PNG output (default: ACES SDR)");
+  render->callback([args] { run_render(*args); });
+
+  auto check_file = std::make_shared<std::string>();
+  CLI::App* check = app.add_subcommand("check", "Validate a scene or timeline and print a summary");
+  check->add_option("file", *check_file, "Scene or timeline JSON")->required();
+  check->callback([check_file] {
+    const Timeline timeline = Timeline::load(*check_file);
+    std::printf("%s: ok\n%s", check_file->c_str(), timeline.describe().c_str());
+  });
+}
+
+}  // namespace bulbfarm::cli

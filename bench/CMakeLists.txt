@@ -1,0 +1,6 @@
+# The benchmark program: ratios measured in one run (see bench/README.md). Not a test.
+file(GLOB BULBFARM_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(BULBFARM_BENCH_SOURCES)
+  add_executable(bulbfarm_bench ${BULBFARM_BENCH_SOURCES})
+  target_link_libraries(bulbfarm_bench PRIVATE bulbfarm_renderer)
+endif()

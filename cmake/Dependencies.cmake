@@ -1,0 +1,18 @@
+# Every dependency comes from a Debian 12 package (scripts/setup.sh installs them).
+# OpenImageIO and OpenColorIO through pkg-config: their CMake configs are broken on Debian 12 (see NOTES).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
+pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(hwy REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+if(BULBFARM_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(BULBFARM_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

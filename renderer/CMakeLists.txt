@@ -1,0 +1,19 @@
+# bulbfarm_renderer: scene description, timelines, the kernels (one source, every SIMD width), images.
+# Sources are globbed per module folder so that a new formula or module is one new file.
+file(GLOB BULBFARM_RENDERER_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp)
+
+add_library(bulbfarm_renderer STATIC ${BULBFARM_RENDERER_SOURCES})
+target_include_directories(bulbfarm_renderer PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(bulbfarm_renderer
+  PUBLIC nlohmann_json::nlohmann_json hwy::hwy
+  PRIVATE PkgConfig::OIIO PkgConfig::OCIO PkgConfig::OPENEXR embree TBB::tbb Threads::Threads)
+target_compile_definitions(bulbfarm_renderer PUBLIC
+  BULBFARM_VERSION="${PROJECT_VERSION}"
+  BULBFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The kernels must never compute a float expression in double behind our back (scalar vs SIMD identity).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/render/kernel_dispatch.cpp
+  PROPERTIES COMPILE_OPTIONS "-Werror=double-promotion")

@@ -1,0 +1,17 @@
+#include "renderer/core/build_info.h"
+
+namespace bulbfarm {
+
+std::string version() { return BULBFARM_VERSION; }
+
+std::string build_fingerprint(const std::string& simd_target, const std::string& precision) {
+  std::string compiler = "unknown";
+#if defined(__clang__)
+  compiler = "clang-" + std::to_string(__clang_major__) + "." + std::to_string(__clang_minor__);
+#elif defined(__GNUC__)
+  compiler = "gcc-" + std::to_string(__GNUC__) + "." + std::to_string(__GNUC_MINOR__);
+#endif
+  return "bulbfarm-" + version() + " " + compiler + " fp-contract=off simd=" + simd_target + " precision=" + precision;
+}
+
+}  // namespace bulbfarm

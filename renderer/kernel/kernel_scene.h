@@ -1,0 +1,113 @@
+// The scene as the kernels see it: a flat CSG program with baked world transforms, world bounds per root,
+// and the lights' geometry. Plain data, built once per frame by render/renderer.cpp (build_kernel_scene);
+// every value is kept in both precisions so a kernel never converts a double in its inner loop.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "renderer/shapes/registry.h"
+
+namespace bulbfarm {
+
+inline constexpr int kMaxLights = 8;
+inline constexpr int kMaxCsgDepth = 16;
+
+template <class T>
+struct Affine {  // p_local = m * (p_world - t); distances scale back by `scale`
+  T m[9];
+  T t[3];
+  T scale;
+  bool identity;
+};
+
+struct KernelNode {
+  enum Kind : uint8_t { kShape, kUnion, kIntersection, kDifference, kSmoothUnion };
+  Kind kind = kShape;
+  int child_count = 0;  // operators: how many operands precede them on the evaluation stack
+  ShapeParams shape;    // kShape only
+  Affine<float> xf_f;
+  Affine<double> xf_d;
+  float smooth_f = 0;  // smooth union blend radius in world units
+  double smooth_d = 0;
+  float object_f = 0;  // kShape: index of the leaf (material lookup), as the float the kernel carries
+  double object_d = 0;
+
+  template <class T> const Affine<T>& xf() const {
+    if constexpr (sizeof(T) == 4) return xf_f; else return xf_d;
+  }
+};
+
+struct BoundSphere {
+  double center[3];
+  double radius;
+};
+
+struct KernelLight {
+  bool directional = true;
+  double to_light[3] = {0, 1, 0};  // directional: unit vector toward the light
+  double position[3] = {0, 0, 0};  // point
+  bool shadows = true;
+  double softness = 0;
+};
+
+struct KernelSettings {
+  double eps_per_t = 1e-3;   // epsilon = max(eps_per_t * t, eps_floor): detail x pixel angle
+  double eps_floor = 1e-12;
+  int max_steps = 300;
+  double max_distance = 100;
+  int refine_steps = 4;
+  double relaxation = 1;
+  double normal_offset = 0.5;
+  int ao_samples = 5;
+  double ao_radius = 0.02;
+  double ao_strength = 1;
+  int shadow_steps = 160;
+};
+
+struct KernelScene {
+  std::vector<KernelNode> program;  // postfix: operands before their operator; the whole program is one union
+  int root_count = 0;               // values left on the stack at the end (implicit union of the roots)
+  std::vector<BoundSphere> bounds;  // world bounding sphere of each root
+  std::vector<KernelLight> lights;
+  KernelSettings settings;
+};
+
+// Structure-of-arrays batch of rays in one precision. Rays in a batch are ordered so that consecutive
+// runs of lanes are neighbouring pixels (coherent packets).
+template <class T>
+struct RayBatch {
+  size_t count = 0;
+  std::vector<T> ox, oy, oz, dx, dy, dz;
+  void resize(size_t n) {
+    count = n;
+    for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz}) v->assign(n, T(0));
+  }
+};
+
+// What tracing leaves per ray, for the shared scalar compose step.
+template <class T>
+struct GBuffer {
+  std::vector<T> hit, t, nx, ny, nz, trap, object, ao, steps, iterations;
+  std::array<std::vector<T>, kMaxLights> visibility;
+  void resize(size_t n) {
+    for (auto* v : {&hit, &t, &nx, &ny, &nz, &trap, &object, &ao, &steps, &iterations}) v->assign(n, T(0));
+    for (auto& v : visibility) v.assign(n, T(0));
+  }
+};
+
+struct KernelCounters {
+  uint64_t de_evaluations = 0;        // active lanes per DE call
+  uint64_t de_iterations = 0;
+  uint64_t primary_de_iterations = 0;
+  uint64_t lane_slots = 0;            // lanes per DE call, active or not
+  void add(const KernelCounters& o) {
+    de_evaluations += o.de_evaluations;
+    de_iterations += o.de_iterations;
+    primary_de_iterations += o.primary_de_iterations;
+    lane_slots += o.lane_slots;
+  }
+};
+
+}  // namespace bulbfarm

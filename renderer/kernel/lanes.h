@@ -1,0 +1,164 @@
+// The lane types every kernel is written against. A kernel is a template on F, the lane type: `float` or
+// `double` (one ray, the readable reference) or Simd<D> (one Highway vector of rays). Kernels use only the
+// operators and the free functions below, so one source serves every width. Each op here is exact (IEEE
+// add/sub/mul/div/sqrt, min/max/select/floor) and nothing is fused, so every width gives identical bits.
+//
+// Re-included once per SIMD target (Highway's foreach_target), hence the toggle guard and HWY_NAMESPACE.
+#if defined(BULBFARM_KERNEL_LANES_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef BULBFARM_KERNEL_LANES_H_
+#undef BULBFARM_KERNEL_LANES_H_
+#else
+#define BULBFARM_KERNEL_LANES_H_
+#endif
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <type_traits>
+
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace bulbfarm::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// ---- one ray: float or double ------------------------------------------------------------------------
+// min/max mirror x86 minps/maxps (second operand when unordered or equal) so scalar matches SIMD bitwise.
+template <class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
+HWY_INLINE T min(T a, T b) { return a < b ? a : b; }
+template <class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
+HWY_INLINE T max(T a, T b) { return a > b ? a : b; }
+template <class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
+HWY_INLINE T select(bool m, T a, T b) { return m ? a : b; }
+template <class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
+HWY_INLINE T abs(T a) { return std::fabs(a); }
+template <class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
+HWY_INLINE T sqrt(T a) { return std::sqrt(a); }
+template <class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
+HWY_INLINE T floor(T a) { return std::floor(a); }
+HWY_INLINE bool any(bool m) { return m; }
+HWY_INLINE bool all(bool m) { return m; }
+HWY_INLINE size_t count_true(bool m) { return m ? 1 : 0; }
+
+// x = m * 2^e with m in [1, 2), for finite x > 0 (normal numbers); e is returned as an integer-valued T.
+template <class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
+HWY_INLINE T split_exponent(T x, T* exponent) {
+  using U = std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t>;
+  constexpr int kMant = sizeof(T) == 4 ? 23 : 52;
+  constexpr U kBias = sizeof(T) == 4 ? 127 : 1023;
+  const U bits = std::bit_cast<U>(x);
+  *exponent = static_cast<T>(static_cast<std::make_signed_t<U>>(bits >> kMant) - static_cast<std::make_signed_t<U>>(kBias));
+  return std::bit_cast<T>((bits & ((U{1} << kMant) - 1)) | (kBias << kMant));
+}
+// 2^n for an integer-valued n inside the normal exponent range.
+template <class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
+HWY_INLINE T pow2i(T n) {
+  using U = std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t>;
+  using S = std::make_signed_t<U>;
+  constexpr int kMant = sizeof(T) == 4 ? 23 : 52;
+  constexpr S kBias = sizeof(T) == 4 ? 127 : 1023;
+  return std::bit_cast<T>(static_cast<U>(static_cast<S>(n) + kBias) << kMant);
+}
+
+// ---- a vector of rays ---------------------------------------------------------------------------------
+template <class D>
+struct SimdMask {
+  hn::Mask<D> m;
+  friend HWY_INLINE SimdMask operator&(SimdMask a, SimdMask b) { return {hn::And(a.m, b.m)}; }
+  friend HWY_INLINE SimdMask operator|(SimdMask a, SimdMask b) { return {hn::Or(a.m, b.m)}; }
+  friend HWY_INLINE SimdMask operator!(SimdMask a) { return {hn::Not(a.m)}; }
+};
+
+template <class D>
+struct Simd {
+  using T = hn::TFromD<D>;
+  using Mask = SimdMask<D>;
+  hn::Vec<D> v;
+
+  Simd() = default;  // trivial, so compiler-generated constructors of aggregates never call across targets
+  HWY_INLINE Simd(hn::Vec<D> raw) : v(raw) {}
+  // Implicit from the element type only: a double literal must be written as F(...) so that the float
+  // scalar kernel never silently computes in double (-Wdouble-promotion catches the scalar side).
+  HWY_INLINE Simd(T s) : v(hn::Set(D(), s)) {}
+
+  static constexpr size_t lanes() { return hn::MaxLanes(D()); }
+  static HWY_INLINE Simd load(const T* p) { return {hn::LoadU(D(), p)}; }
+  HWY_INLINE void store(T* p) const { hn::StoreU(v, D(), p); }
+
+  friend HWY_INLINE Simd operator+(Simd a, Simd b) { return {hn::Add(a.v, b.v)}; }
+  friend HWY_INLINE Simd operator-(Simd a, Simd b) { return {hn::Sub(a.v, b.v)}; }
+  friend HWY_INLINE Simd operator*(Simd a, Simd b) { return {hn::Mul(a.v, b.v)}; }
+  friend HWY_INLINE Simd operator/(Simd a, Simd b) { return {hn::Div(a.v, b.v)}; }
+  friend HWY_INLINE Simd operator-(Simd a) { return {hn::Neg(a.v)}; }
+  HWY_INLINE Simd& operator+=(Simd b) { return *this = *this + b; }
+  HWY_INLINE Simd& operator-=(Simd b) { return *this = *this - b; }
+  HWY_INLINE Simd& operator*=(Simd b) { return *this = *this * b; }
+  friend HWY_INLINE Mask operator<(Simd a, Simd b) { return {hn::Lt(a.v, b.v)}; }
+  friend HWY_INLINE Mask operator<=(Simd a, Simd b) { return {hn::Le(a.v, b.v)}; }
+  friend HWY_INLINE Mask operator>(Simd a, Simd b) { return {hn::Gt(a.v, b.v)}; }
+  friend HWY_INLINE Mask operator>=(Simd a, Simd b) { return {hn::Ge(a.v, b.v)}; }
+  friend HWY_INLINE Mask operator==(Simd a, Simd b) { return {hn::Eq(a.v, b.v)}; }
+};
+
+template <class D> HWY_INLINE Simd<D> min(Simd<D> a, Simd<D> b) { return {hn::Min(a.v, b.v)}; }
+template <class D> HWY_INLINE Simd<D> max(Simd<D> a, Simd<D> b) { return {hn::Max(a.v, b.v)}; }
+template <class D> HWY_INLINE Simd<D> select(SimdMask<D> m, Simd<D> a, Simd<D> b) {
+  return {hn::IfThenElse(m.m, a.v, b.v)};
+}
+template <class D> HWY_INLINE Simd<D> abs(Simd<D> a) { return {hn::Abs(a.v)}; }
+template <class D> HWY_INLINE Simd<D> sqrt(Simd<D> a) { return {hn::Sqrt(a.v)}; }
+template <class D> HWY_INLINE Simd<D> floor(Simd<D> a) { return {hn::Floor(a.v)}; }
+template <class D> HWY_INLINE bool any(SimdMask<D> m) { return !hn::AllFalse(D(), m.m); }
+template <class D> HWY_INLINE bool all(SimdMask<D> m) { return hn::AllTrue(D(), m.m); }
+template <class D> HWY_INLINE size_t count_true(SimdMask<D> m) { return hn::CountTrue(D(), m.m); }
+
+template <class D>
+HWY_INLINE Simd<D> split_exponent(Simd<D> x, Simd<D>* exponent) {
+  using T = hn::TFromD<D>;
+  const hn::RebindToSigned<D> di;
+  constexpr int kMant = sizeof(T) == 4 ? 23 : 52;
+  using S = hn::TFromD<decltype(di)>;
+  constexpr S kBias = sizeof(T) == 4 ? 127 : 1023;
+  const auto bits = hn::BitCast(di, x.v);
+  const auto e = hn::Sub(hn::ShiftRight<kMant>(bits), hn::Set(di, kBias));
+  *exponent = Simd<D>{hn::ConvertTo(D(), e)};
+  const auto mant = hn::And(bits, hn::Set(di, (S{1} << kMant) - 1));
+  return {hn::BitCast(D(), hn::Or(mant, hn::Set(di, kBias << kMant)))};
+}
+template <class D>
+HWY_INLINE Simd<D> pow2i(Simd<D> n) {
+  using T = hn::TFromD<D>;
+  const hn::RebindToSigned<D> di;
+  constexpr int kMant = sizeof(T) == 4 ? 23 : 52;
+  using S = hn::TFromD<decltype(di)>;
+  constexpr S kBias = sizeof(T) == 4 ? 127 : 1023;
+  const auto i = hn::Add(hn::ConvertTo(di, n.v), hn::Set(di, kBias));
+  return {hn::BitCast(D(), hn::ShiftLeft<kMant>(i))};
+}
+
+// ---- traits -------------------------------------------------------------------------------------------
+template <class F> struct LaneTraits {
+  using T = F;
+  using Mask = bool;
+  static constexpr size_t kLanes = 1;
+  static HWY_INLINE F load(const T* p) { return *p; }
+  static HWY_INLINE void store(F v, T* p) { *p = v; }
+};
+template <class D> struct LaneTraits<Simd<D>> {
+  using T = hn::TFromD<D>;
+  using Mask = SimdMask<D>;
+  static constexpr size_t kLanes = hn::MaxLanes(D());
+  static HWY_INLINE Simd<D> load(const T* p) { return Simd<D>::load(p); }
+  static HWY_INLINE void store(Simd<D> v, T* p) { v.store(p); }
+};
+template <class F> using Elem = typename LaneTraits<F>::T;
+template <class F> using MaskOf = typename LaneTraits<F>::Mask;
+
+template <class F> HWY_INLINE F clamp(F x, F lo, F hi) { return min(max(x, lo), hi); }
+// 1.0 where m, else 0.0: turns a lane mask into something that can be stored or summed.
+template <class F> HWY_INLINE F ones_where(MaskOf<F> m) { return select(m, F(Elem<F>(1)), F(Elem<F>(0))); }
+
+}  // namespace bulbfarm::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // toggle guard

@@ -1,0 +1,278 @@
+// Tracing a batch of rays, packet by packet: bounds -> sphere tracing (the paper's Algorithm 2 with a
+// pixel-footprint epsilon and optional over-relaxation) -> refinement -> normal (central differences) ->
+// ambient occlusion -> shadow rays. One template for every lane type: F = float/double traces one ray at a
+// time (the reference); F = Simd<D> traces Lanes(D) rays with active-lane masks.
+#if defined(BULBFARM_KERNEL_TRACE_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef BULBFARM_KERNEL_TRACE_H_
+#undef BULBFARM_KERNEL_TRACE_H_
+#else
+#define BULBFARM_KERNEL_TRACE_H_
+#endif
+
+#include "renderer/kernel/kernel_scene.h"
+#include "renderer/kernel/scene_de.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace bulbfarm::HWY_NAMESPACE {
+
+template <class F>
+struct Tracer {
+  using T = Elem<F>;
+  using M = MaskOf<F>;
+  static constexpr size_t kLanes = LaneTraits<F>::kLanes;
+
+  const KernelScene& scene;
+  KernelCounters& counters;
+  const F eps_per_t, eps_floor;
+
+  Tracer(const KernelScene& s, KernelCounters& c)
+      : scene(s),
+        counters(c),
+        eps_per_t(static_cast<T>(s.settings.eps_per_t)),
+        eps_floor(static_cast<T>(s.settings.eps_floor)) {}
+
+  static F k(double v) { return F(static_cast<T>(v)); }
+
+  HWY_INLINE F epsilon(F t) const { return max(eps_per_t * t, eps_floor); }
+
+  HWY_INLINE DeSample<F> de(const Vec3<F>& p, M active) {
+    const DeSample<F> s = scene_de(scene, p);
+    counters.de_evaluations += count_true(active);
+    counters.lane_slots += kLanes;
+    F it = select(active, s.iterations, k(0));
+    T lanes[kLanes];
+    LaneTraits<F>::store(it, lanes);
+    uint64_t sum = 0;
+    for (size_t i = 0; i < kLanes; ++i) sum += static_cast<uint64_t>(lanes[i]);
+    counters.de_iterations += sum;
+    last_iterations = it;
+    return s;
+  }
+  F last_iterations = k(0);
+
+  // [t_enter, t_exit] of the ray against the union of the roots' bounding spheres; empty where missed.
+  HWY_INLINE void interval(const Vec3<F>& o, const Vec3<F>& d, F* t_enter, F* t_exit) const {
+    F enter = k(1e30), exit = k(-1e30);
+    for (const BoundSphere& b : scene.bounds) {
+      const Vec3<F> oc = o - Vec3<F>(k(b.center[0]), k(b.center[1]), k(b.center[2]));
+      const F half_b = dot(oc, d);
+      const F c = dot(oc, oc) - k(b.radius * b.radius);
+      const F disc = half_b * half_b - c;
+      const M hit = disc >= k(0);
+      const F root = sqrt(max(disc, k(0)));
+      const F t0 = max(-half_b - root, k(0));
+      const F t1 = -half_b + root;
+      const M useful = hit & (t1 > k(0));
+      enter = select(useful, min(enter, t0), enter);
+      exit = select(useful, max(exit, t1), exit);
+    }
+    *t_enter = enter;
+    *t_exit = min(exit, k(scene.settings.max_distance));
+  }
+
+  struct March {
+    F t;
+    M hit;
+    F steps;
+    F iterations;
+    DeSample<F> last;
+  };
+
+  // Sphere tracing from t_enter while t < t_exit. Over-relaxed (Keinert et al. 2014) when relaxation > 1:
+  // a step of omega*d is taken and, if the unbounding spheres of two steps do not overlap, taken back and
+  // replaced by a plain step. fixed_eps > 0 uses that epsilon everywhere (shadow rays).
+  HWY_INLINE March march(const Vec3<F>& o, const Vec3<F>& d, F t_enter, F t_exit, M active, int max_steps,
+                         F fixed_eps) {
+    March r{t_enter, active & !active, k(0), k(0), {}};
+    M done = !active | (t_enter >= t_exit);
+    const F omega0 = k(scene.settings.relaxation);
+    const bool relaxed = scene.settings.relaxation > 1;
+    F omega = omega0, prev_radius = k(0), step = k(0);
+    for (int i = 0; i < max_steps && !all(done); ++i) {
+      const M live = !done;
+      const DeSample<F> s = de(along(o, d, r.t), live);
+      r.steps = r.steps + ones_where<F>(live);
+      r.iterations = r.iterations + last_iterations;
+      const F eps = select(fixed_eps > k(0), fixed_eps, epsilon(r.t));
+      if (relaxed) {
+        const F radius = abs(s.d);
+        const M fail = live & (omega > k(1)) & (radius + prev_radius < step);
+        // On failure go back to where the last step started and continue unrelaxed.
+        step = select(fail, step - omega * step, s.d * omega);
+        omega = select(fail, k(1), omega);
+        prev_radius = select(fail, prev_radius, radius);
+        const M now_hit = live & !fail & (s.d < eps);
+        r.hit = r.hit | now_hit;
+        r.last = select(now_hit, s, r.last);
+        done = done | now_hit;
+        r.t = select(done, r.t, r.t + step);
+        done = done | (!fail & (r.t > t_exit));
+      } else {
+        const M now_hit = live & (s.d < eps);
+        r.hit = r.hit | now_hit;
+        r.last = select(now_hit, s, r.last);
+        done = done | now_hit;
+        r.t = select(done, r.t, r.t + s.d);
+        done = done | (r.t > t_exit);
+      }
+    }
+    return r;
+  }
+
+  // Trace `count` rays starting at `first` (count <= kLanes; missing lanes repeat the last ray, inactive).
+  HWY_INLINE void trace_packet(const RayBatch<T>& rays, size_t first, GBuffer<T>& g) {
+    T buf[6][kLanes];
+    T active_f[kLanes];
+    for (size_t i = 0; i < kLanes; ++i) {
+      const size_t j = first + i < rays.count ? first + i : rays.count - 1;
+      buf[0][i] = rays.ox[j];
+      buf[1][i] = rays.oy[j];
+      buf[2][i] = rays.oz[j];
+      buf[3][i] = rays.dx[j];
+      buf[4][i] = rays.dy[j];
+      buf[5][i] = rays.dz[j];
+      active_f[i] = first + i < rays.count ? T(1) : T(0);
+    }
+    const Vec3<F> o(LaneTraits<F>::load(buf[0]), LaneTraits<F>::load(buf[1]), LaneTraits<F>::load(buf[2]));
+    const Vec3<F> d(LaneTraits<F>::load(buf[3]), LaneTraits<F>::load(buf[4]), LaneTraits<F>::load(buf[5]));
+    const M lanes_in_use = LaneTraits<F>::load(active_f) > k(0);
+    const KernelSettings& set = scene.settings;
+
+    F t_enter, t_exit;
+    interval(o, d, &t_enter, &t_exit);
+    const uint64_t iterations_before = counters.de_iterations;
+    March m = march(o, d, t_enter, t_exit, lanes_in_use, set.max_steps, k(-1));
+    counters.primary_de_iterations += counters.de_iterations - iterations_before;
+    const M hit = m.hit;
+
+    // Refinement: a few steps onto the epsilon surface, so hits do not band at step boundaries.
+    for (int i = 0; i < set.refine_steps && any(hit); ++i) {
+      const DeSample<F> s = de(along(o, d, m.t), hit);
+      const F eps = epsilon(m.t);
+      m.t = select(hit, max(m.t + (s.d - eps), m.t - eps), m.t);
+      m.last = select(hit, s, m.last);
+    }
+
+    Vec3<F> n(k(0), k(0), k(0));
+    F ao = k(1);
+    F vis[kMaxLights];
+    for (auto& v : vis) v = k(1);
+    if (any(hit)) {
+      const Vec3<F> p = along(o, d, m.t);
+      const F eps_hit = epsilon(m.t);
+      // Normal = gradient of the DE by central differences, offset tied to epsilon (paper 3.3).
+      const F h = eps_hit * k(set.normal_offset);
+      const F gx = de(Vec3<F>(p.x + h, p.y, p.z), hit).d - de(Vec3<F>(p.x - h, p.y, p.z), hit).d;
+      const F gy = de(Vec3<F>(p.x, p.y + h, p.z), hit).d - de(Vec3<F>(p.x, p.y - h, p.z), hit).d;
+      const F gz = de(Vec3<F>(p.x, p.y, p.z + h), hit).d - de(Vec3<F>(p.x, p.y, p.z - h), hit).d;
+      const F glen = sqrt(gx * gx + gy * gy + gz * gz);
+      const M flat = glen == k(0);
+      const F inv = k(1) / select(flat, k(1), glen);
+      // A degenerate gradient (deep inside a flat region) falls back to facing the camera.
+      n = select(flat, -d, Vec3<F>(gx * inv, gy * inv, gz * inv));
+      // Facing: a normal pointing away from the viewer is a sampling artefact; flip it.
+      n = select(dot(n, d) > k(0), -n, n);
+
+      // Ambient occlusion from DE samples along the normal (paper figure 3). Each term is clamped to
+      // [0, 1], so a DE that overestimates (the paper's white splotches) cannot brighten.
+      if (set.ao_samples > 0) {
+        F occlusion = k(0), weight_sum = k(0), w = k(1);
+        const F reach = m.t * k(set.ao_radius);
+        for (int i = 1; i <= set.ao_samples; ++i) {
+          const F hi = reach * k(static_cast<double>(i) / set.ao_samples) + eps_hit;
+          const F di = de(along(p, n, hi), hit).d;
+          occlusion = occlusion + w * clamp((hi - di) / hi, k(0), k(1));
+          weight_sum = weight_sum + w;
+          w = w * k(0.5);
+        }
+        ao = clamp(k(1) - k(set.ao_strength) * occlusion / weight_sum, k(0), k(1));
+      }
+
+      // Shadow rays: march from just above the surface toward each light.
+      const Vec3<F> start = along(p, n, eps_hit * k(2));
+      for (size_t li = 0; li < scene.lights.size() && li < static_cast<size_t>(kMaxLights); ++li) {
+        const KernelLight& light = scene.lights[li];
+        if (!light.shadows) continue;
+        Vec3<F> to;
+        F t_light;
+        if (light.directional) {
+          to = Vec3<F>(k(light.to_light[0]), k(light.to_light[1]), k(light.to_light[2]));
+          t_light = k(1e30);
+        } else {
+          const Vec3<F> delta = Vec3<F>(k(light.position[0]), k(light.position[1]), k(light.position[2])) - start;
+          t_light = length(delta);
+          const F inv_len = k(1) / max(t_light, k(1e-30));
+          to = delta * inv_len;
+        }
+        F s_enter, s_exit;
+        interval(start, to, &s_enter, &s_exit);
+        s_exit = min(s_exit, t_light);
+        F v;
+        if (light.softness > 0) {
+          v = soft_visibility(start, to, s_enter, s_exit, hit, light.softness, eps_hit);
+        } else {
+          const March sm = march(start, to, s_enter, s_exit, hit, set.shadow_steps, eps_hit);
+          v = select(sm.hit, k(0), k(1));
+        }
+        vis[li] = select(hit, v, k(1));
+      }
+    }
+
+    // Store lanes that exist.
+    T out[14][kLanes];
+    LaneTraits<F>::store(ones_where<F>(hit), out[0]);
+    LaneTraits<F>::store(m.t, out[1]);
+    LaneTraits<F>::store(n.x, out[2]);
+    LaneTraits<F>::store(n.y, out[3]);
+    LaneTraits<F>::store(n.z, out[4]);
+    LaneTraits<F>::store(m.last.trap, out[5]);
+    LaneTraits<F>::store(m.last.object, out[6]);
+    LaneTraits<F>::store(ao, out[7]);
+    LaneTraits<F>::store(m.steps, out[8]);
+    LaneTraits<F>::store(m.iterations, out[9]);
+    const size_t n_out = rays.count - first < kLanes ? rays.count - first : kLanes;
+    for (size_t i = 0; i < n_out; ++i) {
+      const size_t j = first + i;
+      g.hit[j] = out[0][i];
+      g.t[j] = out[1][i];
+      g.nx[j] = out[2][i];
+      g.ny[j] = out[3][i];
+      g.nz[j] = out[4][i];
+      g.trap[j] = out[5][i];
+      g.object[j] = out[6][i];
+      g.ao[j] = out[7][i];
+      g.steps[j] = out[8][i];
+      g.iterations[j] = out[9][i];
+    }
+    for (size_t li = 0; li < scene.lights.size() && li < static_cast<size_t>(kMaxLights); ++li) {
+      T v[kLanes];
+      LaneTraits<F>::store(vis[li], v);
+      for (size_t i = 0; i < n_out; ++i) g.visibility[li][first + i] = v[i];
+    }
+  }
+
+  // Soft shadow: min over the shadow ray's steps of d / (softness * s), i.e. how close it passed to the
+  // surface relative to how far it had gone; a hit (d < eps) makes it 0.
+  HWY_INLINE F soft_visibility(const Vec3<F>& o, const Vec3<F>& d, F s_enter, F s_exit, M active, double softness,
+                               F eps) {
+    F s = s_enter, res = k(1);
+    M done = !active | (s >= s_exit);
+    const F inv_soft = k(1.0 / softness);
+    for (int i = 0; i < scene.settings.shadow_steps && !all(done); ++i) {
+      const DeSample<F> e = de(along(o, d, s), !done);
+      res = select(done, res, select(e.d < eps, k(0), min(res, e.d * inv_soft / max(s, eps))));
+      s = select(done, s, s + max(e.d, eps));
+      done = done | (s > s_exit) | (res < k(0.001));
+    }
+    return clamp(res, k(0), k(1));
+  }
+
+  void trace_batch(const RayBatch<T>& rays, GBuffer<T>& g) {
+    for (size_t first = 0; first < rays.count; first += kLanes) trace_packet(rays, first, g);
+  }
+};
+
+}  // namespace bulbfarm::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // toggle guard

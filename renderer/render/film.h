@@ -1,0 +1,40 @@
+// The rendered frame: scene-linear RGBA (Linear Rec.709 primaries, premultiplied by alpha) plus passes.
+// Plain row-major float planes, top row first. The image/ module turns it into files and hashes.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace bulbfarm {
+
+struct Film {
+  int width = 0;
+  int height = 0;
+  // One plane per channel, width*height floats each. Channel order is the EXR order used everywhere.
+  // R,G,B,A: filtered over the pixel's samples (alpha = coverage). Z: camera distance of the pixel's first
+  // sample (infinity where it missed). N.X/N.Y/N.Z: world normal of the first sample (0 where it missed).
+  // steps / iterations: sphere-tracing steps and DE iterations summed over the pixel's samples.
+  static constexpr const char* kChannels[] = {"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "steps", "iterations"};
+  static constexpr int kChannelCount = 10;
+  enum Channel { kR, kG, kB, kA, kZ, kNX, kNY, kNZ, kSteps, kIterations };
+
+  std::vector<float> planes[kChannelCount];
+
+  Film() = default;
+  Film(int w, int h) : width(w), height(h) {
+    for (auto& p : planes) p.assign(static_cast<size_t>(w) * h, 0.0f);
+  }
+  float& at(Channel c, int x, int y) { return planes[c][static_cast<size_t>(y) * width + x]; }
+  float at(Channel c, int x, int y) const { return planes[c][static_cast<size_t>(y) * width + x]; }
+};
+
+// What a frame's files say about where they came from (EXR attributes, records).
+struct FrameMetadata {
+  int frame = 0;
+  double fps = 30;
+  std::string scene_hash;         // SHA-1 of the canonical frame description
+  std::string build_fingerprint;  // version, compiler, SIMD target, precision
+};
+
+}  // namespace bulbfarm

@@ -1,0 +1,425 @@
+// render_frame: Scene -> KernelScene, camera rays per tile, the chosen kernel, then the shared scalar
+// compose step (materials, Blinn-Phong, fog, background) and the film. Tiles run in parallel under TBB;
+// each tile's pixels depend only on the scene, so thread count and order never change the result.
+#include "renderer/render/renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "renderer/core/error.h"
+#include "renderer/render/kernels.h"
+
+namespace bulbfarm {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kTile = 16;  // tile edge in pixels; rays are batched per tile
+constexpr int kBlock = 4;  // 4x4 pixel blocks: one AVX-512 float vector, two AVX2, four SSE4
+
+// ---- small double vector helpers (scene side, not the kernel) ----
+Vec3d add(Vec3d a, Vec3d b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+Vec3d sub(Vec3d a, Vec3d b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+Vec3d mul(Vec3d a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+Vec3d hadamard(Vec3d a, Vec3d b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+double dot(Vec3d a, Vec3d b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+Vec3d cross(Vec3d a, Vec3d b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+double norm(Vec3d a) { return std::sqrt(dot(a, a)); }
+Vec3d normalize(Vec3d a) { return mul(a, 1.0 / norm(a)); }
+
+// Rigid transform with uniform scale: x_world = t + s * R x_local.
+struct Similarity {
+  double r[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  Vec3d t;
+  double s = 1;
+
+  Vec3d apply_rotation(Vec3d v) const {
+    return {r[0] * v.x + r[1] * v.y + r[2] * v.z, r[3] * v.x + r[4] * v.y + r[5] * v.z,
+            r[6] * v.x + r[7] * v.y + r[8] * v.z};
+  }
+  Similarity then(const Similarity& child) const {  // this ∘ child
+    Similarity c;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        c.r[i * 3 + j] = r[i * 3] * child.r[j] + r[i * 3 + 1] * child.r[3 + j] + r[i * 3 + 2] * child.r[6 + j];
+    c.t = add(t, mul(apply_rotation(child.t), s));
+    c.s = s * child.s;
+    return c;
+  }
+  bool identity() const {
+    static const double id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    return std::equal(r, r + 9, id) && t == Vec3d{} && s == 1;
+  }
+};
+
+Similarity to_similarity(const Transform& tf) {
+  const double ax = tf.rotation.x * kPi / 180, ay = tf.rotation.y * kPi / 180, az = tf.rotation.z * kPi / 180;
+  const double cx = std::cos(ax), sx = std::sin(ax), cy = std::cos(ay), sy = std::sin(ay);
+  const double cz = std::cos(az), sz = std::sin(az);
+  // R = Rz * Ry * Rx: X first, then Y, then Z.
+  Similarity m;
+  const double rx[9] = {1, 0, 0, 0, cx, -sx, 0, sx, cx};
+  const double ry[9] = {cy, 0, sy, 0, 1, 0, -sy, 0, cy};
+  const double rz[9] = {cz, -sz, 0, sz, cz, 0, 0, 0, 1};
+  double ryx[9];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      ryx[i * 3 + j] = ry[i * 3] * rx[j] + ry[i * 3 + 1] * rx[3 + j] + ry[i * 3 + 2] * rx[6 + j];
+    }
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      m.r[i * 3 + j] = rz[i * 3] * ryx[j] + rz[i * 3 + 1] * ryx[3 + j] + rz[i * 3 + 2] * ryx[6 + j];
+  m.t = tf.position;
+  m.s = tf.scale;
+  return m;
+}
+
+template <class T>
+Affine<T> inverse_affine(const Similarity& w) {
+  Affine<T> a;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) a.m[i * 3 + j] = static_cast<T>(w.r[j * 3 + i] / w.s);  // R^T / s
+  a.t[0] = static_cast<T>(w.t.x);
+  a.t[1] = static_cast<T>(w.t.y);
+  a.t[2] = static_cast<T>(w.t.z);
+  a.scale = static_cast<T>(w.s);
+  a.identity = w.identity();
+  return a;
+}
+
+BoundSphere enclosing(const std::vector<BoundSphere>& spheres) {
+  // Centre at the mean of the centres, radius reaching every sphere: simple and always conservative.
+  BoundSphere b{{0, 0, 0}, 0};
+  for (const auto& s : spheres)
+    for (int i = 0; i < 3; ++i) b.center[i] += s.center[i] / spheres.size();
+  for (const auto& s : spheres) {
+    const double dx = s.center[0] - b.center[0], dy = s.center[1] - b.center[1], dz = s.center[2] - b.center[2];
+    b.radius = std::max(b.radius, std::sqrt(dx * dx + dy * dy + dz * dz) + s.radius);
+  }
+  return b;
+}
+
+struct SceneBuilder {
+  KernelScene& ks;
+  std::vector<const Material*>& materials;
+
+  // Emits the node's postfix program; returns its world bound.
+  BoundSphere emit(const Object& obj, const Similarity& parent, int depth) {
+    if (depth >= kMaxCsgDepth) throw bad_input("CSG nesting deeper than " + std::to_string(kMaxCsgDepth) + " levels");
+    const Similarity world = parent.then(to_similarity(obj.transform));
+    if (const auto* shape = std::get_if<ShapeParams>(&obj.node)) {
+      KernelNode n;
+      n.kind = KernelNode::kShape;
+      n.shape = *shape;
+      n.xf_f = inverse_affine<float>(world);
+      n.xf_d = inverse_affine<double>(world);
+      n.object_d = static_cast<double>(materials.size());
+      n.object_f = static_cast<float>(materials.size());
+      materials.push_back(&obj.material);
+      ks.program.push_back(n);
+      const double r = std::visit([](const auto& s) { return s.bound_radius(); }, *shape);
+      return {{world.t.x, world.t.y, world.t.z}, r * world.s};
+    }
+    const Csg& csg = std::get<Csg>(obj.node);
+    std::vector<BoundSphere> child_bounds;
+    for (const Object& child : csg.children) child_bounds.push_back(emit(child, world, depth + 1));
+    KernelNode n;
+    n.child_count = static_cast<int>(csg.children.size());
+    n.smooth_d = csg.smoothness * world.s;
+    n.smooth_f = static_cast<float>(n.smooth_d);
+    switch (csg.op) {
+      case CsgOp::kUnion: n.kind = KernelNode::kUnion; break;
+      case CsgOp::kIntersection: n.kind = KernelNode::kIntersection; break;
+      case CsgOp::kDifference: n.kind = KernelNode::kDifference; break;
+      case CsgOp::kSmoothUnion: n.kind = KernelNode::kSmoothUnion; break;
+    }
+    ks.program.push_back(n);
+    switch (csg.op) {
+      case CsgOp::kIntersection:
+        return *std::min_element(child_bounds.begin(), child_bounds.end(),
+                                 [](const auto& a, const auto& b) { return a.radius < b.radius; });
+      case CsgOp::kDifference: return child_bounds.front();
+      case CsgOp::kSmoothUnion: {
+        BoundSphere b = enclosing(child_bounds);
+        b.radius += n.smooth_d;  // the blend can bulge by at most k/4; k is a safe margin
+        return b;
+      }
+      case CsgOp::kUnion: break;
+    }
+    return enclosing(child_bounds);
+  }
+};
+
+}  // namespace
+
+KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>* materials) {
+  if (scene.objects.empty()) throw bad_input("the scene has no objects");
+  KernelScene ks_out;
+  std::vector<const Material*> local;
+  SceneBuilder builder{ks_out, materials ? *materials : local};
+  for (const Object& obj : scene.objects) ks_out.bounds.push_back(builder.emit(obj, Similarity{}, 0));
+  ks_out.root_count = static_cast<int>(scene.objects.size());
+  const double pixel_angle = 2 * std::tan(scene.camera.fov * kPi / 360) / scene.output.height;
+  const RenderSettings& rs = scene.render;
+  KernelSettings& ks = ks_out.settings;
+  ks.eps_per_t = rs.detail * pixel_angle;
+  ks.eps_floor = rs.epsilon_floor;
+  ks.max_steps = rs.max_steps;
+  ks.max_distance = rs.max_distance;
+  ks.refine_steps = rs.refine_steps;
+  ks.relaxation = rs.relaxation;
+  ks.normal_offset = rs.normal_offset;
+  ks.ao_samples = rs.ao_samples;
+  ks.ao_radius = rs.ao_radius;
+  ks.ao_strength = rs.ao_strength;
+  ks.shadow_steps = rs.shadow_steps;
+  for (const Light& l : scene.lights) {
+    KernelLight kl;
+    kl.directional = l.type == LightType::kDirectional;
+    const Vec3d to = normalize(mul(l.direction, -1));
+    kl.to_light[0] = to.x;
+    kl.to_light[1] = to.y;
+    kl.to_light[2] = to.z;
+    kl.position[0] = l.position.x;
+    kl.position[1] = l.position.y;
+    kl.position[2] = l.position.z;
+    kl.shadows = l.shadows;
+    kl.softness = l.softness;
+    ks_out.lights.push_back(kl);
+  }
+  if (ks_out.lights.size() > static_cast<size_t>(kMaxLights))
+    throw bad_input("at most " + std::to_string(kMaxLights) + " lights are supported");
+
+  return ks_out;
+}
+
+namespace {
+
+struct Frame {
+  KernelScene kernel;
+  std::vector<const Material*> materials;
+  Vec3d eye, forward, right, up;
+  double tan_half_fov = 0, aspect = 1;
+  bool use_double = false;
+};
+
+Frame build_frame(const Scene& scene) {
+  Frame f;
+  f.kernel = build_kernel_scene(scene, &f.materials);
+  const Camera& cam = scene.camera;
+  f.eye = cam.position;
+  f.forward = normalize(sub(cam.target, cam.position));
+  f.right = normalize(cross(f.forward, cam.up));
+  f.up = cross(f.right, f.forward);
+  f.tan_half_fov = std::tan(cam.fov * kPi / 360);
+  f.aspect = static_cast<double>(scene.output.width) / scene.output.height;
+
+  const KernelSettings& ks = f.kernel.settings;
+  const RenderSettings& rs = scene.render;
+  // Float carries ~7 digits of a coordinate: once epsilon near the camera's focus drops below ~64 float
+  // ulps of the coordinates, switch to double (deep zooms).
+  const double focus = norm(sub(cam.target, cam.position));
+  const double coord = std::max({1.0, norm(cam.position), norm(cam.target)});
+  const double eps_at_focus = std::max(ks.eps_per_t * focus, ks.eps_floor);
+  const bool float_ok = eps_at_focus > 64 * std::numeric_limits<float>::epsilon() * coord;
+  f.use_double = rs.precision == Precision::kDouble || (rs.precision == Precision::kAuto && !float_ok);
+  return f;
+}
+
+// Deterministic per-sample random numbers: a hash of (frame, pixel, sample), never global state.
+uint32_t hash32(uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+  uint64_t h = 0x9E3779B97F4A7C15ull;
+  for (uint32_t v : {a, b, c, d}) {
+    h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+    h ^= h >> 33;
+    h *= 0xFF51AFD7ED558CCDull;
+    h ^= h >> 33;
+    h *= 0xC4CEB9FE1A85EC53ull;
+    h ^= h >> 33;
+  }
+  return static_cast<uint32_t>(h);
+}
+double unit(uint32_t bits) { return (bits >> 8) * (1.0 / 16777216.0); }
+// Tent reconstruction filter of radius 1 pixel, importance-sampled: offsets follow its density, so
+// every sample weighs the same and no sample crosses into another tile's pixels.
+double tent(double u) { return u < 0.5 ? std::sqrt(2 * u) - 1 : 1 - std::sqrt(2 - 2 * u); }
+
+Vec3d palette_color(const Material& m, double trap) {
+  if (m.palette.empty()) return m.color;
+  if (m.palette.size() == 1) return m.palette[0];
+  double x = trap * m.trap_scale;
+  x -= std::floor(x);
+  const double pos = x * (m.palette.size() - 1);
+  const size_t i = std::min(static_cast<size_t>(pos), m.palette.size() - 2);
+  const double f = pos - i;
+  return add(mul(m.palette[i], 1 - f), mul(m.palette[i + 1], f));
+}
+
+struct Sample {
+  Vec3d rgb;
+  double alpha;
+};
+
+template <class T>
+Sample compose(const Scene& scene, const Frame& f, const GBuffer<T>& g, size_t i, Vec3d dir) {
+  const double v = 0.5 * (dir.y + 1);
+  const Vec3d sky = add(mul(scene.background.bottom, 1 - v), mul(scene.background.top, v));
+  if (g.hit[i] == T(0)) return {sky, 0};
+  const double t = g.t[i];
+  const Vec3d p = add(f.eye, mul(dir, t));
+  const Vec3d n{g.nx[i], g.ny[i], g.nz[i]};
+  const size_t obj = std::min(static_cast<size_t>(g.object[i]), f.materials.size() - 1);
+  const Material& m = *f.materials[obj];
+  const Vec3d albedo = palette_color(m, g.trap[i]);
+  Vec3d c = mul(hadamard(scene.render.ambient, albedo), g.ao[i]);
+  for (size_t li = 0; li < scene.lights.size(); ++li) {
+    const Light& light = scene.lights[li];
+    Vec3d l;
+    double falloff = 1;
+    if (light.type == LightType::kDirectional) {
+      l = normalize(mul(light.direction, -1));
+    } else {
+      const Vec3d delta = sub(light.position, p);
+      const double dist2 = std::max(dot(delta, delta), 1e-30);
+      l = mul(delta, 1 / std::sqrt(dist2));
+      falloff = 1 / dist2;
+    }
+    const double ndotl = dot(n, l);
+    if (ndotl <= 0) continue;
+    const Vec3d radiance = mul(light.color, light.intensity * falloff * g.visibility[li][i]);
+    // Blinn-Phong (paper 3.4 uses the reflected vector; the half vector is the standard variant).
+    const Vec3d h = normalize(sub(l, dir));
+    const double spec = m.ks * std::pow(std::max(dot(n, h), 0.0), m.shininess);
+    c = add(c, hadamard(radiance, add(mul(albedo, m.diffuse * ndotl), Vec3d{spec, spec, spec})));
+  }
+  if (scene.fog.density > 0) {
+    const double keep = std::exp(-scene.fog.density * t);
+    c = add(mul(c, keep), mul(scene.fog.color, 1 - keep));
+  }
+  return {c, 1};
+}
+
+template <class T>
+void render_tile(const Scene& scene, const Frame& f, const KernelEntry& k, int frame, int x0, int y0, Film& film,
+                 KernelCounters& counters) {
+  const int w = scene.output.width, h = scene.output.height, spp = scene.output.samples;
+  const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
+  // Ray order: sample-major, then 4x4 pixel blocks, then pixels within a block (coherent packets).
+  std::vector<std::pair<int, int>> pixels;
+  for (int by = y0; by < y1; by += kBlock)
+    for (int bx = x0; bx < x1; bx += kBlock)
+      for (int y = by; y < std::min(by + kBlock, y1); ++y)
+        for (int x = bx; x < std::min(bx + kBlock, x1); ++x) pixels.emplace_back(x, y);
+  const size_t np = pixels.size();
+  RayBatch<T> rays;
+  rays.resize(np * spp);
+  std::vector<Vec3d> dirs(np * spp);
+  for (int s = 0; s < spp; ++s) {
+    for (size_t i = 0; i < np; ++i) {
+      const auto [x, y] = pixels[i];
+      double jx = 0, jy = 0;
+      if (spp > 1) {
+        const uint32_t hsh = hash32(static_cast<uint32_t>(frame), static_cast<uint32_t>(x),
+                                    static_cast<uint32_t>(y), static_cast<uint32_t>(s));
+        jx = tent(unit(hsh));
+        jy = tent(unit(hash32(hsh, 0x68E31DA4u, 0, 0)));
+      }
+      const double u = (2 * (x + 0.5 + jx) / w - 1) * f.tan_half_fov * f.aspect;
+      const double v = (1 - 2 * (y + 0.5 + jy) / h) * f.tan_half_fov;
+      const Vec3d d = normalize(add(f.forward, add(mul(f.right, u), mul(f.up, v))));
+      const size_t j = s * np + i;
+      dirs[j] = d;
+      rays.ox[j] = static_cast<T>(f.eye.x);
+      rays.oy[j] = static_cast<T>(f.eye.y);
+      rays.oz[j] = static_cast<T>(f.eye.z);
+      rays.dx[j] = static_cast<T>(d.x);
+      rays.dy[j] = static_cast<T>(d.y);
+      rays.dz[j] = static_cast<T>(d.z);
+    }
+  }
+  GBuffer<T> g;
+  g.resize(rays.count);
+  if constexpr (sizeof(T) == 4) k.trace_f32(f.kernel, rays, g, counters);
+  else k.trace_f64(f.kernel, rays, g, counters);
+
+  for (size_t i = 0; i < np; ++i) {
+    const auto [x, y] = pixels[i];
+    double r = 0, gr = 0, b = 0, a = 0, steps = 0, iters = 0;
+    for (int s = 0; s < spp; ++s) {
+      const size_t j = s * np + i;
+      const Sample smp = compose(scene, f, g, j, dirs[j]);
+      r += smp.rgb.x;
+      gr += smp.rgb.y;
+      b += smp.rgb.z;
+      a += smp.alpha;
+      steps += g.steps[j];
+      iters += g.iterations[j];
+    }
+    const double inv = 1.0 / spp;
+    film.at(Film::kR, x, y) = static_cast<float>(r * inv);
+    film.at(Film::kG, x, y) = static_cast<float>(gr * inv);
+    film.at(Film::kB, x, y) = static_cast<float>(b * inv);
+    film.at(Film::kA, x, y) = static_cast<float>(a * inv);
+    const bool hit0 = g.hit[i] != T(0);
+    film.at(Film::kZ, x, y) = hit0 ? static_cast<float>(g.t[i]) : std::numeric_limits<float>::infinity();
+    film.at(Film::kNX, x, y) = static_cast<float>(g.nx[i]);
+    film.at(Film::kNY, x, y) = static_cast<float>(g.ny[i]);
+    film.at(Film::kNZ, x, y) = static_cast<float>(g.nz[i]);
+    film.at(Film::kSteps, x, y) = static_cast<float>(steps);
+    film.at(Film::kIterations, x, y) = static_cast<float>(iters);
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> available_simd_targets() {
+  std::vector<std::string> names;
+  for (const auto& e : kernel_entries()) names.push_back(e.name);
+  return names;
+}
+
+std::string best_simd_target() { return kernel_entries().front().name; }
+
+Film render_frame(const Scene& scene, int frame, const RenderOptions& options, RenderStats* stats) {
+  const auto start = std::chrono::steady_clock::now();
+  const KernelEntry& kernel = find_kernel(options.simd);
+  const Frame f = build_frame(scene);
+  const int w = scene.output.width, h = scene.output.height;
+  Film film(w, h);
+  const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
+  std::mutex counters_mutex;
+  KernelCounters total;
+  const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& range) {
+      KernelCounters local;
+      for (int tile = range.begin(); tile != range.end(); ++tile) {
+        const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+        if (f.use_double) render_tile<double>(scene, f, kernel, frame, x0, y0, film, local);
+        else render_tile<float>(scene, f, kernel, frame, x0, y0, film, local);
+      }
+      std::lock_guard lock(counters_mutex);
+      total.add(local);  // integer sums: order does not matter
+    });
+  });
+  if (stats) {
+    stats->rays = static_cast<uint64_t>(w) * h * scene.output.samples;
+    stats->de_evaluations = total.de_evaluations;
+    stats->de_iterations = total.de_iterations;
+    stats->primary_de_iterations = total.primary_de_iterations;
+    stats->lane_slots = total.lane_slots;
+    stats->simd_target = kernel.name;
+    stats->precision = f.use_double ? "double" : "float";
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  return film;
+}
+
+}  // namespace bulbfarm

@@ -1,0 +1,38 @@
+// Renders one frame: Scene (plain values) -> Film. A pure function of (scene, frame number, build):
+// threads, tile order and the SIMD path never change a pixel.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "renderer/render/film.h"
+#include "renderer/scene/scene.h"
+
+namespace bulbfarm {
+
+struct RenderOptions {
+  int threads = 0;            // 0: all cores
+  std::string simd = "auto";  // "auto", "scalar", or a Highway target name ("SSE4", "AVX2", "AVX3", ...)
+};
+
+struct RenderStats {
+  uint64_t rays = 0;           // primary samples traced
+  uint64_t de_evaluations = 0; // calls of the scene distance estimator, all ray kinds, per lane
+  uint64_t de_iterations = 0;  // fractal iterations inside those calls, per lane
+  uint64_t primary_de_iterations = 0;  // of which spent marching primary rays
+  uint64_t lane_slots = 0;     // lanes offered to SIMD DE calls (active or not): utilisation = evals / slots
+  double seconds = 0;
+  std::string simd_target;     // what actually ran: "scalar", "AVX2", ...
+  std::string precision;       // "float" or "double"
+};
+
+// Throws Error(kBadInput) for an unknown --simd name or one this CPU cannot run.
+Film render_frame(const Scene& scene, int frame, const RenderOptions& options, RenderStats* stats = nullptr);
+
+// SIMD paths available on this CPU, best first, plus "scalar".
+std::vector<std::string> available_simd_targets();
+// The target "auto" picks on this CPU.
+std::string best_simd_target();
+
+}  // namespace bulbfarm

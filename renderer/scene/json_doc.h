@@ -1,0 +1,110 @@
+// A JSON document that remembers where every value came from, so that any message about a value can name
+// file:line:column and the value's JSON pointer. nlohmann::json does not track positions, so json_doc.cpp has
+// its own small strict parser (UTF-8 checked, duplicate keys refused) that builds an ordered_json plus a map
+// from JSON pointer to source position.
+#pragma once
+
+#include <initializer_list>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "renderer/core/error.h"
+#include "renderer/core/vec3d.h"
+
+namespace bulbfarm {
+
+using Json = nlohmann::ordered_json;
+
+class JsonDoc {
+ public:
+  // Throws Error (kBadInput) naming file:line:col for a missing file, bad UTF-8, a syntax error, a duplicate key.
+  static JsonDoc parse_file(const std::string& path);
+  static JsonDoc parse_text(const std::string& text, const std::string& file_name);
+
+  const Json& root() const { return root_; }
+  Json& root() { return root_; }
+  const std::string& file() const { return file_; }
+
+  // Position of the value at `pointer`; falls back to the nearest ancestor that has one (values that were
+  // substituted by a timeline have none of their own).
+  SourceLocation location(const std::string& pointer) const;
+  // Position of the key (not the value) of an object member; for "unknown field" messages.
+  SourceLocation key_location(const std::string& pointer) const;
+  // Give a substituted value a location of its own (e.g. the timeline key it came from).
+  void set_location(const std::string& pointer, SourceLocation where);
+
+  Error error_at(const std::string& pointer, const std::string& message, const std::string& hint = {}) const;
+
+ private:
+  Json root_;
+  std::string file_;
+  std::map<std::string, SourceLocation> value_at_;
+  std::map<std::string, SourceLocation> key_at_;
+  friend class JsonParser;
+};
+
+// Escape one reference token for a JSON pointer ("~" -> "~0", "/" -> "~1").
+std::string pointer_token(const std::string& key);
+
+// The candidate closest to `word` (case-insensitive Damerau-Levenshtein, at most 2 edits and at most half
+// the length), or "" if none is close enough to suggest.
+std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
+// "did you mean 'X'?" when one candidate is close, else "NOUN: a, b, c".
+std::string suggestion_hint(const std::string& word, const std::vector<std::string>& candidates,
+                            const char* noun);
+
+// Reads one JSON object strictly: every getter records the key as known, finish() rejects any key nobody
+// asked for (with a did-you-mean), and each value is checked for type, range and finiteness, with errors at
+// the value's location. This is the one place scene validation is spelled out.
+class JsonReader {
+ public:
+  // Throws if the value at pointer is not an object; `what` names it in messages ("an object", "a light").
+  JsonReader(const JsonDoc& doc, std::string pointer, const char* what = "object");
+
+  const std::string& pointer() const { return pointer_; }
+  const JsonDoc& doc() const { return *doc_; }
+  bool has(const std::string& key) const;
+
+  // Each returns `fallback` if the key is absent. Ranges are inclusive unless noted.
+  double number(const std::string& key, double fallback, double min = -1e300, double max = 1e300);
+  // Like number() but min is exclusive: value must be > min.
+  double positive(const std::string& key, double fallback, double min_exclusive = 0);
+  int integer(const std::string& key, int fallback, int min, int max);
+  bool boolean(const std::string& key, bool fallback);
+  Vec3d vec3(const std::string& key, const Vec3d& fallback);
+  Vec3d color(const std::string& key, const Vec3d& fallback);  // three finite numbers >= 0
+  std::string string(const std::string& key, const std::string& fallback);
+  // A string that must be one of `choices`; the message lists them.
+  std::string choice(const std::string& key, const std::string& fallback, std::initializer_list<const char*> choices);
+  // [a, b] of two integers.
+  std::pair<int, int> int_pair(const std::string& key, std::pair<int, int> fallback);
+  std::vector<Vec3d> colors(const std::string& key);  // an array of colours; empty if absent
+
+  // Sub-objects and arrays: mark the key known and return its pointer (throws on wrong type).
+  std::optional<JsonReader> object(const std::string& key, const char* what = "object");
+  // Pointers of the array's elements; throws if not an array or if shorter than min_size.
+  std::vector<std::string> array(const std::string& key, size_t min_size = 0);
+  // Mark a key as known without reading it (read elsewhere).
+  void accept(const std::string& key);
+
+  // Throws for the first unknown key, at the key's location, with the closest known key as a hint.
+  void finish();
+
+  Error error(const std::string& key, const std::string& message, const std::string& hint = {}) const;
+
+ private:
+  const Json& value(const std::string& key) const;
+  std::string child(const std::string& key) const { return pointer_ + "/" + pointer_token(key); }
+
+  const JsonDoc* doc_;
+  std::string pointer_;
+  const Json* node_;
+  std::vector<std::string> known_;
+};
+
+}  // namespace bulbfarm

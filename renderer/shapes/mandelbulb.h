@@ -1,0 +1,180 @@
+// The Mandelbulb of any power >= 2 (White/Nylander) and its Julia variant (c fixed instead of c = p).
+// Distance estimate: 0.5 |z| log|z| / |dz| (the paper's Algorithm 1). Two forms of one iteration:
+//  - trig: spherical coordinates with acos/atan2/sin/cos/pow, any real power (the paper's reference form);
+//  - polynomial: for integer powers, no trig at all. With rho = |(x, y)|, (z + i rho)^n gives
+//    r^n (cos n theta, sin n theta) and ((x + i y)/rho)^n gives (cos n phi, sin n phi), by repeated squaring.
+// "auto" picks the polynomial form when the power is an integer.
+#ifndef BULBFARM_SHAPES_MANDELBULB_H_
+#define BULBFARM_SHAPES_MANDELBULB_H_
+
+#include <cmath>
+#include <string>
+
+#include "renderer/core/vec3d.h"
+#include "renderer/scene/json_doc.h"
+
+namespace bulbfarm {
+
+enum class BulbForm { kAuto, kTrig, kPolynomial };
+
+struct Mandelbulb {
+  static constexpr const char* kType = "mandelbulb";
+  double power = 8;
+  int iterations = 12;
+  double bailout = 2;
+  BulbForm form = BulbForm::kAuto;
+
+  bool integer_power() const { return power == std::floor(power) && power <= 64; }
+  bool polynomial() const { return form == BulbForm::kPolynomial || (form == BulbForm::kAuto && integer_power()); }
+
+  static void parse_into(JsonReader& r, Mandelbulb& b) {
+    b.power = r.number("power", b.power, 2, 64);
+    b.iterations = r.integer("iterations", b.iterations, 1, 1000);
+    b.bailout = r.positive("bailout", b.bailout, 1);
+    const std::string form = r.choice("form", "auto", {"auto", "trig", "polynomial"});
+    b.form = form == "trig" ? BulbForm::kTrig : form == "polynomial" ? BulbForm::kPolynomial : BulbForm::kAuto;
+    if (b.form == BulbForm::kPolynomial && !b.integer_power())
+      throw r.error("form", "the polynomial form needs an integer power (power is " + std::to_string(b.power) + ")",
+                    "use \"form\": \"trig\" or \"auto\" for fractional powers");
+  }
+  static Mandelbulb parse(JsonReader& r) {
+    Mandelbulb b;
+    parse_into(r, b);
+    return b;
+  }
+  // Outside radius R with R^(n-1) > 2 every orbit grows without bound, so the set lies inside it.
+  // The margin covers the fattening that a finite iteration count gives the surface.
+  double bound_radius() const { return std::pow(2.0, 1.0 / (power - 1)) + 0.25; }
+};
+
+struct MandelbulbJulia : Mandelbulb {
+  static constexpr const char* kType = "julia";
+  Vec3d c{-0.2, 0.6, 0.2};
+
+  static MandelbulbJulia parse(JsonReader& r) {
+    MandelbulbJulia j;
+    parse_into(r, j);
+    j.c = r.vec3("c", j.c);
+    return j;
+  }
+  // |z|^n - |c| > |z| once |z| >= 1 and |z|^(n-1) >= 1 + |c|.
+  double bound_radius() const {
+    const double cn = std::sqrt(c.x * c.x + c.y * c.y + c.z * c.z);
+    return std::fmax(1.0, std::pow(1.0 + cn, 1.0 / (power - 1))) + 0.25;
+  }
+};
+
+}  // namespace bulbfarm
+#endif
+
+#if defined(BULBFARM_SHAPES_MANDELBULB_KERNEL_) == defined(HWY_TARGET_TOGGLE)
+#ifdef BULBFARM_SHAPES_MANDELBULB_KERNEL_
+#undef BULBFARM_SHAPES_MANDELBULB_KERNEL_
+#else
+#define BULBFARM_SHAPES_MANDELBULB_KERNEL_
+#endif
+#include "renderer/kernel/lane_math.h"
+#include "renderer/kernel/types.h"
+HWY_BEFORE_NAMESPACE();
+namespace bulbfarm::HWY_NAMESPACE {
+
+namespace bulb_detail {
+
+// (a + ib)^n by repeated squaring; n >= 1 is uniform across lanes.
+template <class F>
+HWY_INLINE void complex_powi(F a, F b, int n, F* re, F* im) {
+  using T = Elem<F>;
+  F rr(T(1)), ri(T(0));
+  while (n > 0) {
+    if (n & 1) {
+      const F t = rr * a - ri * b;
+      ri = rr * b + ri * a;
+      rr = t;
+    }
+    n >>= 1;
+    if (n) {
+      const F t = a * a - b * b;
+      b = (a + a) * b;
+      a = t;
+    }
+  }
+  *re = rr;
+  *im = ri;
+}
+
+// z -> z^n + c. Returns the new z; r = |z| (> 0) and r^(n-1) come back for the derivative.
+template <class F>
+HWY_INLINE Vec3<F> bulb_step(const Mandelbulb& b, const Vec3<F>& z, F r, const Vec3<F>& c, F* r_pow_n1) {
+  using T = Elem<F>;
+  if (b.polynomial()) {
+    const int n = static_cast<int>(b.power);
+    const F rho2 = z.x * z.x + z.y * z.y;
+    const F rho = sqrt(rho2);
+    F ar, ai, wr, wi;
+    complex_powi(z.z, rho, n, &ar, &ai);
+    complex_powi(z.x, z.y, n, &wr, &wi);
+    const F wmag = sqrt(wr * wr + wi * wi);
+    const auto on_axis = wmag == F(T(0));
+    const F inv = F(T(1)) / select(on_axis, F(T(1)), wmag);
+    const F cphi = select(on_axis, F(T(1)), wr * inv);
+    const F sphi = select(on_axis, F(T(0)), wi * inv);
+    *r_pow_n1 = powi(r, n - 1);
+    return {ai * cphi + c.x, ai * sphi + c.y, ar + c.z};
+  }
+  const F n(static_cast<T>(b.power));
+  const F theta = acos(clamp(z.z / r, F(T(-1)), F(T(1)))) * n;
+  const F phi = atan2(z.y, z.x) * n;
+  const F rn1 = pow(r, n - F(T(1)));
+  F st, ct, sp, cp;
+  sincos(theta, &st, &ct);
+  sincos(phi, &sp, &cp);
+  const F rn = rn1 * r;
+  *r_pow_n1 = rn1;
+  return {rn * st * cp + c.x, rn * st * sp + c.y, rn * ct + c.z};
+}
+
+template <class F>
+HWY_INLINE DeSample<F> bulb_de(const Mandelbulb& b, const Vec3<F>& p, const Vec3<F>& c) {
+  using T = Elem<F>;
+  const F bail2(static_cast<T>(b.bailout * b.bailout));
+  const F n(static_cast<T>(b.power));
+  const F tiny(T(1e-30));
+  Vec3<F> z = p;
+  F dr(T(1));
+  F r2 = dot(z, z);
+  F trap = r2;
+  F iterations(T(0));
+  auto alive = r2 <= bail2;
+  for (int i = 0; i < b.iterations && any(alive); ++i) {
+    const F r = max(sqrt(r2), tiny);
+    F r_pow_n1;
+    const Vec3<F> zn = bulb_step(b, z, r, c, &r_pow_n1);
+    z = select(alive, zn, z);
+    dr = select(alive, n * r_pow_n1 * dr + F(T(1)), dr);
+    r2 = dot(z, z);
+    trap = select(alive, min(trap, r2), trap);
+    iterations = iterations + ones_where<F>(alive);
+    alive = alive & (r2 <= bail2);
+  }
+  const F r = max(sqrt(r2), tiny);
+  const F d = F(T(0.5)) * log(r) * r / dr;
+  return {d, sqrt(trap), iterations, F(T(0))};
+}
+
+}  // namespace bulb_detail
+
+template <class F>
+HWY_INLINE DeSample<F> de_shape(const Mandelbulb& b, const Vec3<F>& p) {
+  return bulb_detail::bulb_de(b, p, p);
+}
+
+template <class F>
+HWY_INLINE DeSample<F> de_shape(const MandelbulbJulia& j, const Vec3<F>& p) {
+  using T = Elem<F>;
+  const Vec3<F> c(F(static_cast<T>(j.c.x)), F(static_cast<T>(j.c.y)), F(static_cast<T>(j.c.z)));
+  return bulb_detail::bulb_de(static_cast<const Mandelbulb&>(j), p, c);
+}
+
+}  // namespace bulbfarm::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+#endif

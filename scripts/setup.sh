@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs everything bulbfarm needs on Debian 12 and builds it into build/.
+# Idempotent: packages already present are skipped by apt, and the build is incremental.
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+
+packages=(
+  build-essential cmake pkg-config git
+  libopenimageio-dev openimageio-tools
+  libopencolorio-dev opencolorio-tools
+  libopenexr-dev openexr
+  libembree-dev libhwy-dev libtbb-dev
+  nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  ffmpeg python3 python3-jsonschema
+  clang
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  echo "setup: installing ${missing[*]}"
+  $sudo apt-get update
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$here/build" -j "$jobs"
+echo "setup: built $here/build/bulbfarm"

@@ -1,0 +1,14 @@
+# Unit and integration tests. Each test_*.cpp is one executable registered with ctest; the CLI tests run
+# the real bulbfarm binary (its path comes in as BULBFARM_EXE).
+include(GoogleTest)
+file(GLOB BULBFARM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${BULBFARM_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+  target_link_libraries(${name} PRIVATE bulbfarm_renderer bulbfarm_farm GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    BULBFARM_EXE="$<TARGET_FILE:bulbfarm>"
+    BULBFARM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_dependencies(${name} bulbfarm)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
