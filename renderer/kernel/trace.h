@@ -35,7 +35,9 @@ struct Tracer {
 
   HWY_INLINE F epsilon(F t) const { return max(eps_per_t * t, eps_floor); }
 
-  HWY_INLINE DeSample<F> de(const Vec3<F>& p, M active) {
+  // Not inlined: every call site would otherwise carry a copy of every formula (compile time, code size);
+  // a call costs nothing next to a DE evaluation.
+  HWY_NOINLINE DeSample<F> de(const Vec3<F>& p, M active) {
     const DeSample<F> s = scene_de(scene, p);
     counters.de_evaluations += count_true(active);
     counters.lane_slots += kLanes;
@@ -81,9 +83,9 @@ struct Tracer {
   // Sphere tracing from t_enter while t < t_exit. Over-relaxed (Keinert et al. 2014) when relaxation > 1:
   // a step of omega*d is taken and, if the unbounding spheres of two steps do not overlap, taken back and
   // replaced by a plain step. fixed_eps > 0 uses that epsilon everywhere (shadow rays).
-  HWY_INLINE March march(const Vec3<F>& o, const Vec3<F>& d, F t_enter, F t_exit, M active, int max_steps,
+  HWY_NOINLINE March march(const Vec3<F>& o, const Vec3<F>& d, F t_enter, F t_exit, M active, int max_steps,
                          F fixed_eps) {
-    March r{t_enter, active & !active, k(0), k(0), {}};
+    March r{t_enter, k(0) > k(0), k(0), k(0), {}};  // hit starts all-false
     M done = !active | (t_enter >= t_exit);
     const F omega0 = k(scene.settings.relaxation);
     const bool relaxed = scene.settings.relaxation > 1;
@@ -120,7 +122,7 @@ struct Tracer {
   }
 
   // Trace `count` rays starting at `first` (count <= kLanes; missing lanes repeat the last ray, inactive).
-  HWY_INLINE void trace_packet(const RayBatch<T>& rays, size_t first, GBuffer<T>& g) {
+  HWY_NOINLINE void trace_packet(const RayBatch<T>& rays, size_t first, GBuffer<T>& g) {
     T buf[6][kLanes];
     T active_f[kLanes];
     for (size_t i = 0; i < kLanes; ++i) {
@@ -172,6 +174,8 @@ struct Tracer {
       n = select(flat, -d, Vec3<F>(gx * inv, gy * inv, gz * inv));
       // Facing: a normal pointing away from the viewer is a sampling artefact; flip it.
       n = select(dot(n, d) > k(0), -n, n);
+      // Lanes that missed keep the defaults, as they do when traced alone.
+      n = select(hit, n, Vec3<F>(k(0), k(0), k(0)));
 
       // Ambient occlusion from DE samples along the normal (paper figure 3). Each term is clamped to
       // [0, 1], so a DE that overestimates (the paper's white splotches) cannot brighten.
@@ -185,7 +189,7 @@ struct Tracer {
           weight_sum = weight_sum + w;
           w = w * k(0.5);
         }
-        ao = clamp(k(1) - k(set.ao_strength) * occlusion / weight_sum, k(0), k(1));
+        ao = select(hit, clamp(k(1) - k(set.ao_strength) * occlusion / weight_sum, k(0), k(1)), k(1));
       }
 
       // Shadow rays: march from just above the surface toward each light.
@@ -253,7 +257,7 @@ struct Tracer {
 
   // Soft shadow: min over the shadow ray's steps of d / (softness * s), i.e. how close it passed to the
   // surface relative to how far it had gone; a hit (d < eps) makes it 0.
-  HWY_INLINE F soft_visibility(const Vec3<F>& o, const Vec3<F>& d, F s_enter, F s_exit, M active, double softness,
+  HWY_NOINLINE F soft_visibility(const Vec3<F>& o, const Vec3<F>& d, F s_enter, F s_exit, M active, double softness,
                                F eps) {
     F s = s_enter, res = k(1);
     M done = !active | (s >= s_exit);

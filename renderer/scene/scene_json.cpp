@@ -1,0 +1,438 @@
+// JSON -> Scene. Every field goes through JsonReader, so type, range and finiteness checks and the
+// "unknown field" check (with did-you-mean) are uniform; cross-field rules (camera, CSG, frames) are here.
+#include "renderer/scene/scene_json.h"
+
+#include <OpenImageIO/hash.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <utility>
+
+namespace bulbfarm {
+
+const char* const kTimelineKeys[] = {"version", "tracks", "zoom", nullptr};
+
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  const auto result = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, result.ptr);
+}
+
+std::string seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", s);
+  return buf;
+}
+
+// Appended piecewise: `"(" + std::string&&` trips GCC 12's false -Wrestrict (PR 105329).
+std::string vec(const Vec3d& v) {
+  std::string out("(");
+  out += num(v.x);
+  out += ", ";
+  out += num(v.y);
+  out += ", ";
+  out += num(v.z);
+  out += ")";
+  return out;
+}
+
+Vec3d sub(const Vec3d& a, const Vec3d& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+Vec3d cross(const Vec3d& a, const Vec3d& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+double length(const Vec3d& v) {
+  return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+}
+
+// ---- shapes: the registry's variant is the list of types; nothing here names a shape.
+
+template <size_t... I>
+std::vector<std::string> shape_types(std::index_sequence<I...>) {
+  return {std::string(std::variant_alternative_t<I, ShapeParams>::kType)...};
+}
+
+template <size_t... I>
+bool parse_shape(const std::string& type, JsonReader& r, ShapeParams& out, std::index_sequence<I...>) {
+  auto try_one = [&]<size_t K>(std::integral_constant<size_t, K>) {
+    using T = std::variant_alternative_t<K, ShapeParams>;
+    if (type != T::kType) return false;
+    out.template emplace<K>(T::parse(r));
+    return true;
+  };
+  return (try_one(std::integral_constant<size_t, I>{}) || ...);
+}
+
+constexpr auto kShapeIndices = std::make_index_sequence<std::variant_size_v<ShapeParams>>{};
+
+struct CsgKind {
+  const char* type;
+  CsgOp op;
+  size_t min_children;
+};
+constexpr CsgKind kCsgKinds[] = {{"union", CsgOp::kUnion, 1},
+                                 {"intersection", CsgOp::kIntersection, 2},
+                                 {"difference", CsgOp::kDifference, 2},
+                                 {"smooth_union", CsgOp::kSmoothUnion, 1}};
+
+std::vector<std::string> all_object_types() {
+  std::vector<std::string> types = shape_types(kShapeIndices);
+  for (const CsgKind& k : kCsgKinds) types.push_back(k.type);
+  return types;
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
+  return out;
+}
+
+// ---- objects
+
+Transform parse_transform(JsonReader& parent) {
+  Transform t;
+  if (auto r = parent.object("transform", "a transform")) {
+    t.position = r->vec3("position", t.position);
+    t.rotation = r->vec3("rotation", t.rotation);
+    t.scale = r->positive("scale", t.scale);
+    r->finish();
+  }
+  return t;
+}
+
+// A CSG node's material is the default for its children; each child may override any field.
+Material parse_material(JsonReader& parent, const Material& inherited) {
+  Material m = inherited;
+  if (auto r = parent.object("material", "a material")) {
+    m.color = r->color("color", m.color);
+    if (r->has("palette")) {
+      m.palette = r->colors("palette");
+      if (m.palette.empty())
+        throw r->error("palette", "palette must not be empty", "leave it out to use \"color\"");
+    }
+    r->accept("palette");
+    m.trap_scale = r->positive("trap_scale", m.trap_scale);
+    m.diffuse = r->number("diffuse", m.diffuse, 0);
+    m.ks = r->number("ks", m.ks, 0);
+    m.shininess = r->positive("shininess", m.shininess);
+    r->finish();
+  }
+  return m;
+}
+
+Object parse_node(const JsonDoc& doc, const std::string& pointer, const Material& inherited) {
+  JsonReader r(doc, pointer, "a scene object");
+  const std::vector<std::string> types = all_object_types();
+  if (!r.has("type"))
+    throw doc.error_at(pointer, "missing field 'type'", "the object types are: " + join(types));
+  Object object;
+  object.type = r.string("type", "");
+  object.transform = parse_transform(r);
+  object.material = parse_material(r, inherited);
+
+  for (const CsgKind& kind : kCsgKinds) {
+    if (object.type != kind.type) continue;
+    Csg csg;
+    csg.op = kind.op;
+    if (kind.op == CsgOp::kSmoothUnion) csg.smoothness = r.positive("smoothness", csg.smoothness);
+    if (!r.has("objects"))
+      throw doc.error_at(pointer, "this " + object.type + " needs \"objects\": an array of its operands");
+    const std::vector<std::string> children = r.array("objects");
+    if (children.size() < kind.min_children) {
+      const std::string why = kind.op == CsgOp::kDifference ? " (the first minus the others)" : "";
+      throw r.error("objects", "this " + object.type + " needs at least " +
+                                   std::to_string(kind.min_children) +
+                                   (kind.min_children == 1 ? " object" : " objects") + why + ", got " +
+                                   std::to_string(children.size()));
+    }
+    for (const std::string& child : children) csg.children.push_back(parse_node(doc, child, object.material));
+    r.finish();
+    object.node = std::move(csg);
+    return object;
+  }
+
+  ShapeParams shape;
+  if (!parse_shape(object.type, r, shape, kShapeIndices)) {
+    throw r.error("type", "unknown object type '" + object.type + "'",
+                  suggestion_hint(object.type, types, "the object types are"));
+  }
+  r.finish();
+  object.node = std::move(shape);
+  return object;
+}
+
+// ---- the rest of the scene
+
+OutputSettings parse_output(JsonReader& top) {
+  OutputSettings o;
+  auto r = top.object("output", "the output settings");
+  if (!r) return o;
+  o.width = r->integer("width", o.width, 1, 16384);
+  o.height = r->integer("height", o.height, 1, 16384);
+  o.samples = r->integer("samples", o.samples, 1, 1024);
+  o.fps = r->positive("fps", o.fps);
+  const auto [first, last] = r->int_pair("frames", {o.first_frame, o.last_frame});
+  if (first < 0) throw r->doc().error_at(r->pointer() + "/frames/0", "the first frame must be >= 0");
+  if (last < first)
+    throw r->doc().error_at(
+        r->pointer() + "/frames/1",
+        "the last frame (" + std::to_string(last) + ") is before the first (" + std::to_string(first) + ")",
+        "output.frames is [first, last], inclusive");
+  o.first_frame = first;
+  o.last_frame = last;
+  o.name = r->string("name", o.name);
+  // The name becomes a file stem (frames/NAME.####.exr), so keep it to characters every file system takes.
+  const bool safe =
+      !o.name.empty() && o.name[0] != '.' && o.name.size() <= 100 &&
+      o.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") ==
+          std::string::npos;
+  if (!safe)
+    throw r->error("name", "'" + o.name + "' is not a usable file name stem",
+                   "use letters, digits, '.', '_' and '-' (not starting with '.')");
+  r->finish();
+  return o;
+}
+
+Camera parse_camera(JsonReader& top) {
+  Camera c;
+  auto r = top.object("camera", "the camera");
+  if (!r) return c;
+  c.position = r->vec3("position", c.position);
+  c.target = r->vec3("target", c.target);
+  c.up = r->vec3("up", c.up);
+  c.fov = r->positive("fov", c.fov);
+  if (c.fov >= 179)
+    throw r->error("fov", "fov must be below 179 degrees, got " + num(c.fov), "fov is vertical");
+  const Vec3d view = sub(c.target, c.position);
+  if (length(view) == 0)
+    throw r->error(r->has("target") ? "target" : "position",
+                   "the camera target is the same point as its position");
+  if (length(cross(c.up, view)) <= 1e-9 * length(c.up) * length(view))
+    throw r->error(
+        "up", length(c.up) == 0 ? "the up vector is zero" : "the up vector is parallel to the view direction",
+        "choose an up vector that is not along target - position, e.g. [0, 1, 0] or [0, 0, 1]");
+  r->finish();
+  return c;
+}
+
+Light parse_light(const JsonDoc& doc, const std::string& pointer) {
+  JsonReader r(doc, pointer, "a light");
+  Light l;
+  const std::string type = r.choice("type", "directional", {"directional", "point"});
+  if (type == "point") {
+    l.type = LightType::kPoint;
+    if (r.has("direction"))
+      throw r.error("direction", "a point light has no direction",
+                    "use \"position\", or \"type\": \"directional\"");
+    l.position = r.vec3("position", l.position);
+  } else {
+    if (r.has("position"))
+      throw r.error("position", "a directional light has no position",
+                    "use \"direction\" (the way the light travels), or \"type\": \"point\"");
+    l.direction = r.vec3("direction", l.direction);
+    if (length(l.direction) == 0) throw r.error("direction", "the light direction must not be zero");
+  }
+  l.color = r.color("color", l.color);
+  l.intensity = r.number("intensity", l.intensity, 0);
+  l.shadows = r.boolean("shadows", l.shadows);
+  l.softness = r.number("softness", l.softness, 0);
+  r.finish();
+  return l;
+}
+
+RenderSettings parse_render(JsonReader& top) {
+  RenderSettings s;
+  auto r = top.object("render", "the render settings");
+  if (!r) return s;
+  s.detail = r->positive("detail", s.detail);
+  s.epsilon_floor = r->positive("epsilon_floor", s.epsilon_floor);
+  s.max_steps = r->integer("max_steps", s.max_steps, 1, 100000);
+  s.max_distance = r->positive("max_distance", s.max_distance);
+  s.refine_steps = r->integer("refine_steps", s.refine_steps, 0, 64);
+  s.relaxation = r->number("relaxation", s.relaxation, 1, 2);
+  if (s.relaxation >= 2)
+    throw r->error("relaxation", "relaxation must be below 2, got " + num(s.relaxation),
+                   "over-relaxation of 2 or more skips surfaces; 1.2 to 1.6 is typical");
+  s.normal_offset = r->positive("normal_offset", s.normal_offset);
+  s.ao_samples = r->integer("ao_samples", s.ao_samples, 0, 64);
+  s.ao_radius = r->positive("ao_radius", s.ao_radius);
+  s.ao_strength = r->number("ao_strength", s.ao_strength, 0);
+  s.ambient = r->color("ambient", s.ambient);
+  s.shadow_steps = r->integer("shadow_steps", s.shadow_steps, 1, 100000);
+  const std::string precision = r->choice("precision", "auto", {"auto", "float", "double"});
+  s.precision = precision == "float"    ? Precision::kFloat
+                : precision == "double" ? Precision::kDouble
+                                        : Precision::kAuto;
+  r->finish();
+  return s;
+}
+
+// ---- describe
+
+std::string shape_summary(const Sphere& s) {
+  return "radius " + num(s.radius);
+}
+std::string shape_summary(const Box& b) {
+  return "half_size " + vec(b.half_size);
+}
+std::string shape_summary(const Mandelbulb& b) {
+  const char* form = b.form == BulbForm::kTrig         ? "trig"
+                     : b.form == BulbForm::kPolynomial ? "polynomial"
+                                                       : "auto";
+  return "power " + num(b.power) + ", iterations " + std::to_string(b.iterations) + ", bailout " +
+         num(b.bailout) + ", form " + form + (b.polynomial() ? " (polynomial)" : " (trig)");
+}
+std::string shape_summary(const MandelbulbJulia& j) {
+  return shape_summary(static_cast<const Mandelbulb&>(j)) + ", c " + vec(j.c);
+}
+std::string shape_summary(const Mandelbox& m) {
+  return "scale " + num(m.scale) + ", fold_limit " + num(m.fold_limit) + ", min_radius " + num(m.min_radius) +
+         ", fixed_radius " + num(m.fixed_radius) + ", iterations " + std::to_string(m.iterations);
+}
+// A shape added to the registry without a summary here is still listed, by type.
+template <class T>
+std::string shape_summary(const T&) {
+  return {};
+}
+
+void describe_object(std::ostringstream& out, const Object& o, int depth) {
+  const std::string indent(2 + 2 * depth, ' ');
+  out << indent << o.type;
+  if (const auto* shape = std::get_if<ShapeParams>(&o.node)) {
+    const std::string params = std::visit([](const auto& s) { return shape_summary(s); }, *shape);
+    if (!params.empty()) out << ": " << params;
+  } else {
+    const Csg& csg = std::get<Csg>(o.node);
+    out << " of " << csg.children.size();
+    if (csg.op == CsgOp::kSmoothUnion) out << ", smoothness " << num(csg.smoothness);
+  }
+  const Transform identity;
+  const Transform& t = o.transform;
+  if (!(t.position == identity.position) || !(t.rotation == identity.rotation) || t.scale != identity.scale)
+    out << "; at " << vec(t.position) << ", rotation " << vec(t.rotation) << ", scale " << num(t.scale);
+  out << "\n";
+  if (const auto* csg = std::get_if<Csg>(&o.node)) {
+    for (const Object& child : csg->children) describe_object(out, child, depth + 1);
+  } else {
+    const Material& m = o.material;
+    out << indent << "  material: ";
+    if (m.palette.empty())
+      out << "color " << vec(m.color);
+    else
+      out << "palette of " << m.palette.size() << ", trap_scale " << num(m.trap_scale);
+    out << ", diffuse " << num(m.diffuse) << ", ks " << num(m.ks) << ", shininess " << num(m.shininess)
+        << "\n";
+  }
+}
+
+}  // namespace
+
+Object parse_object(const JsonDoc& doc, const std::string& pointer) {
+  return parse_node(doc, pointer, Material{});
+}
+
+Scene parse_scene(const JsonDoc& doc) {
+  JsonReader top(doc, "", "the scene");
+  for (const char* const* key = kTimelineKeys; *key; ++key) top.accept(*key);
+  Scene scene;
+  scene.source = doc.file();
+  scene.output = parse_output(top);
+  scene.camera = parse_camera(top);
+
+  if (!top.has("objects"))
+    throw doc.error_at("", "missing field 'objects'",
+                       "a scene needs at least one object, e.g. {\"type\": \"mandelbulb\"}");
+  const std::vector<std::string> objects = top.array("objects");
+  if (objects.empty())
+    throw top.error("objects", "objects must not be empty",
+                    "a scene needs at least one object, e.g. {\"type\": \"mandelbulb\"}");
+  for (const std::string& p : objects) scene.objects.push_back(parse_object(doc, p));
+
+  // No "lights" at all means one default key light; "lights": [] means ambient light only.
+  if (top.has("lights")) {
+    for (const std::string& p : top.array("lights")) scene.lights.push_back(parse_light(doc, p));
+  } else {
+    top.accept("lights");
+    scene.lights.push_back(Light{});
+  }
+
+  if (auto r = top.object("background", "the background")) {
+    scene.background.top = r->color("top", scene.background.top);
+    scene.background.bottom = r->color("bottom", scene.background.bottom);
+    r->finish();
+  }
+  if (auto r = top.object("fog", "the fog settings")) {
+    scene.fog.density = r->number("density", scene.fog.density, 0);
+    scene.fog.color = r->color("color", scene.fog.color);
+    r->finish();
+  }
+  scene.render = parse_render(top);
+  top.finish();
+  return scene;
+}
+
+std::string describe_scene(const Scene& scene) {
+  std::ostringstream out;
+  const OutputSettings& o = scene.output;
+  const int frames = o.last_frame - o.first_frame + 1;
+  out << "resolution: " << o.width << "x" << o.height << ", " << o.samples << " sample"
+      << (o.samples == 1 ? "" : "s") << " per pixel\n";
+  out << "frames: " << o.first_frame << ".." << o.last_frame << " (" << frames << " frame"
+      << (frames == 1 ? "" : "s") << ", " << seconds(frames / o.fps) << " s at " << num(o.fps)
+      << " fps), name \"" << o.name << "\"\n";
+  const Camera& c = scene.camera;
+  out << "camera: position " << vec(c.position) << ", target " << vec(c.target) << ", up " << vec(c.up)
+      << ", fov " << num(c.fov) << "\n";
+  out << "objects (" << scene.objects.size() << "):\n";
+  for (const Object& object : scene.objects) describe_object(out, object, 0);
+  out << "lights (" << scene.lights.size() << "):" << (scene.lights.empty() ? " none (ambient only)" : "")
+      << "\n";
+  for (const Light& l : scene.lights) {
+    out << "  ";
+    if (l.type == LightType::kDirectional)
+      out << "directional, direction " << vec(l.direction);
+    else
+      out << "point, position " << vec(l.position);
+    out << ", color " << vec(l.color) << ", intensity " << num(l.intensity) << ", shadows ";
+    if (!l.shadows)
+      out << "off";
+    else if (l.softness > 0)
+      out << "soft (" << num(l.softness) << ")";
+    else
+      out << "hard";
+    out << "\n";
+  }
+  out << "background: top " << vec(scene.background.top) << ", bottom " << vec(scene.background.bottom)
+      << "\n";
+  if (scene.fog.density > 0)
+    out << "fog: density " << num(scene.fog.density) << ", color " << vec(scene.fog.color) << "\n";
+  else
+    out << "fog: off\n";
+  const RenderSettings& r = scene.render;
+  const char* precision = r.precision == Precision::kFloat    ? "float"
+                          : r.precision == Precision::kDouble ? "double"
+                                                              : "auto";
+  out << "render: detail " << num(r.detail) << ", max_steps " << r.max_steps << ", max_distance "
+      << num(r.max_distance) << ", refine_steps " << r.refine_steps << ", relaxation " << num(r.relaxation)
+      << ", shadow_steps " << r.shadow_steps << ", precision " << precision << "\n";
+  out << "ambient occlusion: ";
+  if (r.ao_samples == 0)
+    out << "off";
+  else
+    out << r.ao_samples << " samples, radius " << num(r.ao_radius) << ", strength " << num(r.ao_strength);
+  out << "; ambient " << vec(r.ambient) << "\n";
+  return out.str();
+}
+
+std::string json_sha1(const Json& value) {
+  // nlohmann::json keeps object keys sorted, so its dump is canonical for a given value.
+  const std::string canonical = nlohmann::json(value).dump();
+  return OIIO::SHA1(canonical.data(), canonical.size()).digest();
+}
+
+}  // namespace bulbfarm

@@ -1,0 +1,120 @@
+// Whole frames: normals on an analytic sphere, thread-count and SIMD-path invariance, and a pinned golden
+// pixel hash that catches any change to what a frame looks like.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "renderer/image/image_io.h"
+#include "renderer/render/kernels.h"
+#include "renderer/render/renderer.h"
+#include "renderer/scene/timeline.h"
+
+namespace bulbfarm {
+namespace {
+
+Scene small(Scene s, int w = 64, int h = 36) {
+  s.output.width = w;
+  s.output.height = h;
+  return s;
+}
+
+Scene sphere_scene() {
+  Scene s;
+  Object o;
+  o.type = "sphere";
+  o.node = ShapeParams{Sphere{1}};
+  o.transform.position = {0.2, -0.1, 0.3};
+  s.objects.push_back(o);
+  s.camera.position = {0.5, 0.4, -3};
+  s.camera.target = {0.2, -0.1, 0.3};
+  s.lights.push_back(Light{});
+  return small(s, 96, 64);
+}
+
+Scene bulb_scene() {
+  const Timeline t = Timeline::load(std::string(BULBFARM_SOURCE_DIR) + "/timelines/still.json");
+  return t.evaluate(t.first_frame());
+}
+
+TEST(Render, NormalsAreExactOnAnAnalyticSphere) {
+  const Scene s = sphere_scene();
+  const Film film = render_frame(s, 0, RenderOptions{});
+  int hits = 0;
+  const double cx = 0.2, cy = -0.1, cz = 0.3;
+  const double tan_half = std::tan(s.camera.fov * M_PI / 360);
+  // Reconstruct each hit point from Z along the pixel-centre ray and compare the normal pass with the
+  // analytic normal (p - c) / r.
+  const double fx = cx - 0.5, fy = cy - 0.4, fz = cz + 3;
+  const double fl = std::sqrt(fx * fx + fy * fy + fz * fz);
+  const double f[3] = {fx / fl, fy / fl, fz / fl};
+  const double up[3] = {0, 1, 0};
+  double r[3] = {f[1] * up[2] - f[2] * up[1], f[2] * up[0] - f[0] * up[2], f[0] * up[1] - f[1] * up[0]};
+  const double rl = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+  for (double& v : r) v /= rl;
+  const double u[3] = {r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]};
+  double worst = 0;
+  for (int y = 0; y < film.height; ++y)
+    for (int x = 0; x < film.width; ++x) {
+      const float z = film.at(Film::kZ, x, y);
+      if (!std::isfinite(z)) continue;
+      ++hits;
+      const double px = (2 * (x + 0.5) / film.width - 1) * tan_half * film.width / film.height;
+      const double py = (1 - 2 * (y + 0.5) / film.height) * tan_half;
+      double d[3];
+      for (int i = 0; i < 3; ++i) d[i] = f[i] + r[i] * px + u[i] * py;
+      const double dl = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      const double p[3] = {0.5 + d[0] / dl * z, 0.4 + d[1] / dl * z, -3 + d[2] / dl * z};
+      const double n[3] = {p[0] - cx, p[1] - cy, p[2] - cz};
+      const double nl = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      // Hits stop on the epsilon surface: at most epsilon (one pixel footprint at detail 1) outside.
+      const double eps = s.render.detail * z * 2 * tan_half / film.height;
+      EXPECT_GE(nl, 1.0 - 1e-4) << "hit point inside the sphere at " << x << "," << y;
+      EXPECT_LE(nl, 1.0 + 1.05 * eps) << "hit point beyond epsilon at " << x << "," << y;
+      const double dotn = (n[0] * film.at(Film::kNX, x, y) + n[1] * film.at(Film::kNY, x, y) +
+                           n[2] * film.at(Film::kNZ, x, y)) / nl;
+      worst = std::max(worst, 1 - dotn);
+    }
+  EXPECT_GT(hits, film.width * film.height / 5);
+  EXPECT_LT(worst, 1e-4) << "normal pass deviates from the analytic normal";
+}
+
+TEST(Render, PixelsDoNotDependOnThreadCount) {
+  Scene s = small(bulb_scene(), 80, 48);
+  s.output.samples = 2;
+  const std::string h1 = film_pixel_hash(render_frame(s, 3, RenderOptions{1, "auto"}));
+  EXPECT_EQ(film_pixel_hash(render_frame(s, 3, RenderOptions{2, "auto"})), h1);
+  EXPECT_EQ(film_pixel_hash(render_frame(s, 3, RenderOptions{7, "auto"})), h1);
+}
+
+TEST(Render, EverySimdPathGivesTheScalarPixels) {
+  std::vector<Scene> scenes = {small(bulb_scene(), 48, 32), sphere_scene()};
+  Scene dbl = small(bulb_scene(), 40, 24);
+  dbl.render.precision = Precision::kDouble;
+  scenes.push_back(dbl);
+  for (const Scene& s : scenes) {
+    const std::string ref = film_pixel_hash(render_frame(s, 0, RenderOptions{2, "scalar"}));
+    for (const std::string& target : available_simd_targets())
+      EXPECT_EQ(film_pixel_hash(render_frame(s, 0, RenderOptions{2, target})), ref) << target;
+  }
+}
+
+TEST(Render, SamplesDependOnTheFrameNumberOnly) {
+  Scene s = small(bulb_scene(), 32, 24);
+  s.output.samples = 3;
+  const std::string a = film_pixel_hash(render_frame(s, 1, RenderOptions{}));
+  EXPECT_EQ(film_pixel_hash(render_frame(s, 1, RenderOptions{})), a) << "same frame, same pixels";
+  EXPECT_NE(film_pixel_hash(render_frame(s, 2, RenderOptions{})), a) << "another frame draws other samples";
+}
+
+// The golden frame. If a deliberate change to rendering alters it, re-pin the hash in the same commit and
+// say why in the message; an accidental change is a regression.
+TEST(Render, GoldenFrameHashIsPinned) {
+  Scene s = small(bulb_scene(), 64, 36);
+  s.output.samples = 2;
+  const Film film = render_frame(s, 0, RenderOptions{2, "scalar"});
+  EXPECT_EQ(film_pixel_hash(film), "783B38A84B642951EACE5DE5AEE78D0586465416");
+}
+
+}  // namespace
+}  // namespace bulbfarm
