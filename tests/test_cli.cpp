@@ -1,0 +1,115 @@
+// The bulbfarm binary as a user meets it: render and check, the bad-input matrix end to end (exit code 2,
+// file:line:col, the field), EXR headers, and nothing already rendered is lost on bad input.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "tests/support/test_support.h"
+
+namespace bulbfarm::test {
+namespace {
+
+const std::string kScenes = std::string(BULBFARM_TEST_DATA) + "/scenes";
+const std::string kTimelines = std::string(BULBFARM_SOURCE_DIR) + "/timelines";
+
+struct BadCase {
+  const char* file;
+  const char* where;  // "line:col" expected right after the file name
+  const char* field;  // JSON pointer, or "" for syntax errors
+  const char* words;  // part of the message
+};
+
+TEST(Cli, BadScenesExitTwoNamingFileLineColumnAndField) {
+  const BadCase cases[] = {
+      {"not_json.json", "1:1", "", "expected a value"},
+      {"truncated.json", "4:38", "/objects/0", "unexpected end of file"},
+      {"unknown_field.json", "3:28", "/objects/0/powr", "did you mean 'power'?"},
+      {"wrong_type.json", "2:23", "/output/width", "expected an integer"},
+      {"zero_width.json", "2:23", "/output/width", "got 0"},
+      {"negative_height.json", "2:37", "/output/height", "got -36"},
+      {"nan.json", "2:47", "/objects/0/power", "NaN"},
+      {"power_low.json", "3:37", "/objects/0/power", "got 1.5"},
+      {"empty_objects.json", "3:14", "/objects", "must not be empty"},
+      {"unknown_type.json", "3:14", "/objects/0/type", "did you mean 'mandelbulb'?"},
+  };
+  TempDir dir;
+  for (const BadCase& c : cases) {
+    SCOPED_TRACE(c.file);
+    const std::string path = kScenes + "/bad/" + c.file;
+    for (const std::string& cmd : {"check " + quote(path), "render " + quote(path) + " --out " + quote(dir.file("x.png"))}) {
+      const CommandResult r = bulbfarm(cmd);
+      EXPECT_EQ(r.exit_code, 2) << cmd << "\n" << r.err;
+      EXPECT_NE(r.err.find(path + ":" + c.where + ": error: "), std::string::npos) << r.err;
+      if (*c.field) EXPECT_NE(r.err.find(std::string("at ") + c.field + ":"), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find(c.words), std::string::npos) << r.err;
+      EXPECT_EQ(r.err.find("terminate"), std::string::npos) << "no crash: " << r.err;
+    }
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.png"))) << "bad input wrote nothing";
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(bulbfarm("").exit_code, 2);
+  EXPECT_EQ(bulbfarm("render").exit_code, 2);
+  EXPECT_EQ(bulbfarm("render x.json --threads -3").exit_code, 2);
+  EXPECT_EQ(bulbfarm("frobnicate").exit_code, 2);
+  const CommandResult missing = bulbfarm("check /nonexistent/scene.json");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("/nonexistent/scene.json"), std::string::npos) << missing.err;
+}
+
+TEST(Cli, RenderWritesPngAndExrWithPasses) {
+  TempDir dir;
+  const std::string scene = kTimelines + "/still.json";
+  const CommandResult png =
+      bulbfarm("render " + quote(scene) + " --width 64 --height 36 --samples 2 --out " + quote(dir.file("b.png")));
+  ASSERT_EQ(png.exit_code, 0) << png.err;
+  EXPECT_TRUE(std::filesystem::file_size(dir.file("b.png")) > 100);
+  const CommandResult exr =
+      bulbfarm("render " + quote(scene) + " --width 64 --height 36 --out " + quote(dir.file("b.exr")));
+  ASSERT_EQ(exr.exit_code, 0) << exr.err;
+  const CommandResult header = run("exrheader " + quote(dir.file("b.exr")));
+  ASSERT_EQ(header.exit_code, 0) << header.err;
+  for (const char* needle : {"R, 16-bit floating-point", "G, 16-bit", "B, 16-bit", "A, 16-bit", "Z, 32-bit floating-point",
+                             "N.X, 32-bit", "N.Y, 32-bit", "N.Z, 32-bit", "chromaticities", "framesPerSecond",
+                             "bulbfarm:build", "simd="})
+    EXPECT_NE(header.out.find(needle), std::string::npos) << needle << "\n" << header.out;
+}
+
+TEST(Cli, OutputExtensionMustBeKnownAndExistingFilesSurviveBadInput) {
+  TempDir dir;
+  const std::string keep = dir.file("keep.png");
+  write_file(keep, "precious");
+  const CommandResult r = bulbfarm("render " + quote(kScenes + "/bad/power_low.json") + " --out " + quote(keep));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(read_file(keep), "precious") << "a failed render must not touch an existing file";
+  const CommandResult tiff =
+      bulbfarm("render " + quote(kTimelines + "/still.json") + " --width 8 --height 8 --out " + quote(dir.file("x.tiff")));
+  EXPECT_EQ(tiff.exit_code, 2) << tiff.err;
+  EXPECT_NE(tiff.err.find(".tiff"), std::string::npos) << tiff.err;
+}
+
+TEST(Cli, SimdChoiceIsValidatedAndRecorded) {
+  TempDir dir;
+  const CommandResult bad = bulbfarm("render " + quote(kTimelines + "/still.json") + " --simd NEON9000 --out " +
+                                     quote(dir.file("x.png")));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("scalar"), std::string::npos) << "lists what exists: " << bad.err;
+  const CommandResult version = bulbfarm("--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_NE(version.out.find("simd: "), std::string::npos) << version.out;
+  const CommandResult scalar = bulbfarm("render " + quote(kTimelines + "/still.json") +
+                                        " --width 16 --height 8 --simd scalar --out " + quote(dir.file("s.png")));
+  EXPECT_EQ(scalar.exit_code, 0) << scalar.err;
+  EXPECT_NE(scalar.out.find("[scalar, float]"), std::string::npos) << scalar.out;
+}
+
+TEST(Cli, CheckSummarisesAValidScene) {
+  const CommandResult r = bulbfarm("check " + quote(kTimelines + "/still.json"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("1280"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace bulbfarm::test
