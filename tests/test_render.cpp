@@ -113,7 +113,7 @@ TEST(Render, GoldenFrameHashIsPinned) {
   Scene s = small(bulb_scene(), 64, 36);
   s.output.samples = 2;
   const Film film = render_frame(s, 0, RenderOptions{2, "scalar"});
-  EXPECT_EQ(film_pixel_hash(film), "783B38A84B642951EACE5DE5AEE78D0586465416");
+  EXPECT_EQ(film_pixel_hash(film), "9E0DCD925A5F2EA56D4A05606F7139936AB5DB60");
 }
 
 }  // namespace

@@ -80,9 +80,11 @@ template <class T>
 struct RayBatch {
   size_t count = 0;
   std::vector<T> ox, oy, oz, dx, dy, dz;
+  // Grows only and does not clear: every ray is written before it is traced (buffers are reused per thread).
   void resize(size_t n) {
     count = n;
-    for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz}) v->assign(n, T(0));
+    for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz})
+      if (v->size() < n) v->resize(n);
   }
 };
 
@@ -91,9 +93,12 @@ template <class T>
 struct GBuffer {
   std::vector<T> hit, t, nx, ny, nz, trap, object, ao, steps, iterations;
   std::array<std::vector<T>, kMaxLights> visibility;
-  void resize(size_t n) {
-    for (auto* v : {&hit, &t, &nx, &ny, &nz, &trap, &object, &ao, &steps, &iterations}) v->assign(n, T(0));
-    for (auto& v : visibility) v.assign(n, T(0));
+  // Grows only: tracing writes every field of every ray (visibility for each light of the scene).
+  void resize(size_t n, size_t lights) {
+    for (auto* v : {&hit, &t, &nx, &ny, &nz, &trap, &object, &ao, &steps, &iterations})
+      if (v->size() < n) v->resize(n);
+    for (size_t i = 0; i < lights && i < visibility.size(); ++i)
+      if (visibility[i].size() < n) visibility[i].resize(n);
   }
 };
 

@@ -3,10 +3,22 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace bulbfarm {
+
+// An allocator whose resize() leaves floats uninitialised: the renderer writes every pixel, and zeroing
+// (and faulting in) ~40 MB per 1080p frame first was a measurable share of a frame's time.
+template <class T>
+struct NoInitAllocator : std::allocator<T> {
+  template <class U> struct rebind { using other = NoInitAllocator<U>; };
+  template <class U, class... Args> void construct(U* p, Args&&... args) {
+    if constexpr (sizeof...(Args) > 0) ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    else ::new (static_cast<void*>(p)) U;
+  }
+};
 
 struct Film {
   int width = 0;
@@ -19,11 +31,19 @@ struct Film {
   static constexpr int kChannelCount = 10;
   enum Channel { kR, kG, kB, kA, kZ, kNX, kNY, kNZ, kSteps, kIterations };
 
-  std::vector<float> planes[kChannelCount];
+  std::vector<float, NoInitAllocator<float>> planes[kChannelCount];
 
   Film() = default;
-  Film(int w, int h) : width(w), height(h) {
+  Film(int w, int h) : width(w), height(h) {  // all zero
     for (auto& p : planes) p.assign(static_cast<size_t>(w) * h, 0.0f);
+  }
+  // Every value undefined until written; for producers that write every pixel of every plane.
+  static Film uninitialized(int w, int h) {
+    Film f;
+    f.width = w;
+    f.height = h;
+    for (auto& p : f.planes) p.resize(static_cast<size_t>(w) * h);
+    return f;
   }
   float& at(Channel c, int x, int y) { return planes[c][static_cast<size_t>(y) * width + x]; }
   float at(Channel c, int x, int y) const { return planes[c][static_cast<size_t>(y) * width + x]; }

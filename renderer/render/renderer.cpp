@@ -204,6 +204,7 @@ namespace {
 struct Frame {
   KernelScene kernel;
   std::vector<const Material*> materials;
+  std::vector<Vec3d> to_light;  // directional lights: unit vector toward the light
   Vec3d eye, forward, right, up;
   double tan_half_fov = 0, aspect = 1;
   bool use_double = false;
@@ -212,6 +213,7 @@ struct Frame {
 Frame build_frame(const Scene& scene) {
   Frame f;
   f.kernel = build_kernel_scene(scene, &f.materials);
+  for (const Light& l : scene.lights) f.to_light.push_back(normalize(mul(l.direction, -1)));
   const Camera& cam = scene.camera;
   f.eye = cam.position;
   f.forward = normalize(sub(cam.target, cam.position));
@@ -233,17 +235,17 @@ Frame build_frame(const Scene& scene) {
 }
 
 // Deterministic per-sample random numbers: a hash of (frame, pixel, sample), never global state.
-uint32_t hash32(uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
-  uint64_t h = 0x9E3779B97F4A7C15ull;
-  for (uint32_t v : {a, b, c, d}) {
-    h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-    h ^= h >> 33;
-    h *= 0xFF51AFD7ED558CCDull;
-    h ^= h >> 33;
-    h *= 0xC4CEB9FE1A85EC53ull;
-    h ^= h >> 33;
-  }
-  return static_cast<uint32_t>(h);
+// One 64-bit finaliser (splitmix64's) over the packed key; its two halves give the two offsets.
+uint64_t sample_hash(int frame, int x, int y, int sample) {
+  uint64_t h = static_cast<uint64_t>(static_cast<uint32_t>(frame)) * 0x9E3779B97F4A7C15ull;
+  h ^= (static_cast<uint64_t>(static_cast<uint32_t>(y)) << 40) ^ (static_cast<uint64_t>(static_cast<uint32_t>(x)) << 16) ^
+       static_cast<uint64_t>(static_cast<uint32_t>(sample));
+  h ^= h >> 30;
+  h *= 0xBF58476D1CE4E5B9ull;
+  h ^= h >> 27;
+  h *= 0x94D049BB133111EBull;
+  h ^= h >> 31;
+  return h;
 }
 double unit(uint32_t bits) { return (bits >> 8) * (1.0 / 16777216.0); }
 // Tent reconstruction filter of radius 1 pixel, importance-sampled: offsets follow its density, so
@@ -283,7 +285,7 @@ Sample compose(const Scene& scene, const Frame& f, const GBuffer<T>& g, size_t i
     Vec3d l;
     double falloff = 1;
     if (light.type == LightType::kDirectional) {
-      l = normalize(mul(light.direction, -1));
+      l = f.to_light[li];
     } else {
       const Vec3d delta = sub(light.position, p);
       const double dist2 = std::max(dot(delta, delta), 1e-30);
@@ -305,30 +307,41 @@ Sample compose(const Scene& scene, const Frame& f, const GBuffer<T>& g, size_t i
   return {c, 1};
 }
 
+// Per-thread buffers, reused from tile to tile (a tile's contents never depend on what was there before).
+template <class T>
+struct TileScratch {
+  std::vector<std::pair<int, int>> pixels;
+  std::vector<Vec3d> dirs;
+  RayBatch<T> rays;
+  GBuffer<T> g;
+};
+
 template <class T>
 void render_tile(const Scene& scene, const Frame& f, const KernelEntry& k, int frame, int x0, int y0, Film& film,
                  KernelCounters& counters) {
   const int w = scene.output.width, h = scene.output.height, spp = scene.output.samples;
   const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
+  thread_local TileScratch<T> scratch;
   // Ray order: sample-major, then 4x4 pixel blocks, then pixels within a block (coherent packets).
-  std::vector<std::pair<int, int>> pixels;
+  auto& pixels = scratch.pixels;
+  pixels.clear();
   for (int by = y0; by < y1; by += kBlock)
     for (int bx = x0; bx < x1; bx += kBlock)
       for (int y = by; y < std::min(by + kBlock, y1); ++y)
         for (int x = bx; x < std::min(bx + kBlock, x1); ++x) pixels.emplace_back(x, y);
   const size_t np = pixels.size();
-  RayBatch<T> rays;
+  RayBatch<T>& rays = scratch.rays;
   rays.resize(np * spp);
-  std::vector<Vec3d> dirs(np * spp);
+  std::vector<Vec3d>& dirs = scratch.dirs;
+  dirs.resize(np * spp);
   for (int s = 0; s < spp; ++s) {
     for (size_t i = 0; i < np; ++i) {
       const auto [x, y] = pixels[i];
       double jx = 0, jy = 0;
       if (spp > 1) {
-        const uint32_t hsh = hash32(static_cast<uint32_t>(frame), static_cast<uint32_t>(x),
-                                    static_cast<uint32_t>(y), static_cast<uint32_t>(s));
-        jx = tent(unit(hsh));
-        jy = tent(unit(hash32(hsh, 0x68E31DA4u, 0, 0)));
+        const uint64_t hsh = sample_hash(frame, x, y, s);
+        jx = tent(unit(static_cast<uint32_t>(hsh)));
+        jy = tent(unit(static_cast<uint32_t>(hsh >> 32)));
       }
       const double u = (2 * (x + 0.5 + jx) / w - 1) * f.tan_half_fov * f.aspect;
       const double v = (1 - 2 * (y + 0.5 + jy) / h) * f.tan_half_fov;
@@ -343,8 +356,8 @@ void render_tile(const Scene& scene, const Frame& f, const KernelEntry& k, int f
       rays.dz[j] = static_cast<T>(d.z);
     }
   }
-  GBuffer<T> g;
-  g.resize(rays.count);
+  GBuffer<T>& g = scratch.g;
+  g.resize(rays.count, scene.lights.size());
   if constexpr (sizeof(T) == 4) k.trace_f32(f.kernel, rays, g, counters);
   else k.trace_f64(f.kernel, rays, g, counters);
 
@@ -391,7 +404,7 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
   const KernelEntry& kernel = find_kernel(options.simd);
   const Frame f = build_frame(scene);
   const int w = scene.output.width, h = scene.output.height;
-  Film film(w, h);
+  Film film = Film::uninitialized(w, h);  // every tile writes all of its pixels
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   std::mutex counters_mutex;
   KernelCounters total;

@@ -12,7 +12,7 @@
 
 namespace bulbfarm {
 
-const char* const kTimelineKeys[] = {"version", "tracks", "zoom", nullptr};
+const char* const kTimelineKeys[] = {"version", "tracks", "zoom", "orbit", nullptr};
 
 namespace {
 

@@ -1,0 +1,377 @@
+// The benchmark behind `bulbfarm bench` and bench/bulbfarm_bench: see benchmark.h and bench/README.md.
+#include "renderer/render/benchmark.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "renderer/core/build_info.h"
+#include "renderer/core/error.h"
+#include "renderer/image/image_io.h"
+#include "renderer/render/kernels.h"
+#include "renderer/render/renderer.h"
+#include "renderer/scene/timeline.h"
+
+extern char** environ;
+
+namespace bulbfarm {
+namespace {
+
+
+// The targets of issue 3.
+constexpr double kTargetSimdRatio = 6.0;
+constexpr double kTargetThreadRatio = 1.85;
+constexpr double kTargetCeilingShare = 0.35;
+constexpr double kTargetPeakRssMb = 200.0;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct Run {
+  RenderStats stats;
+  std::string pixel_hash;
+};
+
+Run render_once(const Scene& scene, const std::string& simd, int threads, bool hash = false) {
+  Run r;
+  const Film film = render_frame(scene, 0, RenderOptions{threads, simd}, &r.stats);
+  if (hash) r.pixel_hash = film_pixel_hash(film);
+  return r;
+}
+
+// The counters are a pure function of the scene and target, so one run's counts stand for all; the time
+// is the median over the repetitions.
+Json render_figures(const RenderStats& s, double seconds, double pixels, double ceiling_iterations_per_s) {
+  const double primary_per_s = s.primary_de_iterations / seconds;
+  return {{"seconds", seconds},
+          {"mpix_per_s", pixels / seconds / 1e6},
+          {"rays", s.rays},
+          {"de_evaluations", s.de_evaluations},
+          {"de_iterations", s.de_iterations},
+          {"primary_de_iterations", s.primary_de_iterations},
+          {"lane_slots", s.lane_slots},
+          {"de_evaluations_per_s", s.de_evaluations / seconds},
+          {"de_iterations_per_s", s.de_iterations / seconds},
+          {"de_iterations_per_evaluation", s.de_evaluations ? static_cast<double>(s.de_iterations) / s.de_evaluations : 0.0},
+          {"primary_de_iterations_per_s", primary_per_s},
+          {"lane_utilisation", s.lane_slots ? static_cast<double>(s.de_evaluations) / s.lane_slots : 0.0},
+          {"share_of_ceiling", ceiling_iterations_per_s > 0 ? primary_per_s / ceiling_iterations_per_s : 0.0}};
+}
+
+struct ChildResult {
+  int exit_code = -1;
+  double max_rss_mb = 0;
+  double seconds = 0;
+  std::string error_output;
+};
+
+// Runs exe with args as a child (stdout to /dev/null, stderr to a file) and reads its peak RSS from wait4:
+// the child's own figure, untouched by the benchmark's allocations.
+ChildResult run_child(const std::string& exe, const std::vector<std::string>& args, const std::string& err_path) {
+  std::vector<std::string> argv_store{exe};
+  argv_store.insert(argv_store.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_store) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const auto start = std::chrono::steady_clock::now();
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0)
+    throw failure("cannot start '" + exe + "' for the peak-RSS render: " + std::strerror(rc),
+                  "pass the bulbfarm binary with --bulbfarm PATH");
+  int status = 0;
+  struct rusage usage {};
+  while (wait4(pid, &status, 0, &usage) < 0) {
+    if (errno != EINTR) throw failure(std::string("wait4 failed: ") + std::strerror(errno));
+  }
+  ChildResult r;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.max_rss_mb = usage.ru_maxrss / 1024.0;  // Linux reports kilobytes
+  std::ifstream err(err_path);
+  std::stringstream ss;
+  ss << err.rdbuf();
+  r.error_output = ss.str();
+  return r;
+}
+
+// 6.21x, 37%, 84.2 MB
+std::string shown(double v, const std::string& unit) {
+  char buf[64];
+  if (unit == "share") std::snprintf(buf, sizeof buf, "%.0f%%", 100 * v);
+  else if (unit == "x") std::snprintf(buf, sizeof buf, "%.2fx", v);
+  else std::snprintf(buf, sizeof buf, "%.1f %s", v, unit.c_str());
+  return buf;
+}
+
+Json target_entry(const std::string& name, double value, const std::string& op, double target, const std::string& unit) {
+  const bool pass = op == ">=" ? value >= target : value <= target;
+  return {{"name", name}, {"value", value}, {"op", op}, {"target", target}, {"unit", unit}, {"pass", pass}};
+}
+
+}  // namespace
+
+Json run_benchmark(const BenchOptions& opt) {
+  auto say = [&](const std::string& line) {
+    if (opt.progress) opt.progress(line);
+  };
+  const std::string scene_path =
+      opt.scene_path.empty() ? std::string(BULBFARM_SOURCE_DIR) + "/timelines/still.json" : opt.scene_path;
+  const Timeline timeline = Timeline::load(scene_path);
+  Scene scene = timeline.evaluate(timeline.first_frame());
+  if (opt.width > 0) scene.output.width = opt.width;
+  if (opt.height > 0) scene.output.height = opt.height;
+  scene.output.samples = 1;  // the figures are per primary ray
+  const int reps = opt.quick ? 1 : std::max(1, opt.repetitions);
+  const int all_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const double pixels = static_cast<double>(scene.output.width) * scene.output.height;
+
+  // Primary rays only: no AO, no shadow rays. Refinement and the 6 normal evaluations remain (cheap).
+  Scene primary_only = scene;
+  primary_only.render.ao_samples = 0;
+  for (Light& l : primary_only.lights) l.shadows = false;
+
+  const std::string best = best_simd_target();
+  const KernelEntry& best_kernel = find_kernel(best);
+
+  // FMA rounds: calibrated on one thread so a ceiling run lasts about 0.1 s (quick: 5 ms).
+  uint64_t rounds = 1u << 18;
+  {
+    const FmaMeasurement probe = measure_fma(best, 1, rounds);
+    const double want = opt.quick ? 0.005 : 0.1;
+    rounds = std::max<uint64_t>(1024, static_cast<uint64_t>(rounds * want / std::max(probe.seconds, 1e-6)));
+  }
+
+  // Warm-up, untimed: the thread pool, first-touch page faults, each target's first use.
+  {
+    Scene tiny = scene;
+    tiny.output.width = std::min(tiny.output.width, 64);
+    tiny.output.height = std::min(tiny.output.height, 36);
+    for (const KernelEntry& e : kernel_entries()) render_once(tiny, e.name, 1);
+    if (!opt.quick) render_once(scene, best, all_threads);
+  }
+
+  // 1. Full shading and primary-only at all threads, with both ceilings, alternated.
+  say("render " + std::to_string(scene.output.width) + "x" + std::to_string(scene.output.height) + " on " + best +
+      ", " + std::to_string(all_threads) + " threads, full shading and primary-only, + FMA ceiling, x" +
+      std::to_string(reps));
+  std::vector<double> full_s, primary_s, fma_all, fma_one;
+  RenderStats full_stats, primary_stats;
+  std::string fma_target;
+  size_t fma_lanes = 0;
+  for (int r = 0; r < reps; ++r) {
+    const Run full = render_once(scene, best, all_threads);
+    const Run prim = render_once(primary_only, best, all_threads);
+    const FmaMeasurement all = measure_fma(best, all_threads, rounds);
+    const FmaMeasurement one = measure_fma(best, 1, rounds);
+    full_stats = full.stats;
+    primary_stats = prim.stats;
+    full_s.push_back(full.stats.seconds);
+    primary_s.push_back(prim.stats.seconds);
+    fma_all.push_back(all.flops_per_second);
+    fma_one.push_back(one.flops_per_second);
+    fma_target = all.target;
+    fma_lanes = all.lanes_f32;
+  }
+  const double flops_all = median(fma_all), flops_one = median(fma_one);
+  const double ceiling_all = flops_all / kFlopsPerBulbIteration;
+  const double ceiling_one = flops_one / kFlopsPerBulbIteration;
+
+  // 2. Every SIMD target against scalar, one thread, same scene; rounds alternate scalar and the targets.
+  say("SIMD vs scalar, 1 thread, x" + std::to_string(reps));
+  const auto& entries = kernel_entries();
+  std::vector<std::vector<double>> target_s(entries.size());
+  std::vector<std::vector<double>> target_ratio(entries.size());
+  std::vector<std::string> hashes(entries.size());
+  const size_t scalar_index = entries.size() - 1;
+  for (int r = 0; r < reps; ++r) {
+    std::vector<double> seconds(entries.size());
+    for (size_t i = entries.size(); i-- > 0;) {  // scalar first, then narrow to wide
+      const Run run = render_once(scene, entries[i].name, 1, r == 0);
+      seconds[i] = run.stats.seconds;
+      target_s[i].push_back(run.stats.seconds);
+      if (r == 0) hashes[i] = run.pixel_hash;
+    }
+    for (size_t i = 0; i < entries.size(); ++i) target_ratio[i].push_back(seconds[scalar_index] / seconds[i]);
+  }
+  Json simd = Json::array();
+  for (size_t i = 0; i + 1 < entries.size(); ++i)
+    simd.push_back({{"target", entries[i].name},
+                    {"lanes_f32", entries[i].lanes_f32},
+                    {"seconds", median(target_s[i])},
+                    {"ratio", median(target_ratio[i])},
+                    {"identical_pixels", hashes[i] == hashes[scalar_index]}});
+
+  // 3. One vs two threads on the best target, alternated.
+  say("1 vs 2 threads on " + best + ", x" + std::to_string(reps));
+  std::vector<double> one_s, two_s, thread_ratio;
+  for (int r = 0; r < reps; ++r) {
+    const double a = render_once(scene, best, 1).stats.seconds;
+    const double b = render_once(scene, best, 2).stats.seconds;
+    one_s.push_back(a);
+    two_s.push_back(b);
+    thread_ratio.push_back(a / b);
+  }
+
+  // 4. Peak RSS of a big render with passes to EXR, in a child process.
+  Json rss = nullptr;
+  if (!opt.render_exe.empty()) {
+    const int w = opt.quick ? scene.output.width : opt.rss_width;
+    const int h = opt.quick ? scene.output.height : opt.rss_height;
+    say("peak RSS: child render " + std::to_string(w) + "x" + std::to_string(h) + " to EXR");
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::temp_directory_path() / ("bulbfarm-bench-" + std::to_string(getpid()));
+    fs::create_directories(dir);
+    const std::string out = (dir / "peak_rss.exr").string();
+    const std::vector<std::string> args{"render", scene_path, "--width", std::to_string(w), "--height",
+                                        std::to_string(h), "--samples", "1", "--out", out};
+    ChildResult child;
+    try {
+      child = run_child(opt.render_exe, args, (dir / "stderr.txt").string());
+    } catch (...) {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+      throw;
+    }
+    const bool wrote = fs::exists(out) && fs::file_size(out) > 0;
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    if (child.exit_code != 0 || !wrote)
+      throw failure("the peak-RSS render failed (exit " + std::to_string(child.exit_code) + "): " + child.error_output,
+                    "command: " + opt.render_exe + " render " + scene_path + " ...");
+    std::string command = opt.render_exe;
+    for (const auto& a : args) command += " " + a;
+    rss = {{"width", w}, {"height", h}, {"megabytes", child.max_rss_mb}, {"seconds", child.seconds},
+           {"command", command}};
+  }
+
+  Json report;
+  report["version"] = version();
+  report["build"] = build_fingerprint(best, full_stats.precision);
+  report["scene"] = scene_path;
+  report["width"] = scene.output.width;
+  report["height"] = scene.output.height;
+  report["samples"] = 1;
+  report["simd_target"] = best;
+  report["lanes_f32"] = best_kernel.lanes_f32;
+  report["precision"] = full_stats.precision;
+  report["threads"] = all_threads;
+  report["repetitions"] = reps;
+  report["quick"] = opt.quick;
+  report["flops_per_de_iteration"] = kFlopsPerBulbIteration;
+  report["render"] = render_figures(full_stats, median(full_s), pixels, ceiling_all);
+  report["primary_only"] = render_figures(primary_stats, median(primary_s), pixels, ceiling_all);
+  report["ceiling"] = {{"target", fma_target},
+                       {"lanes_f32", fma_lanes},
+                       {"rounds", rounds},
+                       {"chains", 12},
+                       {"threads", all_threads},
+                       {"flops_per_s_1_thread", flops_one},
+                       {"flops_per_s_all_threads", flops_all},
+                       {"de_iterations_per_s_1_thread", ceiling_one},
+                       {"de_iterations_per_s_all_threads", ceiling_all}};
+  report["simd_vs_scalar"] = {{"threads", 1}, {"scalar_seconds", median(target_s[scalar_index])}, {"targets", simd}};
+  report["thread_scaling"] = {{"seconds_1_thread", median(one_s)},
+                              {"seconds_2_threads", median(two_s)},
+                              {"ratio", median(thread_ratio)}};
+  report["peak_rss"] = rss;
+
+  Json targets = Json::array();
+  if (!simd.empty())
+    targets.push_back(target_entry("SIMD/scalar (" + best + ", 1 thread)", simd[0]["ratio"].get<double>(), ">=",
+                                   kTargetSimdRatio, "x"));
+  targets.push_back(target_entry("2 threads / 1 thread", median(thread_ratio), ">=", kTargetThreadRatio, "x"));
+  targets.push_back(target_entry("primary DE iterations/s / ceiling (primary-only run)",
+                                 report["primary_only"]["share_of_ceiling"].get<double>(), ">=", kTargetCeilingShare,
+                                 "share"));
+  if (!rss.is_null())
+    targets.push_back(target_entry("peak RSS " + std::to_string(rss["width"].get<int>()) + "x" +
+                                       std::to_string(rss["height"].get<int>()) + " EXR with passes",
+                                   rss["megabytes"].get<double>(), "<=", kTargetPeakRssMb, "MB"));
+  report["targets"] = targets;
+  return report;
+}
+
+std::string format_benchmark(const Json& j) {
+  std::string out;
+  char line[512];
+  auto add = [&](const char* fmt, auto... args) {
+    std::snprintf(line, sizeof line, fmt, args...);
+    out += line;
+  };
+  add("bulbfarm bench %s: %s\n", j["version"].get<std::string>().c_str(), j["scene"].get<std::string>().c_str());
+  add("  %dx%d, 1 spp, %s (%d float lanes), %s, %d threads; times are the median of %d\n", j["width"].get<int>(),
+      j["height"].get<int>(), j["simd_target"].get<std::string>().c_str(), j["lanes_f32"].get<int>(),
+      j["precision"].get<std::string>().c_str(), j["threads"].get<int>(), j["repetitions"].get<int>());
+  const Json& c = j["ceiling"];
+  for (const char* which : {"render", "primary_only"}) {
+    const Json& r = j[which];
+    add("%s\n", std::string(which) == "render" ? "Full shading (AO, shadow rays), all threads:"
+                                               : "Primary rays only (AO off, shadows off), all threads:");
+    add("  %-44s %.3f s, %.2f Mpix/s\n", "time, throughput", r["seconds"].get<double>(),
+        r["mpix_per_s"].get<double>());
+    add("  %-44s %.3g\n", "DE evaluations/s (all rays)", r["de_evaluations_per_s"].get<double>());
+    add("  %-44s %.3g (%.2f per evaluation)\n", "DE iterations/s (all rays)", r["de_iterations_per_s"].get<double>(),
+        r["de_iterations_per_evaluation"].get<double>());
+    add("  %-44s %.3g = %.1f%% of ceiling%s\n", "useful primary-ray DE iterations/s",
+        r["primary_de_iterations_per_s"].get<double>(), 100 * r["share_of_ceiling"].get<double>(),
+        std::string(which) == "render" ? " (time includes shading)" : "");
+    add("  %-44s %.1f%%\n", "SIMD lane utilisation (evaluations/slots)", 100 * r["lane_utilisation"].get<double>());
+  }
+  add("FMA ceiling (%s, %d float lanes, 12 chains): %.1f GFLOP/s on 1 thread, %.1f GFLOP/s on %d threads\n",
+      c["target"].get<std::string>().c_str(), c["lanes_f32"].get<int>(), c["flops_per_s_1_thread"].get<double>() / 1e9,
+      c["flops_per_s_all_threads"].get<double>() / 1e9, c["threads"].get<int>());
+  add("  = %.3g / %.3g DE iterations/s (%d flops per power-8 iteration, FMA = 2 flops)\n",
+      c["de_iterations_per_s_1_thread"].get<double>(), c["de_iterations_per_s_all_threads"].get<double>(),
+      j["flops_per_de_iteration"].get<int>());
+  const Json& sv = j["simd_vs_scalar"];
+  add("SIMD vs scalar, 1 thread (scalar %.3f s):\n", sv["scalar_seconds"].get<double>());
+  for (const Json& t : sv["targets"])
+    add("  %-8s %2d lanes  %.3f s  %5.2fx  pixels %s\n", t["target"].get<std::string>().c_str(),
+        t["lanes_f32"].get<int>(), t["seconds"].get<double>(), t["ratio"].get<double>(),
+        t["identical_pixels"].get<bool>() ? "identical to scalar" : "DIFFER from scalar");
+  const Json& ts = j["thread_scaling"];
+  add("Threads: 1 thread %.3f s, 2 threads %.3f s: %.2fx\n", ts["seconds_1_thread"].get<double>(),
+      ts["seconds_2_threads"].get<double>(), ts["ratio"].get<double>());
+  if (j["peak_rss"].is_null()) {
+    add("Peak RSS: skipped (no bulbfarm binary to run as a child)\n");
+  } else {
+    const Json& r = j["peak_rss"];
+    add("Peak RSS of a %dx%d render with passes to EXR (child process): %.1f MB\n", r["width"].get<int>(),
+        r["height"].get<int>(), r["megabytes"].get<double>());
+  }
+  add("Targets:\n");
+  for (const Json& t : j["targets"]) {
+    const std::string unit = t["unit"].get<std::string>();
+    add("  %-52s %9s  %s %-7s %s\n", t["name"].get<std::string>().c_str(),
+        shown(t["value"].get<double>(), unit).c_str(), t["op"].get<std::string>().c_str(),
+        shown(t["target"].get<double>(), unit).c_str(), t["pass"].get<bool>() ? "PASS" : "MISS");
+  }
+  add("  (>= 25x faster than Mandelbulber2: run bench/mandelbulber2.sh)\n");
+  return out;
+}
+
+}  // namespace bulbfarm
