@@ -41,15 +41,21 @@ struct Tracer {
     const DeSample<F> s = scene_de(scene, p);
     counters.de_evaluations += count_true(active);
     counters.lane_slots += kLanes;
-    F it = select(active, s.iterations, k(0));
+    last_iterations = select(active, s.iterations, k(0));
+    iterations_pending = iterations_pending + last_iterations;
+    return s;
+  }
+  // Iterations are summed per lane in a vector (exact: far below 2^24 per packet) and moved into the
+  // integer counters once per phase, not once per DE call.
+  HWY_INLINE void flush_iterations() {
     T lanes[kLanes];
-    LaneTraits<F>::store(it, lanes);
+    LaneTraits<F>::store(iterations_pending, lanes);
     uint64_t sum = 0;
     for (size_t i = 0; i < kLanes; ++i) sum += static_cast<uint64_t>(lanes[i]);
     counters.de_iterations += sum;
-    last_iterations = it;
-    return s;
+    iterations_pending = k(0);
   }
+  F iterations_pending = k(0);
   F last_iterations = k(0);
 
   // [t_enter, t_exit] of the ray against the union of the roots' bounding spheres; empty where missed.
@@ -142,8 +148,10 @@ struct Tracer {
 
     F t_enter, t_exit;
     interval(o, d, &t_enter, &t_exit);
+    flush_iterations();
     const uint64_t iterations_before = counters.de_iterations;
     March m = march(o, d, t_enter, t_exit, lanes_in_use, set.max_steps, k(-1));
+    flush_iterations();
     counters.primary_de_iterations += counters.de_iterations - iterations_before;
     const M hit = m.hit;
 
@@ -222,6 +230,7 @@ struct Tracer {
       }
     }
 
+    flush_iterations();
     // Store lanes that exist.
     T out[14][kLanes];
     LaneTraits<F>::store(ones_where<F>(hit), out[0]);

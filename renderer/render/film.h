@@ -9,11 +9,11 @@
 
 namespace bulbfarm {
 
-// An allocator whose resize() leaves floats uninitialised: the renderer writes every pixel, and zeroing
-// (and faulting in) ~40 MB per 1080p frame first was a measurable share of a frame's time.
+// The film's allocator: resize() leaves floats uninitialised, because the renderer writes every pixel and
+// zeroing ~40 MB per 1080p frame first was a measurable share of a frame's time.
 template <class T>
-struct NoInitAllocator : std::allocator<T> {
-  template <class U> struct rebind { using other = NoInitAllocator<U>; };
+struct FilmAllocator : std::allocator<T> {
+  template <class U> struct rebind { using other = FilmAllocator<U>; };
   template <class U, class... Args> void construct(U* p, Args&&... args) {
     if constexpr (sizeof...(Args) > 0) ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
     else ::new (static_cast<void*>(p)) U;
@@ -31,7 +31,7 @@ struct Film {
   static constexpr int kChannelCount = 10;
   enum Channel { kR, kG, kB, kA, kZ, kNX, kNY, kNZ, kSteps, kIterations };
 
-  std::vector<float, NoInitAllocator<float>> planes[kChannelCount];
+  std::vector<float, FilmAllocator<float>> planes[kChannelCount];
 
   Film() = default;
   Film(int w, int h) : width(w), height(h) {  // all zero
