@@ -31,4 +31,4 @@ fi
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$here/build" -j "$jobs"
-echo "setup: built $here/build/bulbfarm"
+echo "setup: built $here/build/app/bulbfarm"

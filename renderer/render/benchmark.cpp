@@ -29,7 +29,6 @@ extern char** environ;
 namespace bulbfarm {
 namespace {
 
-
 // The targets of issue 3.
 constexpr double kTargetSimdRatio = 6.0;
 constexpr double kTargetThreadRatio = 1.85;
@@ -59,19 +58,21 @@ Run render_once(const Scene& scene, const std::string& simd, int threads, bool h
 // is the median over the repetitions.
 Json render_figures(const RenderStats& s, double seconds, double pixels, double ceiling_iterations_per_s) {
   const double primary_per_s = s.primary_de_iterations / seconds;
-  return {{"seconds", seconds},
-          {"mpix_per_s", pixels / seconds / 1e6},
-          {"rays", s.rays},
-          {"de_evaluations", s.de_evaluations},
-          {"de_iterations", s.de_iterations},
-          {"primary_de_iterations", s.primary_de_iterations},
-          {"lane_slots", s.lane_slots},
-          {"de_evaluations_per_s", s.de_evaluations / seconds},
-          {"de_iterations_per_s", s.de_iterations / seconds},
-          {"de_iterations_per_evaluation", s.de_evaluations ? static_cast<double>(s.de_iterations) / s.de_evaluations : 0.0},
-          {"primary_de_iterations_per_s", primary_per_s},
-          {"lane_utilisation", s.lane_slots ? static_cast<double>(s.de_evaluations) / s.lane_slots : 0.0},
-          {"share_of_ceiling", ceiling_iterations_per_s > 0 ? primary_per_s / ceiling_iterations_per_s : 0.0}};
+  return {
+      {"seconds", seconds},
+      {"mpix_per_s", pixels / seconds / 1e6},
+      {"rays", s.rays},
+      {"de_evaluations", s.de_evaluations},
+      {"de_iterations", s.de_iterations},
+      {"primary_de_iterations", s.primary_de_iterations},
+      {"lane_slots", s.lane_slots},
+      {"de_evaluations_per_s", s.de_evaluations / seconds},
+      {"de_iterations_per_s", s.de_iterations / seconds},
+      {"de_iterations_per_evaluation",
+       s.de_evaluations ? static_cast<double>(s.de_iterations) / s.de_evaluations : 0.0},
+      {"primary_de_iterations_per_s", primary_per_s},
+      {"lane_utilisation", s.lane_slots ? static_cast<double>(s.de_evaluations) / s.lane_slots : 0.0},
+      {"share_of_ceiling", ceiling_iterations_per_s > 0 ? primary_per_s / ceiling_iterations_per_s : 0.0}};
 }
 
 struct ChildResult {
@@ -83,7 +84,8 @@ struct ChildResult {
 
 // Runs exe with args as a child (stdout to /dev/null, stderr to a file) and reads its peak RSS from wait4:
 // the child's own figure, untouched by the benchmark's allocations.
-ChildResult run_child(const std::string& exe, const std::vector<std::string>& args, const std::string& err_path) {
+ChildResult run_child(const std::string& exe, const std::vector<std::string>& args,
+                      const std::string& err_path) {
   std::vector<std::string> argv_store{exe};
   argv_store.insert(argv_store.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -94,7 +96,8 @@ ChildResult run_child(const std::string& exe, const std::vector<std::string>& ar
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
   const auto start = std::chrono::steady_clock::now();
   pid_t pid = 0;
   const int rc = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
@@ -121,13 +124,17 @@ ChildResult run_child(const std::string& exe, const std::vector<std::string>& ar
 // 6.21x, 37%, 84.2 MB
 std::string shown(double v, const std::string& unit) {
   char buf[64];
-  if (unit == "share") std::snprintf(buf, sizeof buf, "%.0f%%", 100 * v);
-  else if (unit == "x") std::snprintf(buf, sizeof buf, "%.2fx", v);
-  else std::snprintf(buf, sizeof buf, "%.1f %s", v, unit.c_str());
+  if (unit == "share")
+    std::snprintf(buf, sizeof buf, "%.1f%%", 100 * v);
+  else if (unit == "x")
+    std::snprintf(buf, sizeof buf, "%.2fx", v);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f %s", v, unit.c_str());
   return buf;
 }
 
-Json target_entry(const std::string& name, double value, const std::string& op, double target, const std::string& unit) {
+Json target_entry(const std::string& name, double value, const std::string& op, double target,
+                  const std::string& unit) {
   const bool pass = op == ">=" ? value >= target : value <= target;
   return {{"name", name}, {"value", value}, {"op", op}, {"target", target}, {"unit", unit}, {"pass", pass}};
 }
@@ -175,9 +182,9 @@ Json run_benchmark(const BenchOptions& opt) {
   }
 
   // 1. Full shading and primary-only at all threads, with both ceilings, alternated.
-  say("render " + std::to_string(scene.output.width) + "x" + std::to_string(scene.output.height) + " on " + best +
-      ", " + std::to_string(all_threads) + " threads, full shading and primary-only, + FMA ceiling, x" +
-      std::to_string(reps));
+  say("render " + std::to_string(scene.output.width) + "x" + std::to_string(scene.output.height) + " on " +
+      best + ", " + std::to_string(all_threads) +
+      " threads, full shading and primary-only, + FMA ceiling, x" + std::to_string(reps));
   std::vector<double> full_s, primary_s, fma_all, fma_one;
   RenderStats full_stats, primary_stats;
   std::string fma_target;
@@ -197,6 +204,11 @@ Json run_benchmark(const BenchOptions& opt) {
     fma_lanes = all.lanes_f32;
   }
   const double flops_all = median(fma_all), flops_one = median(fma_one);
+  // How much of a second core the machine actually gave us meanwhile (shared machine): the FMA kernel's own
+  // 2-vs-1 scaling, measured in the same run, is the upper bound for the render's.
+  std::vector<double> fma_ratios;
+  for (size_t i = 0; i < fma_all.size(); ++i) fma_ratios.push_back(fma_all[i] / fma_one[i]);
+  const double fma_scaling = median(fma_ratios);
   const double ceiling_all = flops_all / kFlopsPerBulbIteration;
   const double ceiling_one = flops_one / kFlopsPerBulbIteration;
 
@@ -246,8 +258,9 @@ Json run_benchmark(const BenchOptions& opt) {
     const fs::path dir = fs::temp_directory_path() / ("bulbfarm-bench-" + std::to_string(getpid()));
     fs::create_directories(dir);
     const std::string out = (dir / "peak_rss.exr").string();
-    const std::vector<std::string> args{"render", scene_path, "--width", std::to_string(w), "--height",
-                                        std::to_string(h), "--samples", "1", "--out", out};
+    const std::vector<std::string> args{
+        "render",          scene_path,  "--width", std::to_string(w), "--height",
+        std::to_string(h), "--samples", "1",       "--out",           out};
     ChildResult child;
     try {
       child = run_child(opt.render_exe, args, (dir / "stderr.txt").string());
@@ -260,11 +273,15 @@ Json run_benchmark(const BenchOptions& opt) {
     std::error_code ec;
     fs::remove_all(dir, ec);
     if (child.exit_code != 0 || !wrote)
-      throw failure("the peak-RSS render failed (exit " + std::to_string(child.exit_code) + "): " + child.error_output,
-                    "command: " + opt.render_exe + " render " + scene_path + " ...");
+      throw failure(
+          "the peak-RSS render failed (exit " + std::to_string(child.exit_code) + "): " + child.error_output,
+          "command: " + opt.render_exe + " render " + scene_path + " ...");
     std::string command = opt.render_exe;
     for (const auto& a : args) command += " " + a;
-    rss = {{"width", w}, {"height", h}, {"megabytes", child.max_rss_mb}, {"seconds", child.seconds},
+    rss = {{"width", w},
+           {"height", h},
+           {"megabytes", child.max_rss_mb},
+           {"seconds", child.seconds},
            {"command", command}};
   }
 
@@ -293,20 +310,23 @@ Json run_benchmark(const BenchOptions& opt) {
                        {"flops_per_s_all_threads", flops_all},
                        {"de_iterations_per_s_1_thread", ceiling_one},
                        {"de_iterations_per_s_all_threads", ceiling_all}};
-  report["simd_vs_scalar"] = {{"threads", 1}, {"scalar_seconds", median(target_s[scalar_index])}, {"targets", simd}};
+  report["simd_vs_scalar"] = {
+      {"threads", 1}, {"scalar_seconds", median(target_s[scalar_index])}, {"targets", simd}};
   report["thread_scaling"] = {{"seconds_1_thread", median(one_s)},
                               {"seconds_2_threads", median(two_s)},
-                              {"ratio", median(thread_ratio)}};
+                              {"ratio", median(thread_ratio)},
+                              {"fma_ratio", fma_scaling}};
   report["peak_rss"] = rss;
 
   Json targets = Json::array();
   if (!simd.empty())
-    targets.push_back(target_entry("SIMD/scalar (" + best + ", 1 thread)", simd[0]["ratio"].get<double>(), ">=",
-                                   kTargetSimdRatio, "x"));
-  targets.push_back(target_entry("2 threads / 1 thread", median(thread_ratio), ">=", kTargetThreadRatio, "x"));
+    targets.push_back(target_entry("SIMD/scalar (" + best + ", 1 thread)", simd[0]["ratio"].get<double>(),
+                                   ">=", kTargetSimdRatio, "x"));
+  targets.push_back(
+      target_entry("2 threads / 1 thread", median(thread_ratio), ">=", kTargetThreadRatio, "x"));
   targets.push_back(target_entry("primary DE iterations/s / ceiling (primary-only run)",
-                                 report["primary_only"]["share_of_ceiling"].get<double>(), ">=", kTargetCeilingShare,
-                                 "share"));
+                                 report["primary_only"]["share_of_ceiling"].get<double>(),
+                                 ">=", kTargetCeilingShare, "share"));
   if (!rss.is_null())
     targets.push_back(target_entry("peak RSS " + std::to_string(rss["width"].get<int>()) + "x" +
                                        std::to_string(rss["height"].get<int>()) + " EXR with passes",
@@ -322,10 +342,12 @@ std::string format_benchmark(const Json& j) {
     std::snprintf(line, sizeof line, fmt, args...);
     out += line;
   };
-  add("bulbfarm bench %s: %s\n", j["version"].get<std::string>().c_str(), j["scene"].get<std::string>().c_str());
-  add("  %dx%d, 1 spp, %s (%d float lanes), %s, %d threads; times are the median of %d\n", j["width"].get<int>(),
-      j["height"].get<int>(), j["simd_target"].get<std::string>().c_str(), j["lanes_f32"].get<int>(),
-      j["precision"].get<std::string>().c_str(), j["threads"].get<int>(), j["repetitions"].get<int>());
+  add("bulbfarm bench %s: %s\n", j["version"].get<std::string>().c_str(),
+      j["scene"].get<std::string>().c_str());
+  add("  %dx%d, 1 spp, %s (%d float lanes), %s, %d threads; times are the median of %d\n",
+      j["width"].get<int>(), j["height"].get<int>(), j["simd_target"].get<std::string>().c_str(),
+      j["lanes_f32"].get<int>(), j["precision"].get<std::string>().c_str(), j["threads"].get<int>(),
+      j["repetitions"].get<int>());
   const Json& c = j["ceiling"];
   for (const char* which : {"render", "primary_only"}) {
     const Json& r = j[which];
@@ -334,16 +356,18 @@ std::string format_benchmark(const Json& j) {
     add("  %-44s %.3f s, %.2f Mpix/s\n", "time, throughput", r["seconds"].get<double>(),
         r["mpix_per_s"].get<double>());
     add("  %-44s %.3g\n", "DE evaluations/s (all rays)", r["de_evaluations_per_s"].get<double>());
-    add("  %-44s %.3g (%.2f per evaluation)\n", "DE iterations/s (all rays)", r["de_iterations_per_s"].get<double>(),
-        r["de_iterations_per_evaluation"].get<double>());
+    add("  %-44s %.3g (%.2f per evaluation)\n", "DE iterations/s (all rays)",
+        r["de_iterations_per_s"].get<double>(), r["de_iterations_per_evaluation"].get<double>());
     add("  %-44s %.3g = %.1f%% of ceiling%s\n", "useful primary-ray DE iterations/s",
         r["primary_de_iterations_per_s"].get<double>(), 100 * r["share_of_ceiling"].get<double>(),
         std::string(which) == "render" ? " (time includes shading)" : "");
-    add("  %-44s %.1f%%\n", "SIMD lane utilisation (evaluations/slots)", 100 * r["lane_utilisation"].get<double>());
+    add("  %-44s %.1f%%\n", "SIMD lane utilisation (evaluations/slots)",
+        100 * r["lane_utilisation"].get<double>());
   }
   add("FMA ceiling (%s, %d float lanes, 12 chains): %.1f GFLOP/s on 1 thread, %.1f GFLOP/s on %d threads\n",
-      c["target"].get<std::string>().c_str(), c["lanes_f32"].get<int>(), c["flops_per_s_1_thread"].get<double>() / 1e9,
-      c["flops_per_s_all_threads"].get<double>() / 1e9, c["threads"].get<int>());
+      c["target"].get<std::string>().c_str(), c["lanes_f32"].get<int>(),
+      c["flops_per_s_1_thread"].get<double>() / 1e9, c["flops_per_s_all_threads"].get<double>() / 1e9,
+      c["threads"].get<int>());
   add("  = %.3g / %.3g DE iterations/s (%d flops per power-8 iteration, FMA = 2 flops)\n",
       c["de_iterations_per_s_1_thread"].get<double>(), c["de_iterations_per_s_all_threads"].get<double>(),
       j["flops_per_de_iteration"].get<int>());
@@ -354,8 +378,9 @@ std::string format_benchmark(const Json& j) {
         t["lanes_f32"].get<int>(), t["seconds"].get<double>(), t["ratio"].get<double>(),
         t["identical_pixels"].get<bool>() ? "identical to scalar" : "DIFFER from scalar");
   const Json& ts = j["thread_scaling"];
-  add("Threads: 1 thread %.3f s, 2 threads %.3f s: %.2fx\n", ts["seconds_1_thread"].get<double>(),
-      ts["seconds_2_threads"].get<double>(), ts["ratio"].get<double>());
+  add("Threads: 1 thread %.3f s, 2 threads %.3f s: %.2fx (FMA kernel, same run: %.2fx on %d threads)\n",
+      ts["seconds_1_thread"].get<double>(), ts["seconds_2_threads"].get<double>(), ts["ratio"].get<double>(),
+      ts["fma_ratio"].get<double>(), j["threads"].get<int>());
   if (j["peak_rss"].is_null()) {
     add("Peak RSS: skipped (no bulbfarm binary to run as a child)\n");
   } else {

@@ -45,7 +45,7 @@ struct FmaMeasurement {
   size_t lanes_f32 = 0;
   int threads = 1;
   double seconds = 0;
-  double flops = 0;             // flops executed (an FMA = 2)
+  double flops = 0;  // flops executed (an FMA = 2)
   double flops_per_second = 0;
 };
 // Runs `rounds` rounds of 12 independent float MulAdd chains on each of `threads` std::threads, on `target`
@@ -54,11 +54,11 @@ FmaMeasurement measure_fma(const std::string& target, int threads, uint64_t roun
 
 // ---- the benchmark ----
 struct BenchOptions {
-  std::string scene_path;      // empty: timelines/still.json of the source tree
-  int width = 0, height = 0;   // 0: the scene's own size (1280x720 for still.json)
-  bool quick = false;          // one repetition, tiny ceiling runs, RSS render at the bench size: a smoke test
-  int repetitions = 3;         // per configuration (median); quick forces 1
-  std::string render_exe;      // bulbfarm binary run as the peak-RSS child; empty: the figure is skipped
+  std::string scene_path;     // empty: timelines/still.json of the source tree
+  int width = 0, height = 0;  // 0: the scene's own size (1280x720 for still.json)
+  bool quick = false;         // one repetition, tiny ceiling runs, RSS render at the bench size: a smoke test
+  int repetitions = 3;        // per configuration (median); quick forces 1
+  std::string render_exe;     // bulbfarm binary run as the peak-RSS child; empty: the figure is skipped
   int rss_width = 1920, rss_height = 1080;
   std::function<void(const std::string&)> progress;  // one line per step, for a terminal; may be empty
 };

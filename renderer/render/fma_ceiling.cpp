@@ -19,9 +19,12 @@ HWY_NOINLINE float fma_chains(uint64_t rounds, float seed) {
   const auto m = fma_hn::Set(d, 0.999999f);
   const auto a = fma_hn::Set(d, 1e-6f);
   auto v0 = fma_hn::Set(d, seed), v1 = fma_hn::Set(d, seed + 0.01f), v2 = fma_hn::Set(d, seed + 0.02f);
-  auto v3 = fma_hn::Set(d, seed + 0.03f), v4 = fma_hn::Set(d, seed + 0.04f), v5 = fma_hn::Set(d, seed + 0.05f);
-  auto v6 = fma_hn::Set(d, seed + 0.06f), v7 = fma_hn::Set(d, seed + 0.07f), v8 = fma_hn::Set(d, seed + 0.08f);
-  auto v9 = fma_hn::Set(d, seed + 0.09f), v10 = fma_hn::Set(d, seed + 0.10f), v11 = fma_hn::Set(d, seed + 0.11f);
+  auto v3 = fma_hn::Set(d, seed + 0.03f), v4 = fma_hn::Set(d, seed + 0.04f),
+       v5 = fma_hn::Set(d, seed + 0.05f);
+  auto v6 = fma_hn::Set(d, seed + 0.06f), v7 = fma_hn::Set(d, seed + 0.07f),
+       v8 = fma_hn::Set(d, seed + 0.08f);
+  auto v9 = fma_hn::Set(d, seed + 0.09f), v10 = fma_hn::Set(d, seed + 0.10f),
+       v11 = fma_hn::Set(d, seed + 0.11f);
   for (uint64_t i = 0; i < rounds; ++i) {
     v0 = fma_hn::MulAdd(v0, m, a);
     v1 = fma_hn::MulAdd(v1, m, a);
@@ -40,7 +43,9 @@ HWY_NOINLINE float fma_chains(uint64_t rounds, float seed) {
   return fma_hn::GetLane(fma_hn::SumOfLanes(d, sum));  // the result is used, so the loop cannot go away
 }
 
-size_t fma_lanes() { return fma_hn::Lanes(fma_hn::ScalableTag<float>()); }
+size_t fma_lanes() {
+  return fma_hn::Lanes(fma_hn::ScalableTag<float>());
+}
 
 }  // namespace bulbfarm::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
@@ -109,7 +114,8 @@ FmaMeasurement measure_fma(const std::string& target, int threads, uint64_t roun
     }
     names += (names.empty() ? "" : ", ") + e.target.name;
   }
-  if (!entry) throw bad_input("no FMA ceiling kernel for SIMD target '" + target + "'", "available: " + names);
+  if (!entry)
+    throw bad_input("no FMA ceiling kernel for SIMD target '" + target + "'", "available: " + names);
   if (threads < 1) threads = 1;
 
   std::vector<float> results(threads, 0.0f);
@@ -128,7 +134,8 @@ FmaMeasurement measure_fma(const std::string& target, int threads, uint64_t roun
   m.lanes_f32 = entry->target.lanes_f32;
   m.threads = threads;
   m.seconds = seconds;
-  m.flops = 2.0 * kChains * static_cast<double>(entry->target.lanes_f32) * static_cast<double>(rounds) * threads;
+  m.flops =
+      2.0 * kChains * static_cast<double>(entry->target.lanes_f32) * static_cast<double>(rounds) * threads;
   m.flops_per_second = seconds > 0 ? m.flops / seconds : 0;
   return m;
 }

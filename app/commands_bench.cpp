@@ -1,0 +1,54 @@
+// `bulbfarm bench`: the performance figures of issue 3 against their targets (renderer/render/benchmark.h).
+// The peak-RSS figure comes from this same binary run as a child (/proc/self/exe).
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "app/commands.h"
+#include "renderer/render/benchmark.h"
+
+namespace bulbfarm::cli {
+namespace {
+
+struct BenchArgs {
+  bool json = false;
+  bool quick = false;
+  std::string scene;
+  int width = 0, height = 0;
+  int repetitions = 3;
+};
+
+void run_bench(const BenchArgs& a) {
+  BenchOptions options;
+  options.scene_path = a.scene;
+  options.width = a.width;
+  options.height = a.height;
+  options.quick = a.quick;
+  options.repetitions = a.repetitions;
+  options.render_exe = std::filesystem::read_symlink("/proc/self/exe").string();
+  options.progress = [](const std::string& line) { std::fprintf(stderr, "bench: %s\n", line.c_str()); };
+  const nlohmann::ordered_json report = run_benchmark(options);
+  if (a.json)
+    std::printf("%s\n", report.dump(2).c_str());
+  else
+    std::fputs(format_benchmark(report).c_str(), stdout);
+}
+
+}  // namespace
+
+void add_bench_commands(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* bench = app.add_subcommand(
+      "bench", "Measure Mpix/s, DE throughput against the FMA ceiling, SIMD and thread scaling, peak RSS");
+  bench->add_flag("--json", args->json, "Print the report as JSON (fields: bench/README.md)");
+  bench->add_option("--scene", args->scene, "Scene or timeline JSON (default: timelines/still.json)");
+  bench->add_option("--width", args->width, "Override the bench width")->check(CLI::Range(1, 16384));
+  bench->add_option("--height", args->height, "Override the bench height")->check(CLI::Range(1, 16384));
+  bench->add_option("--repetitions", args->repetitions, "Runs per configuration (median)")
+      ->check(CLI::Range(1, 100));
+  bench->add_flag("--quick", args->quick, "One repetition, short ceiling runs, RSS render at the bench size");
+  bench->callback([args] { run_bench(*args); });
+}
+
+}  // namespace bulbfarm::cli

@@ -1,0 +1,183 @@
+// The farm's commands: run, resume, status, verify, hashes, and the hidden worker the scheduler spawns.
+// Thin: every decision lives in farm/; a command returns on success and throws bulbfarm::Error otherwise.
+#include <unistd.h>
+
+#include <cstdio>
+#include <memory>
+#include <thread>
+
+#include "app/commands.h"
+#include "farm/files.h"
+#include "farm/frame_range.h"
+#include "farm/inspect.h"
+#include "farm/job_runner.h"
+#include "farm/worker.h"
+#include "renderer/core/error.h"
+
+namespace bulbfarm::cli {
+
+namespace {
+
+int machine_cores() {
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+struct RunArgs {
+  std::string timeline;
+  std::string job;
+  int workers = 0;  // 0: cores / threads
+  int threads = 1;
+  std::string frames;
+  int retries = 2;
+  double frame_timeout = 0;
+  double heartbeat_timeout = 15;
+  std::string display, view;
+  bool video = true;
+  bool prores = false;
+};
+
+// Options shared by run and resume (how the frames are computed; never what they contain).
+void add_execution_options(CLI::App* cmd, RunArgs& a) {
+  const int cores = machine_cores();
+  cmd->add_option(
+         "--workers", a.workers,
+         "worker processes (default: cores / threads-per-worker, here " + std::to_string(cores) + ")")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--threads-per-worker", a.threads, "render threads in each worker (default: 1)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--retries", a.retries,
+                  "extra attempts for a frame that fails before it counts as failed (default: 2)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option(
+         "--frame-timeout", a.frame_timeout,
+         "seconds a frame attempt may take before its worker is killed and the frame retried (default 0: "
+         "automatic, no limit until a frame finished, then max(600, 10 x the slowest frame))")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--heartbeat-timeout", a.heartbeat_timeout,
+                  "seconds of worker silence before it is presumed hung")
+      ->check(CLI::PositiveNumber)
+      ->group("");  // for tests; the default suits every machine
+  cmd->add_flag("--video,!--no-video", a.video,
+                "assemble video/NAME.mp4 (H.264) when every frame is done (default: on)");
+  cmd->add_flag("--prores", a.prores, "also write a ProRes 422 HQ master, video/NAME.mov");
+}
+
+farm::RunRequest to_request(const RunArgs& a) {
+  farm::RunRequest r;
+  r.timeline_path = a.timeline;
+  r.job_dir = a.job;
+  r.scheduler.threads_per_worker = a.threads;
+  r.scheduler.workers = a.workers > 0 ? a.workers : std::max(1, machine_cores() / a.threads);
+  r.scheduler.retries = a.retries;
+  r.scheduler.frame_timeout = a.frame_timeout;
+  r.scheduler.heartbeat_timeout = a.heartbeat_timeout;
+  r.video = a.video;
+  r.prores = a.prores;
+  r.terminal = ::isatty(1);
+  return r;
+}
+
+}  // namespace
+
+void add_farm_commands(CLI::App& app) {
+  // run
+  auto run_args = std::make_shared<RunArgs>();
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "Render a timeline's frames over local worker processes into a job directory, then make the video; "
+      "run again to resume (only frames that are not done are rendered)");
+  run->add_option("timeline", run_args->timeline, "timeline JSON file")->required();
+  run->add_option("--job", run_args->job, "job directory (default: jobs/<timeline file stem>)");
+  run->add_option("--frames", run_args->frames,
+                  "frames to render: A-B or A-BxSTEP (default: the timeline's output.frames)");
+  run->add_option("--display", run_args->display, "OCIO display for the PNGs (default: the config's, sRGB)");
+  run->add_option("--view", run_args->view, "OCIO view for the PNGs (default: the display's, ACES SDR)");
+  add_execution_options(run, *run_args);
+  run->callback([run, run_args] {
+    RunArgs& a = *run_args;
+    if (a.job.empty()) a.job = farm::default_job_dir(a.timeline);
+    farm::RunRequest request = to_request(a);
+    if (!a.frames.empty()) request.frames = farm::FrameSelection::parse(a.frames);
+    if (run->count("--display")) request.display = a.display;
+    if (run->count("--view")) request.view = a.view;
+    farm::run_job(request);
+  });
+
+  // resume
+  auto resume_args = std::make_shared<RunArgs>();
+  CLI::App* resume = app.add_subcommand(
+      "resume",
+      "Continue a job with its frozen timeline: render the frames that are not done, then the video");
+  resume->add_option("dir", resume_args->job, "job directory")->required();
+  add_execution_options(resume, *resume_args);
+  resume->callback([resume_args] {
+    farm::RunRequest request = to_request(*resume_args);
+    request.timeline_path.clear();
+    farm::run_job(request);
+  });
+
+  // status
+  auto status_dir = std::make_shared<std::string>();
+  CLI::App* status =
+      app.add_subcommand("status", "Show a job's progress: frames done, failed (with logs), not done");
+  status->add_option("dir", *status_dir, "job directory")->required();
+  status->callback([status_dir] { farm::print_status(*status_dir, stdout); });
+
+  // verify
+  auto verify_dir = std::make_shared<std::string>();
+  auto verify_golden = std::make_shared<std::string>();
+  CLI::App* verify = app.add_subcommand("verify",
+                                        "Re-hash every frame's EXR against its record (and a golden file); "
+                                        "exit 3 lists the frames that differ");
+  verify->add_option("dir", *verify_dir, "job directory")->required();
+  verify->add_option("--golden", *verify_golden,
+                     "golden hash file ('NAME.####.exr SHA1' lines, from 'bulbfarm hashes')");
+  verify->callback([verify_dir, verify_golden] { farm::verify_job(*verify_dir, *verify_golden, stdout); });
+
+  // hashes
+  auto hashes_dir = std::make_shared<std::string>();
+  auto hashes_out = std::make_shared<std::string>();
+  CLI::App* hashes = app.add_subcommand(
+      "hashes", "Write a job's golden hash file (re-hashed EXR pixels, one line per frame)");
+  hashes->add_option("dir", *hashes_dir, "job directory")->required();
+  hashes->add_option("--out", *hashes_out, "output file (default: standard output)");
+  hashes->callback([hashes_dir, hashes_out] {
+    const std::string text = farm::golden_text(*hashes_dir);
+    if (hashes_out->empty()) {
+      std::fputs(text.c_str(), stdout);
+    } else {
+      farm::publish_file(*hashes_out, text);
+      std::printf("bulbfarm: wrote %s\n", hashes_out->c_str());
+    }
+  });
+
+  // worker (hidden): what the scheduler spawns, and the one-shot form a batch system can call
+  struct WorkerArgs {
+    std::string job;
+    int threads = 1;
+    int frame = -1;
+    int attempt = 0;
+  };
+  auto worker_args = std::make_shared<WorkerArgs>();
+  CLI::App* worker = app.add_subcommand("worker", "Render frames for the scheduler (internal)");
+  worker->group("");
+  worker->add_option("--job", worker_args->job, "job directory")->required();
+  worker->add_option("--threads", worker_args->threads, "render threads")->check(CLI::NonNegativeNumber);
+  worker->add_option("--frame", worker_args->frame, "render this one frame and exit (one-shot mode)");
+  worker->add_option("--attempt", worker_args->attempt,
+                     "attempt number for the one-shot mode (default: the next)");
+  worker->callback([worker_args] {
+    const WorkerArgs& a = *worker_args;
+    if (a.frame < 0) {
+      const int status = farm::run_worker_loop(a.job, a.threads);
+      if (status != 0) throw failure("worker ended with status " + std::to_string(status));
+      return;
+    }
+    bool rendered = false;
+    const farm::FrameRecord record = farm::run_worker_once(a.job, a.frame, a.threads, a.attempt, &rendered);
+    if (!rendered) std::fprintf(stderr, "bulbfarm: frame %d is already done\n", a.frame);
+    std::printf("%s\n", record.to_json().dump(2).c_str());
+  });
+}
+
+}  // namespace bulbfarm::cli

@@ -1,0 +1,176 @@
+#include "farm/inspect.h"
+
+#include <algorithm>
+#include <sstream>
+
+#include "farm/files.h"
+#include "farm/job.h"
+#include "farm/job_lock.h"
+#include "farm/journal.h"
+#include "farm/progress.h"
+#include "farm/record.h"
+
+namespace bulbfarm::farm {
+
+namespace {
+
+bool is_sha1(const std::string& s) {
+  return s.size() == 40 &&
+         std::all_of(s.begin(), s.end(), [](char c) { return std::isxdigit(static_cast<unsigned char>(c)); });
+}
+
+}  // namespace
+
+void print_status(const std::string& job_dir, std::FILE* out) {
+  const Job job = Job::open(job_dir);
+  const std::vector<int> frames = job.frames();
+
+  // The journal says which frames ran out of attempts; the files say which are done.
+  std::map<int, std::string> last_outcome;
+  for (const Json& e : read_journal(job.journal_path())) {
+    const std::string event = e.value("event", "");
+    if ((event == "frame_done" || event == "frame_failed") && e.contains("frame"))
+      last_outcome[e["frame"].get<int>()] = event;
+  }
+
+  std::vector<int> done, failed, not_done;
+  double total_seconds = 0, max_seconds = 0;
+  uint64_t max_rss = 0;
+  for (int frame : frames) {
+    const auto record = load_record(job.record_path(frame));
+    if (record && file_exists(job.exr_path(frame)) && file_exists(job.png_path(frame))) {
+      done.push_back(frame);
+      total_seconds += record->render_seconds;
+      max_seconds = std::max(max_seconds, record->render_seconds);
+      max_rss = std::max(max_rss, record->peak_rss_kb);
+    } else if (last_outcome[frame] == "frame_failed") {
+      failed.push_back(frame);
+    } else {
+      not_done.push_back(frame);
+    }
+  }
+
+  std::fprintf(out, "job:      %s\n", job.dir().c_str());
+  std::fprintf(out, "timeline: %s\n", job.source().c_str());
+  std::fprintf(out, "frames:   %s (%zu), %dx%d at %g fps, files %s/%s.####.{exr,png}\n",
+               job.settings().frames.to_string().c_str(), frames.size(), job.width(), job.height(), job.fps(),
+               job.frames_dir().c_str(), job.name().c_str());
+  std::fprintf(
+      out, "state:    %zu done, %zu failed, %zu not done (from the records; 'bulbfarm verify' re-hashes)\n",
+      done.size(), failed.size(), not_done.size());
+  for (int frame : failed) {
+    const auto logs = job.attempt_logs(frame);
+    std::fprintf(out, "failed:   frame %d after %zu attempt(s), last log %s\n", frame, logs.size(),
+                 logs.empty() ? "(none)" : logs.back().c_str());
+  }
+  if (!not_done.empty()) std::fprintf(out, "not done: %s\n", describe_frames(not_done).c_str());
+  if (!done.empty())
+    std::fprintf(out, "render:   %.2f s in all, %.3f s mean, %.3f s slowest; peak RSS up to %.1f MiB\n",
+                 total_seconds, total_seconds / done.size(), max_seconds, max_rss / 1024.0);
+  const int holder = lock_holder(job.lock_path());
+  if (holder)
+    std::fprintf(out, "farm:     running (pid %d)\n", holder);
+  else
+    std::fprintf(out, "farm:     not running%s\n",
+                 done.size() == frames.size() ? "" : " ('bulbfarm resume' continues)");
+  for (const char* ext : {".mp4", ".mov"}) {
+    const std::string video = job.video_dir() + "/" + job.name() + ext;
+    if (file_exists(video)) std::fprintf(out, "video:    %s\n", video.c_str());
+  }
+}
+
+std::map<std::string, std::string> parse_golden(const std::string& text, const std::string& file_name) {
+  std::map<std::string, std::string> entries;
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    std::string name, hash, extra;
+    words >> name >> hash;
+    if (name.empty() || !is_sha1(hash) || (words >> extra)) {
+      Error e = Error::at({file_name, number, 1}, "", "bad golden line '" + line + "'",
+                          "each line is 'NAME.####.exr SHA1' (as written by 'bulbfarm hashes')");
+      throw e;
+    }
+    entries[name] = hash;
+  }
+  return entries;
+}
+
+void verify_job(const std::string& job_dir, const std::string& golden_path, std::FILE* out) {
+  const Job job = Job::open(job_dir);
+  std::map<std::string, std::string> golden;
+  if (!golden_path.empty()) golden = parse_golden(read_file(golden_path), golden_path);
+
+  std::vector<int> bad;
+  std::vector<std::string> golden_seen;
+  const std::vector<int> frames = job.frames();
+  const std::vector<FrameCheck> checks = check_frames(job, frames);
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const int frame = frames[i];
+    const FrameCheck& check = checks[i];
+    bool ok = check.done;
+    if (!ok) std::fprintf(out, "%s: %s\n", job.exr_name(frame).c_str(), check.reason.c_str());
+    if (!golden_path.empty()) {
+      const auto it = golden.find(job.exr_name(frame));
+      if (it == golden.end()) {
+        std::fprintf(out, "%s: not in the golden file %s\n", job.exr_name(frame).c_str(),
+                     golden_path.c_str());
+        ok = false;
+      } else {
+        golden_seen.push_back(it->first);
+        if (!check.exr_hash.empty() && check.exr_hash != it->second) {
+          std::fprintf(out, "%s: pixel hash %s differs from the golden %s\n", job.exr_name(frame).c_str(),
+                       check.exr_hash.c_str(), it->second.c_str());
+          ok = false;
+        }
+      }
+    }
+    if (!ok) bad.push_back(frame);
+  }
+  int extra = 0;
+  for (const auto& [name, hash] : golden)
+    if (std::find(golden_seen.begin(), golden_seen.end(), name) == golden_seen.end()) {
+      std::fprintf(out, "%s: in the golden file but not one of the job's frames\n", name.c_str());
+      ++extra;
+    }
+  std::fflush(out);
+  const std::string against = golden_path.empty() ? "their records" : "their records and " + golden_path;
+  if (!bad.empty() || extra) {
+    std::string message = std::to_string(bad.size()) + " of " + std::to_string(frames.size()) +
+                          " frames do not verify against " + against;
+    if (!bad.empty()) message += ": frame(s) " + describe_frames(bad);
+    if (extra) message += "; " + std::to_string(extra) + " golden entries match no frame of the job";
+    throw Error(
+        ExitCode::kFramesFailed, message,
+        "'bulbfarm resume " + job.dir() + "' re-renders frames whose files do not match their records");
+  }
+  std::fprintf(out, "verified: all %zu frames match %s\n", frames.size(), against.c_str());
+}
+
+std::string golden_text(const std::string& job_dir) {
+  const Job job = Job::open(job_dir);
+  std::string text;
+  std::vector<int> bad;
+  const std::vector<int> frames = job.frames();
+  const std::vector<FrameCheck> checks = check_frames(job, frames);
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const int frame = frames[i];
+    const FrameCheck& check = checks[i];
+    if (!check.done) {
+      bad.push_back(frame);
+      continue;
+    }
+    text += job.exr_name(frame) + " " + check.exr_hash + "\n";
+  }
+  if (!bad.empty())
+    throw Error(ExitCode::kFramesFailed,
+                "frame(s) " + describe_frames(bad) + " not done; no golden file written",
+                "run 'bulbfarm resume " + job.dir() + "' first");
+  return text;
+}
+
+}  // namespace bulbfarm::farm

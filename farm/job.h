@@ -1,0 +1,93 @@
+// A job directory: the truth about one render of one timeline.
+//
+//   DIR/job.json                 frozen timeline JSON + its content hash + bulbfarm version + settings
+//   DIR/frames/NAME.####.exr     scene-linear EXR with passes;  NAME.####.png  display-referred (OCIO)
+//   DIR/records/NAME.####.json   the frame record (record.h); a frame is done iff it matches the files
+//   DIR/logs/NAME.####.attempt-K.log   one log per frame attempt
+//   DIR/journal.jsonl            append-only event log (journal.h)
+//   DIR/video/NAME.mp4 (.mov)    the assembled video
+//   DIR/job.lock                 flock()ed by the farm that runs the job
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "farm/frame_range.h"
+#include "renderer/scene/json_doc.h"
+#include "renderer/scene/timeline.h"
+
+namespace bulbfarm::farm {
+
+// What decides the contents of the job's files (as opposed to how they are computed: workers, threads).
+struct JobSettings {
+  FrameSelection frames;
+  std::string display;  // PNG display/view through OCIO; empty: the config's defaults
+  std::string view;
+};
+
+class Job {
+ public:
+  // Creates DIR (and its subdirectories) for `timeline`, or reopens it if it already holds a job of the same
+  // timeline. A job made from a different timeline, or with a different display/view, is refused with
+  // Error(kBadInput) saying what differs. A different frame selection is accepted and stored (frames are
+  // keyed by number, so the records of other frames stay valid). `resumed` tells which case it was.
+  static Job create_or_open(const std::string& dir, const Timeline& timeline,
+                            const std::string& timeline_path, const JobSettings& settings, bool* resumed);
+  // Opens an existing job (resume, status, verify, worker). Throws Error(kBadInput) if DIR holds no job.
+  static Job open(const std::string& dir);
+
+  const std::string& dir() const { return dir_; }
+  const Timeline& timeline() const { return *timeline_; }
+  const JobSettings& settings() const { return settings_; }
+  const std::string& source() const { return source_; }  // path of the timeline the job was made from
+  const std::string& name() const { return name_; }      // output.name: the frame file stem
+  int width() const { return width_; }
+  int height() const { return height_; }
+  double fps() const { return timeline_->fps(); }
+  std::vector<int> frames() const { return settings_.frames.frames(); }
+
+  std::string frames_dir() const { return dir_ + "/frames"; }
+  std::string records_dir() const { return dir_ + "/records"; }
+  std::string logs_dir() const { return dir_ + "/logs"; }
+  std::string video_dir() const { return dir_ + "/video"; }
+  std::string journal_path() const { return dir_ + "/journal.jsonl"; }
+  std::string lock_path() const { return dir_ + "/job.lock"; }
+
+  std::string frame_stem(int frame) const;  // "NAME.0012"
+  std::string exr_name(int frame) const { return frame_stem(frame) + ".exr"; }
+  std::string png_name(int frame) const { return frame_stem(frame) + ".png"; }
+  std::string exr_path(int frame) const { return frames_dir() + "/" + exr_name(frame); }
+  std::string png_path(int frame) const { return frames_dir() + "/" + png_name(frame); }
+  std::string record_path(int frame) const { return records_dir() + "/" + frame_stem(frame) + ".json"; }
+  std::string log_path(int frame, int attempt) const;
+  // 1 + the highest attempt number that has a log for `frame` (attempt numbers grow over resumes).
+  int next_attempt(int frame) const;
+  std::vector<std::string> attempt_logs(int frame) const;  // existing logs of `frame`, oldest first
+
+  // Rough upper bound of the bytes one frame's files take (free-space checks).
+  uint64_t frame_bytes_estimate() const;
+
+ private:
+  Job() = default;
+  static Job from_json(const std::string& dir, const Json& job_json);
+  Json to_json() const;
+  void make_directories() const;
+
+  std::string dir_;
+  std::shared_ptr<const Timeline> timeline_;
+  Json frozen_timeline_;
+  std::string timeline_hash_;
+  std::string source_;
+  std::string created_;
+  std::string created_by_version_;
+  JobSettings settings_;
+  std::string name_;
+  int width_ = 0, height_ = 0;
+};
+
+// What differs between two timeline documents, one line per change ("/output/width: 48 -> 64",
+// "track /camera/position: /keys/1/value: [..] -> [..]"), at most `limit` lines plus "... and N more".
+std::vector<std::string> describe_timeline_changes(const Json& before, const Json& after, size_t limit = 8);
+
+}  // namespace bulbfarm::farm

@@ -1,0 +1,54 @@
+#include "farm/journal.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <sstream>
+
+#include "farm/files.h"
+
+namespace bulbfarm::farm {
+
+void Journal::append(const std::string& event, Json fields) const {
+  Json line;
+  line["time"] = utc_timestamp();
+  line["event"] = event;
+  for (auto& [key, value] : fields.items()) line[key] = value;
+  const std::string text = line.dump() + "\n";
+  const auto fail = [&](int err) {
+    return OutputError("cannot append to the journal " + path_ + ": " + std::strerror(err),
+                       "check that the job directory is writable and the disk is not full");
+  };
+  const int fd = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw fail(errno);
+  ssize_t n;
+  do n = ::write(fd, text.data(), text.size());
+  while (n < 0 && errno == EINTR);
+  const int write_err = errno;
+  if (n != static_cast<ssize_t>(text.size())) {
+    ::close(fd);
+    throw fail(n < 0 ? write_err : ENOSPC);
+  }
+  ::fsync(fd);
+  ::close(fd);
+}
+
+std::vector<Json> read_journal(const std::string& path) {
+  std::vector<Json> events;
+  if (!file_exists(path)) return events;
+  std::istringstream in(read_file(path));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    try {
+      events.push_back(Json::parse(line));
+    } catch (const Json::exception&) {
+      // a torn line from a crash: skip it
+    }
+  }
+  return events;
+}
+
+}  // namespace bulbfarm::farm

@@ -1,0 +1,293 @@
+#include "farm/video.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <thread>
+
+#include "farm/files.h"
+#include "farm/frame_range.h"
+#include "farm/interrupt.h"
+
+namespace bulbfarm::farm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string number_text(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return text;
+}
+
+const char* const kPadEven = "pad=ceil(iw/2)*2:ceil(ih/2)*2";
+
+struct ProcessResult {
+  int status = 0;
+  std::string out;
+};
+
+// Runs `program args...` with stdout captured and stderr appended to `log_path`. Honours SIGINT/SIGTERM
+// (the child is killed and Error(kInterrupted) thrown).
+ProcessResult run_tool(const std::string& program, const std::vector<std::string>& args,
+                       const std::string& log_path) {
+  int out_pipe[2];
+  if (::pipe2(out_pipe, O_CLOEXEC) != 0)
+    throw failure(std::string("cannot create a pipe: ") + std::strerror(errno));
+  const int log_fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  std::vector<std::string> all = {program};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  if (log_fd >= 0) {
+    std::string command = "$";
+    for (const std::string& a : all) command += " " + a;
+    command += "\n";
+    [[maybe_unused]] ssize_t n = ::write(log_fd, command.data(), command.size());
+  }
+  const pid_t pid = ::fork();
+  if (pid < 0) throw failure(std::string("cannot start ") + program + ": " + std::strerror(errno));
+  if (pid == 0) {
+    const int null_fd = ::open("/dev/null", O_RDONLY);
+    if (null_fd >= 0) ::dup2(null_fd, 0);
+    ::dup2(out_pipe[1], 1);
+    if (log_fd >= 0) ::dup2(log_fd, 2);
+    ::signal(SIGPIPE, SIG_DFL);
+    ::execv(program.c_str(), argv.data());
+    _exit(127);
+  }
+  ::close(out_pipe[1]);
+  if (log_fd >= 0) ::close(log_fd);
+  ProcessResult result;
+  char buffer[4096];
+  for (;;) {
+    const ssize_t n = ::read(out_pipe[0], buffer, sizeof buffer);
+    if (n > 0) {
+      result.out.append(buffer, static_cast<size_t>(n));
+      continue;
+    }
+    if (n < 0 && errno == EINTR && !InterruptGuard::interrupted()) continue;
+    break;
+  }
+  ::close(out_pipe[0]);
+  for (;;) {
+    if (InterruptGuard::interrupted()) ::kill(pid, SIGKILL);
+    const pid_t r = ::waitpid(pid, &result.status, InterruptGuard::interrupted() ? 0 : WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (InterruptGuard::interrupted())
+    throw Error(ExitCode::kInterrupted,
+                "interrupted while " + fs::path(program).filename().string() + " was running",
+                "the frames are kept; run 'bulbfarm resume DIR' to make the video");
+  return result;
+}
+
+// Consecutively numbered links to the job's PNGs (a --frames A-BxSTEP job has gaps ffmpeg cannot read).
+std::string link_sequence(const Job& job, const std::string& dir) {
+  ensure_directory(dir);
+  int index = 0;
+  char name[64];
+  for (int frame : job.frames()) {
+    std::snprintf(name, sizeof name, "%04d", index++);
+    std::error_code ec;
+    fs::create_symlink(fs::absolute(job.png_path(frame)), dir + "/" + job.name() + "." + name + ".png", ec);
+    if (ec) throw failure("cannot link " + job.png_path(frame) + " into " + dir + ": " + ec.message());
+  }
+  return dir + "/" + job.name() + ".%04d.png";
+}
+
+}  // namespace
+
+std::string find_on_path(const std::string& tool) {
+  const char* path = std::getenv("PATH");
+  if (!path) return {};
+  std::istringstream dirs(path);
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    const std::string candidate = (dir.empty() ? std::string(".") : dir) + "/" + tool;  // empty entry: cwd
+    if (::access(candidate.c_str(), X_OK) == 0 && file_exists(candidate)) return candidate;
+  }
+  return {};
+}
+
+std::vector<std::string> h264_arguments(const std::string& pattern, int start_number, double fps, int frames,
+                                        const std::string& output) {
+  return {"-hide_banner",
+          "-nostdin",
+          "-loglevel",
+          "error",
+          "-y",
+          "-framerate",
+          number_text(fps),
+          "-start_number",
+          std::to_string(start_number),
+          "-i",
+          pattern,
+          "-frames:v",
+          std::to_string(frames),
+          "-vf",
+          std::string(kPadEven) + ",scale=out_color_matrix=bt709:out_range=tv,format=yuv420p",
+          "-c:v",
+          "libx264",
+          "-preset",
+          "medium",
+          "-crf",
+          "18",
+          "-pix_fmt",
+          "yuv420p",
+          "-colorspace",
+          "bt709",
+          "-color_primaries",
+          "bt709",
+          "-color_trc",
+          "iec61966-2-1",
+          "-color_range",
+          "tv",
+          "-movflags",
+          "+faststart",
+          "-f",
+          "mp4",
+          output};
+}
+
+std::vector<std::string> prores_arguments(const std::string& pattern, int start_number, double fps,
+                                          int frames, const std::string& output) {
+  return {"-hide_banner",
+          "-nostdin",
+          "-loglevel",
+          "error",
+          "-y",
+          "-framerate",
+          number_text(fps),
+          "-start_number",
+          std::to_string(start_number),
+          "-i",
+          pattern,
+          "-frames:v",
+          std::to_string(frames),
+          "-vf",
+          std::string(kPadEven) + ",scale=out_color_matrix=bt709:out_range=tv,format=yuv422p10le",
+          "-c:v",
+          "prores_ks",
+          "-profile:v",
+          "3",
+          "-vendor",
+          "apl0",
+          "-pix_fmt",
+          "yuv422p10le",
+          "-colorspace",
+          "bt709",
+          "-color_primaries",
+          "bt709",
+          "-color_trc",
+          "bt709",
+          "-color_range",
+          "tv",
+          "-bsf:v",
+          "prores_metadata=color_primaries=bt709:color_trc=bt709:colorspace=bt709",
+          "-f",
+          "mov",
+          output};
+}
+
+std::vector<VideoResult> make_videos(const Job& job, bool prores, const Journal& journal) {
+  const std::vector<int> frames = job.frames();
+  std::vector<int> missing;
+  for (int frame : frames)
+    if (!file_exists(job.png_path(frame))) missing.push_back(frame);
+  if (!missing.empty()) {
+    std::string names;
+    for (size_t i = 0; i < missing.size() && i < 5; ++i) names += (i ? ", " : "") + job.png_name(missing[i]);
+    journal.append("video_failed", {{"reason", "frames missing"}, {"missing", missing}});
+    throw failure(
+        "no video: " + std::to_string(missing.size()) + " frame(s) missing: " + describe_frames(missing) +
+            " (" + names + (missing.size() > 5 ? ", ..." : "") + ")",
+        "run 'bulbfarm resume " + job.dir() + "' to render them; the video is made when every frame is done");
+  }
+  const std::string ffmpeg = find_on_path("ffmpeg"), ffprobe = find_on_path("ffprobe");
+  for (const auto& [tool, found] : {std::pair{"ffmpeg", ffmpeg}, std::pair{"ffprobe", ffprobe}}) {
+    if (!found.empty()) continue;
+    journal.append("video_failed", {{"reason", std::string(tool) + " not found on PATH"}});
+    throw failure(std::string(tool) + " not found on PATH: no video was made; all " +
+                      std::to_string(frames.size()) + " frames are kept in " + job.frames_dir(),
+                  "install it (Debian: apt-get install ffmpeg), then run 'bulbfarm resume " + job.dir() +
+                      "' to make the video");
+  }
+
+  const FrameSelection& selection = job.settings().frames;
+  std::string pattern = job.frames_dir() + "/" + job.name() + ".%04d.png";
+  int start = selection.first;
+  double fps = job.fps();
+  const std::string links = job.video_dir() + "/.sequence.tmp-" + std::to_string(::getpid());
+  if (selection.step > 1) {
+    pattern = link_sequence(job, links);
+    start = 0;
+    fps /= selection.step;  // a preview of every STEPth frame keeps the animation's duration
+  }
+  const std::string log = job.logs_dir() + "/video.log";
+
+  std::vector<VideoResult> results;
+  struct Kind {
+    const char* extension;
+    const char* codec;
+    decltype(&h264_arguments) arguments;
+  };
+  std::vector<Kind> kinds = {{".mp4", "h264", &h264_arguments}};
+  if (prores) kinds.push_back({".mov", "prores", &prores_arguments});
+  try {
+    for (const Kind& kind : kinds) {
+      const std::string final_path = job.video_dir() + "/" + job.name() + kind.extension;
+      const std::string temp = temp_path_for(final_path);
+      const int count = static_cast<int>(frames.size());
+      const ProcessResult encoded = run_tool(ffmpeg, kind.arguments(pattern, start, fps, count, temp), log);
+      if (encoded.status != 0) {
+        std::error_code ignored;
+        fs::remove(temp, ignored);
+        journal.append("video_failed",
+                       {{"reason", "ffmpeg " + std::string(kind.codec) + " failed"}, {"log", log}});
+        throw failure(
+            "ffmpeg failed to encode " + final_path + " (status " + std::to_string(encoded.status) + ")",
+            "see " + log);
+      }
+      const ProcessResult probed =
+          run_tool(ffprobe,
+                   {"-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+                    "stream=nb_read_frames", "-of", "default=nokey=1:noprint_wrappers=1", temp},
+                   log);
+      const int counted = std::atoi(probed.out.c_str());
+      if (probed.status != 0 || counted != count) {
+        std::error_code ignored;
+        fs::remove(temp, ignored);
+        journal.append("video_failed",
+                       {{"reason", "frame count"}, {"expected", count}, {"counted", counted}});
+        throw failure("the encoded " + final_path + " has " + std::to_string(counted) + " frames, the job " +
+                          std::to_string(count) + "; it was not published",
+                      "see " + log);
+      }
+      fs::rename(temp, final_path);
+      journal.append("video_written", {{"path", final_path}, {"codec", kind.codec}, {"frames", count}});
+      results.push_back({final_path, count});
+    }
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(links, ec);
+    throw;
+  }
+  std::error_code ec;
+  fs::remove_all(links, ec);
+  return results;
+}
+
+}  // namespace bulbfarm::farm

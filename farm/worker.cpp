@@ -1,0 +1,240 @@
+#include "farm/worker.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <cstring>
+#include <mutex>
+#include <thread>
+
+#include "farm/files.h"
+#include "farm/frame_task.h"
+#include "farm/journal.h"
+#include "farm/protocol.h"
+
+namespace bulbfarm::farm {
+
+namespace {
+
+// Replies to the scheduler, from the main thread and the heartbeat thread; one write() per line.
+class ReplyChannel {
+ public:
+  explicit ReplyChannel(int fd) : fd_(fd) {}
+  void send(const Message& m) {
+    const std::string line = format_message(m) + "\n";
+    std::lock_guard<std::mutex> lock(mutex_);
+    ssize_t n;
+    do n = ::write(fd_, line.data(), line.size());
+    while (n < 0 && errno == EINTR);
+    // The scheduler is gone (EPIPE, or SIGPIPE already ended us): nothing left to work for.
+    if (n < 0) _exit(1);
+  }
+
+ private:
+  int fd_;
+  std::mutex mutex_;
+};
+
+class Heartbeat {
+ public:
+  explicit Heartbeat(ReplyChannel& channel) : channel_(channel), thread_([this] { loop(); }) {}
+  ~Heartbeat() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      quit_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  void stop() { stopped_ = true; }  // test-only "hang" fault
+
+ private:
+  void loop() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!quit_) {
+      wake_.wait_for(lock, std::chrono::seconds(1));
+      if (!quit_ && !stopped_) channel_.send(Message{Message::kHeartbeat});
+    }
+  }
+  ReplyChannel& channel_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool quit_ = false;
+  std::atomic<bool> stopped_{false};
+  std::thread thread_;
+};
+
+// The attempt's log file, also installed as stdout/stderr so that library messages land in it too.
+class AttemptLog {
+ public:
+  AttemptLog(const std::string& log_path, int quiet_fd) : path_(log_path), quiet_fd_(quiet_fd) {
+    const int fd =
+        ::open(partial_log_path(log_path).c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      file_ = ::fdopen(fd, "a");
+      std::fflush(stdout);
+      std::fflush(stderr);
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+    }
+  }
+  ~AttemptLog() { close(""); }
+  std::FILE* file() const { return file_ ? file_ : stderr; }
+  void close(const std::string& closing_line) {
+    if (!file_) return;
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::fclose(file_);
+    file_ = nullptr;
+    if (quiet_fd_ >= 0) {
+      ::dup2(quiet_fd_, 1);
+      ::dup2(quiet_fd_, 2);
+    }
+    finish_attempt_log(path_, closing_line);
+  }
+
+ private:
+  std::string path_;
+  int quiet_fd_;
+  std::FILE* file_ = nullptr;
+};
+
+}  // namespace
+
+std::string partial_log_path(const std::string& log_path) {
+  return log_path + ".part";
+}
+
+void finish_attempt_log(const std::string& log_path, const std::string& closing_line) {
+  const std::string partial = partial_log_path(log_path);
+  if (!closing_line.empty()) {
+    const std::string target = file_exists(partial) ? partial : log_path;
+    if (std::FILE* f = std::fopen(target.c_str(), "a")) {
+      std::fprintf(f, "[%s] %s\n", utc_timestamp().c_str(), closing_line.c_str());
+      std::fclose(f);
+    }
+  }
+  if (file_exists(partial)) ::rename(partial.c_str(), log_path.c_str());
+}
+
+int run_worker_loop(const std::string& job_dir, int threads) {
+  // Keep the pipes on private descriptors; 0/1/2 become /dev/null (between frames) or the attempt log.
+  const int command_fd = ::fcntl(0, F_DUPFD_CLOEXEC, 3);
+  const int reply_fd = ::fcntl(1, F_DUPFD_CLOEXEC, 3);
+  const int quiet_fd = ::open("/dev/null", O_RDWR | O_CLOEXEC);
+  if (command_fd < 0 || reply_fd < 0 || quiet_fd < 0) return 1;
+  ::dup2(quiet_fd, 0);
+  ::dup2(quiet_fd, 1);
+  ReplyChannel channel(reply_fd);
+  Heartbeat heartbeat(channel);
+
+  std::optional<Job> job;
+  try {
+    job = Job::open(job_dir);
+  } catch (const std::exception& e) {
+    Message fatal{Message::kFatal};
+    fatal.text = std::string("worker cannot open the job: ") + e.what();
+    channel.send(fatal);
+    return 1;
+  }
+  ::dup2(quiet_fd, 2);
+  Message ready{Message::kReady};
+  ready.pid = static_cast<int>(::getpid());
+  channel.send(ready);
+
+  LineBuffer input;
+  std::string line;
+  char buffer[4096];
+  for (;;) {
+    if (!input.next_line(line)) {
+      const ssize_t n = ::read(command_fd, buffer, sizeof buffer);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) return 0;  // the scheduler closed our stdin: done
+      input.append(buffer, static_cast<size_t>(n));
+      continue;
+    }
+    const Message command = parse_message(line);
+    if (command.kind == Message::kQuit) return 0;
+    if (command.kind != Message::kFrame) continue;
+
+    const int frame = command.frame;
+    AttemptLog log(job->log_path(frame, command.attempt), quiet_fd);
+    FrameTaskOptions options;
+    options.threads = threads;
+    options.log = log.file();
+    options.progress = [&](double fraction) {
+      Message progress{Message::kProgress};
+      progress.frame = frame;
+      progress.fraction = fraction;
+      channel.send(progress);
+    };
+    options.stop_heartbeat = [&] { heartbeat.stop(); };
+    Message reply;
+    reply.frame = frame;
+    try {
+      render_and_publish_frame(*job, frame, command.attempt, options);
+      reply.kind = Message::kDone;
+      log.close("attempt done");
+    } catch (const OutputError& e) {
+      reply.kind = Message::kFatal;
+      reply.text = e.what();
+      log.close(std::string("attempt failed: ") + e.format());
+    } catch (const Error& e) {
+      reply.kind = Message::kError;
+      reply.text = e.what();
+      log.close(std::string("attempt failed: ") + e.format());
+    } catch (const std::exception& e) {
+      reply.kind = Message::kError;
+      reply.text = e.what();
+      log.close(std::string("attempt failed: ") + e.what());
+    }
+    channel.send(reply);
+  }
+}
+
+FrameRecord run_worker_once(const std::string& job_dir, int frame, int threads, int attempt, bool* rendered) {
+  const Job job = Job::open(job_dir);
+  const auto frames = job.frames();
+  if (std::find(frames.begin(), frames.end(), frame) == frames.end())
+    throw bad_input("frame " + std::to_string(frame) + " is not one of the job's frames (" +
+                    job.settings().frames.to_string() + ")");
+  const FrameCheck check = check_frame(job, frame);
+  if (check.done) {
+    if (rendered) *rendered = false;
+    return *check.record;
+  }
+  if (attempt <= 0) attempt = job.next_attempt(frame);
+  const Journal journal(job.journal_path());
+  const std::string log_path = job.log_path(frame, attempt);
+  journal.append("frame_started",
+                 {{"frame", frame}, {"attempt", attempt}, {"pid", ::getpid()}, {"mode", "one-shot"}});
+  std::FILE* log = std::fopen(partial_log_path(log_path).c_str(), "ae");
+  FrameTaskOptions options;
+  options.threads = threads;
+  options.log = log ? log : stderr;
+  try {
+    FrameRecord record = render_and_publish_frame(job, frame, attempt, options);
+    if (log) std::fclose(log);
+    finish_attempt_log(log_path, "attempt done");
+    journal.append("frame_done", {{"frame", frame},
+                                  {"attempt", attempt},
+                                  {"pid", ::getpid()},
+                                  {"render_seconds", record.render_seconds},
+                                  {"pixel_sha1", record.pixel_sha1}});
+    if (rendered) *rendered = true;
+    return record;
+  } catch (const std::exception& e) {
+    if (log) std::fclose(log);
+    finish_attempt_log(log_path, std::string("attempt failed: ") + e.what());
+    journal.append("attempt_failed",
+                   {{"frame", frame}, {"attempt", attempt}, {"reason", e.what()}, {"log", log_path}});
+    throw;
+  }
+}
+
+}  // namespace bulbfarm::farm

@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Farm overhead and worker/thread trade-off, measured in one go on 60 small frames.
+#   1. overhead: wall time of `bulbfarm run` with 1 worker x 1 thread against the sum of the frames' own render
+#      times (records/*.json render_seconds) and against the sum of whole attempts (total_seconds: evaluate,
+#      render, write EXR+PNG, hash). Everything else is the farm: process start, pipes, journal, re-hash on resume.
+#   2. throughput: 2 workers x 1 thread against 1 worker x 2 threads (frames per minute, same frames).
+#   3. assembly: the time `resume` takes to make the H.264 video of the finished job.
+# Usage: scripts/bench-farm.sh [path/to/bulbfarm]   (default: build/app/bulbfarm)
+# Env:   BENCH_FRAMES (default 60), BENCH_WIDTH/BENCH_HEIGHT (default 320x180), BENCH_SAMPLES (default 4).
+set -euo pipefail
+
+here="$(cd "$(dirname "$0")/.." && pwd)"
+bulbfarm="${1:-$here/build/app/bulbfarm}"
+[[ -n "${1:-}" || -x "$bulbfarm" ]] || bulbfarm="$here/build/bulbfarm"
+[[ -x "$bulbfarm" ]] || { echo "bench-farm: no bulbfarm binary at $bulbfarm (build first, or pass its path)" >&2; exit 2; }
+frames="${BENCH_FRAMES:-60}"
+width="${BENCH_WIDTH:-320}"
+height="${BENCH_HEIGHT:-180}"
+samples="${BENCH_SAMPLES:-4}"
+last=$((frames - 1))
+
+work="$(mktemp -d "${TMPDIR:-/tmp}/bench-farm-XXXXXX")"
+trap 'rm -rf "$work"' EXIT
+
+cat >"$work/bench.json" <<EOF
+{
+  "version": 1,
+  "output": {"width": $width, "height": $height, "samples": $samples, "fps": 30, "frames": [0, $last], "name": "bench"},
+  "camera": {"position": [0, 0.4, -2.8], "target": [0, 0, 0], "up": [0, 1, 0], "fov": 40},
+  "objects": [{"type": "mandelbulb", "power": 8, "iterations": 12}],
+  "lights": [{"type": "directional", "direction": [-0.5, -1, 0.5], "intensity": 2, "shadows": true}],
+  "tracks": [
+    {"path": "/camera/position", "keys": [{"frame": 0, "value": [0, 0.4, -2.8]}, {"frame": $last, "value": [1.6, 0.8, -2.0]}]}
+  ]
+}
+EOF
+
+now() { date +%s.%N; }
+sum_field() { grep -h "\"$2\"" "$1"/records/*.json | sed 's/.*: *//; s/,$//' | awk '{s += $1} END {printf "%.3f", s}'; }
+
+# run NAME WORKERS THREADS -> prints the wall seconds
+run_job() {
+  local start end
+  start=$(now)
+  "$bulbfarm" run "$work/bench.json" --job "$work/$1" --workers "$2" --threads-per-worker "$3" --no-video \
+    >"$work/$1.out" 2>&1 || { cat "$work/$1.out" >&2; exit 1; }
+  end=$(now)
+  awk -v a="$start" -v b="$end" 'BEGIN {printf "%.3f", b - a}'
+}
+
+echo "bench-farm: $frames frames of ${width}x${height}, $samples spp, on $(nproc) cores ($bulbfarm)"
+wall_1x1=$(run_job w1t1 1 1)
+wall_2x1=$(run_job w2t1 2 1)
+wall_1x2=$(run_job w1t2 1 2)
+render_1x1=$(sum_field "$work/w1t1" render_seconds)
+attempt_1x1=$(sum_field "$work/w1t1" total_seconds)
+render_2x1=$(sum_field "$work/w2t1" render_seconds)
+
+start=$(now)
+"$bulbfarm" resume "$work/w1t1" >"$work/video.out" 2>&1 || { cat "$work/video.out" >&2; exit 1; }
+video=$(awk -v a="$start" -v b="$(now)" 'BEGIN {printf "%.3f", b - a}')
+
+awk -v n="$frames" -v w11="$wall_1x1" -v w21="$wall_2x1" -v w12="$wall_1x2" -v r11="$render_1x1" \
+    -v a11="$attempt_1x1" -v r21="$render_2x1" -v v="$video" 'BEGIN {
+  printf "1 worker x 1 thread : wall %7.2f s, sum of render times %7.2f s, sum of whole attempts %7.2f s\n", w11, r11, a11
+  printf "  farm overhead     : wall / render = %.3f, wall / attempts = %.3f, %.1f ms per frame beyond rendering\n", \
+         w11 / r11, w11 / a11, (w11 - r11) * 1000 / n
+  printf "2 workers x 1 thread: wall %7.2f s (%.1f frames/min), sum of render times %.2f s\n", w21, n * 60 / w21, r21
+  printf "1 worker x 2 threads: wall %7.2f s (%.1f frames/min)\n", w12, n * 60 / w12
+  printf "  throughput ratio (2x1 over 1x2): %.3f\n", w12 / w21
+  printf "  2 workers: wall x 2 / render = %.3f\n", w21 * 2 / r21
+  printf "video assembly (resume, H.264, %d frames): %.2f s\n", n, v
+}'

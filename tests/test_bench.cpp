@@ -1,0 +1,133 @@
+// Smoke test of the benchmark: both front ends run it in --quick mode at a tiny size and print a JSON report
+// with every field filled and sane. No timing assertions: only that the figures exist and are consistent.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "renderer/render/benchmark.h"
+#include "renderer/render/renderer.h"
+#include "support/test_support.h"
+
+namespace bulbfarm {
+namespace {
+
+using nlohmann::json;
+
+void expect_positive(const json& j, const std::string& key) {
+  ASSERT_TRUE(j.contains(key)) << "missing " << key << " in " << j.dump();
+  ASSERT_TRUE(j[key].is_number()) << key;
+  const double v = j[key].get<double>();
+  EXPECT_TRUE(std::isfinite(v) && v > 0) << key << " = " << v;
+}
+
+void check_render_block(const json& r) {
+  for (const char* key :
+       {"seconds", "mpix_per_s", "rays", "de_evaluations", "de_iterations", "primary_de_iterations",
+        "lane_slots", "de_evaluations_per_s", "de_iterations_per_s", "de_iterations_per_evaluation",
+        "primary_de_iterations_per_s", "lane_utilisation", "share_of_ceiling"})
+    expect_positive(r, key);
+  EXPECT_EQ(r["rays"].get<int>(), 64 * 36);  // 1 spp at the bench size
+  EXPECT_LE(r["lane_utilisation"].get<double>(), 1.0);
+  EXPECT_LE(r["primary_de_iterations"].get<double>(), r["de_iterations"].get<double>());
+  EXPECT_GE(r["lane_slots"].get<double>(), r["de_evaluations"].get<double>());
+}
+
+void check_report(const json& j) {
+  EXPECT_EQ(j["width"].get<int>(), 64);
+  EXPECT_EQ(j["height"].get<int>(), 36);
+  EXPECT_EQ(j["samples"].get<int>(), 1);
+  EXPECT_EQ(j["quick"].get<bool>(), true);
+  EXPECT_EQ(j["simd_target"].get<std::string>(), best_simd_target());
+  EXPECT_EQ(j["flops_per_de_iteration"].get<int>(), kFlopsPerBulbIteration);
+  expect_positive(j, "threads");
+  expect_positive(j, "lanes_f32");
+  ASSERT_TRUE(j["build"].is_string());
+
+  check_render_block(j["render"]);
+  check_render_block(j["primary_only"]);
+  // Turning off AO and shadow rays can only remove DE work, never primary-ray work.
+  EXPECT_LT(j["primary_only"]["de_evaluations"].get<double>(), j["render"]["de_evaluations"].get<double>());
+  EXPECT_EQ(j["primary_only"]["primary_de_iterations"], j["render"]["primary_de_iterations"]);
+
+  const json& c = j["ceiling"];
+  for (const char* key : {"lanes_f32", "rounds", "threads", "flops_per_s_1_thread", "flops_per_s_all_threads",
+                          "de_iterations_per_s_1_thread", "de_iterations_per_s_all_threads"})
+    expect_positive(c, key);
+  EXPECT_NEAR(c["de_iterations_per_s_all_threads"].get<double>() * kFlopsPerBulbIteration,
+              c["flops_per_s_all_threads"].get<double>(), 1e-6 * c["flops_per_s_all_threads"].get<double>());
+
+  const json& sv = j["simd_vs_scalar"];
+  expect_positive(sv, "scalar_seconds");
+  ASSERT_TRUE(sv["targets"].is_array());
+  EXPECT_EQ(sv["targets"].size() + 1, available_simd_targets().size());  // every target but scalar itself
+  for (const json& t : sv["targets"]) {
+    expect_positive(t, "seconds");
+    expect_positive(t, "ratio");
+    expect_positive(t, "lanes_f32");
+    EXPECT_TRUE(t["identical_pixels"].get<bool>()) << t["target"];  // the bitwise-identity promise
+  }
+  for (const char* key : {"seconds_1_thread", "seconds_2_threads", "ratio", "fma_ratio"})
+    expect_positive(j["thread_scaling"], key);
+
+  ASSERT_TRUE(j["targets"].is_array());
+  for (const json& t : j["targets"]) {
+    EXPECT_TRUE(t["name"].is_string());
+    EXPECT_TRUE(t["pass"].is_boolean());
+    expect_positive(t, "target");
+    const double v = t["value"].get<double>(), target = t["target"].get<double>();
+    EXPECT_EQ(t["pass"].get<bool>(), t["op"] == ">=" ? v >= target : v <= target) << t.dump();
+  }
+}
+
+TEST(Bench, CliQuickJsonHasEveryField) {
+  const test::CommandResult r = test::bulbfarm("bench --json --quick --width 64 --height 36");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  check_report(j);
+  // From the CLI the peak-RSS child is bulbfarm itself; in quick mode it renders at the bench size.
+  const json& rss = j["peak_rss"];
+  ASSERT_TRUE(rss.is_object()) << j.dump();
+  expect_positive(rss, "megabytes");
+  EXPECT_EQ(rss["width"].get<int>(), 64);
+  EXPECT_EQ(j["targets"].size(), 4u);
+}
+
+TEST(Bench, CliTextReportShowsTargets) {
+  const test::CommandResult r = test::bulbfarm("bench --quick --width 64 --height 36");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* text : {"Mpix/s", "FMA ceiling", "SIMD vs scalar", "Peak RSS", "Targets:"})
+    EXPECT_NE(r.out.find(text), std::string::npos) << text << " not in:\n" << r.out;
+  EXPECT_TRUE(r.out.find("PASS") != std::string::npos || r.out.find("MISS") != std::string::npos);
+}
+
+TEST(Bench, LibraryWithoutChildSkipsRss) {
+  BenchOptions o;
+  o.quick = true;
+  o.width = 64;
+  o.height = 36;
+  const json j = json::parse(run_benchmark(o).dump());
+  check_report(j);
+  EXPECT_TRUE(j["peak_rss"].is_null());
+  EXPECT_EQ(j["targets"].size(), 3u);
+}
+
+TEST(Bench, BadSceneIsBadInput) {
+  const test::CommandResult r = test::bulbfarm("bench --quick --scene /nonexistent/scene.json");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+}
+
+TEST(Bench, FmaCeilingCountsFlops) {
+  const FmaMeasurement one = measure_fma("auto", 1, 4096);
+  EXPECT_EQ(one.target, fma_targets().front().name);
+  EXPECT_DOUBLE_EQ(one.flops, 2.0 * 12 * one.lanes_f32 * 4096);
+  EXPECT_GT(one.flops_per_second, 0);
+  const FmaMeasurement two = measure_fma("auto", 2, 4096);
+  EXPECT_DOUBLE_EQ(two.flops, 2 * one.flops);
+  EXPECT_THROW(measure_fma("NOT_A_TARGET", 1, 16), Error);
+}
+
+}  // namespace
+}  // namespace bulbfarm

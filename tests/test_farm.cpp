@@ -1,0 +1,382 @@
+// The local farm end to end, through the real bulbfarm binary and real worker processes: identical hashes
+// for any worker count, killed and hung workers, SIGTERM and resume, corruption found by hash, a frame
+// that always fails, a changed timeline refused, status and the one-shot worker.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <thread>
+
+#include "farm/journal.h"
+#include "renderer/scene/json_doc.h"
+#include "tests/support/test_support.h"
+
+namespace bulbfarm {
+namespace {
+
+namespace fs = std::filesystem;
+using test::quote;
+
+const std::string kTimeline = std::string(BULBFARM_TEST_DATA) + "/farm/small.json";  // frames 0-5, 48x32
+
+// `bulbfarm run` on the small timeline into `job`, without video (video has its own tests).
+test::CommandResult run_farm(const std::string& job, const std::string& extra = "",
+                             const std::string& env = "") {
+  return test::run(env + (env.empty() ? "" : " ") + quote(BULBFARM_EXE) + " run " + quote(kTimeline) +
+                   " --job " + quote(job) + " --no-video " + extra);
+}
+
+std::string hashes(const std::string& job) {
+  const auto r = test::bulbfarm("hashes " + quote(job));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return r.out;
+}
+
+std::vector<Json> events(const std::string& job, const std::string& name) {
+  std::vector<Json> out;
+  for (const Json& e : farm::read_journal(job + "/journal.jsonl"))
+    if (e.value("event", "") == name) out.push_back(e);
+  return out;
+}
+
+// Frames that reached frame_done after the last job_started/job_resumed.
+std::vector<int> frames_done_in_last_run(const std::string& job) {
+  std::vector<int> done;
+  for (const Json& e : farm::read_journal(job + "/journal.jsonl")) {
+    const std::string name = e.value("event", "");
+    if (name == "job_started" || name == "job_resumed") done.clear();
+    if (name == "frame_done") done.push_back(e["frame"].get<int>());
+  }
+  std::sort(done.begin(), done.end());
+  return done;
+}
+
+// A clean reference run, once per test process.
+const std::string& clean_hashes() {
+  static const std::string text = [] {
+    test::TempDir dir;
+    const auto r = run_farm(dir.file("job"), "--workers 1");
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    return hashes(dir.file("job"));
+  }();
+  return text;
+}
+
+// The farm in the background (to signal it while it runs); stdout/stderr go to files in `dir`.
+pid_t spawn_farm(const std::string& job, const std::string& extra, const std::string& env,
+                 const std::string& dir) {
+  const std::string command = "exec env " + env + " " + quote(BULBFARM_EXE) + " run " + quote(kTimeline) +
+                              " --job " + quote(job) + " --no-video " + extra + " >" + quote(dir + "/out") +
+                              " 2>" + quote(dir + "/err") + " </dev/null";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// Polls until `ready` holds (true) or 60 s pass (false).
+bool wait_until(const std::function<bool()>& ready) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (ready()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
+// The pid of the worker that started `frame` (attempt), from the journal; 0 if not yet.
+int worker_on(const std::string& job, int frame, int attempt) {
+  for (const Json& e : events(job, "frame_started"))
+    if (e["frame"] == frame && e["attempt"] == attempt) return e["pid"].get<int>();
+  return 0;
+}
+
+TEST(Farm, OneAndTwoWorkersGiveIdenticalHashes) {
+  test::TempDir dir;
+  const auto two = run_farm(dir.file("two"), "--workers 2");
+  ASSERT_EQ(two.exit_code, 0) << two.out << two.err;
+  const std::string h = hashes(dir.file("two"));
+  EXPECT_EQ(std::count(h.begin(), h.end(), '\n'), 6);
+  EXPECT_NE(h.find("small.0000.exr "), std::string::npos) << h;
+  EXPECT_NE(h.find("small.0005.exr "), std::string::npos) << h;
+  EXPECT_EQ(h, clean_hashes());
+  // Two workers really ran.
+  EXPECT_EQ(events(dir.file("two"), "worker_started").size(), 2u);
+  for (int f = 0; f <= 5; ++f) {
+    char name[64];
+    std::snprintf(name, sizeof name, "/small.%04d", f);
+    EXPECT_TRUE(fs::exists(dir.file("two") + "/frames" + name + ".exr"));
+    EXPECT_TRUE(fs::exists(dir.file("two") + "/frames" + name + ".png"));
+    EXPECT_TRUE(fs::exists(dir.file("two") + "/records" + name + ".json"));
+    EXPECT_TRUE(fs::exists(dir.file("two") + "/logs" + name + ".attempt-1.log"));
+  }
+  const Json record = Json::parse(test::read_file(dir.file("two") + "/records/small.0003.json"));
+  EXPECT_EQ(record["attempts"], 1);
+  EXPECT_GT(record["de_evaluations"].get<uint64_t>(), 0u);
+  EXPECT_GT(record["peak_rss_kb"].get<uint64_t>(), 0u);
+  EXPECT_FALSE(record["build"].get<std::string>().empty());
+  // Running it again renders nothing.
+  const auto again = run_farm(dir.file("two"), "--workers 2");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_TRUE(frames_done_in_last_run(dir.file("two")).empty());
+  EXPECT_NE(again.out.find("6 done, 0 to render"), std::string::npos) << again.out;
+}
+
+TEST(Farm, WorkerThatKillsItselfMidFrameIsReplacedAndTheFrameRetried) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  const auto r = run_farm(job, "--workers 2", "BULBFARM_FAULT=crash-frame=2:attempt=1");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(hashes(job), clean_hashes());
+  const auto failed = events(job, "attempt_failed");
+  ASSERT_EQ(failed.size(), 1u);
+  EXPECT_EQ(failed[0]["frame"], 2);
+  EXPECT_NE(failed[0]["reason"].get<std::string>().find("SIGKILL"), std::string::npos) << failed[0].dump();
+  EXPECT_EQ(events(job, "worker_replaced").size(), 1u);
+  EXPECT_EQ(Json::parse(test::read_file(job + "/records/small.0002.json"))["attempts"], 2);
+  // The dead attempt's log was closed by the scheduler with the cause.
+  EXPECT_NE(test::read_file(job + "/logs/small.0002.attempt-1.log").find("SIGKILL"), std::string::npos);
+}
+
+TEST(Farm, WorkerKilledFromOutsideWithSigkillLosesOnlyItsAttempt) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  const pid_t farm =
+      spawn_farm(job, "--workers 2", "BULBFARM_FAULT=slow-frame=1:attempt=1:seconds=60", dir.path());
+  int worker = 0;
+  ASSERT_TRUE(wait_until([&] { return (worker = worker_on(job, 1, 1)) > 0; }))
+      << test::read_file(dir.file("err"));
+  // Let it get into the frame (it sleeps inside the attempt), then kill it like a crash would.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(::kill(worker, SIGKILL), 0);
+  ASSERT_EQ(wait_exit(farm), 0) << test::read_file(dir.file("err"));
+  EXPECT_EQ(hashes(job), clean_hashes());
+  const auto failed = events(job, "attempt_failed");
+  ASSERT_EQ(failed.size(), 1u);
+  EXPECT_EQ(failed[0]["frame"], 1);
+  const auto replaced = events(job, "worker_replaced");
+  ASSERT_EQ(replaced.size(), 1u);
+  EXPECT_EQ(replaced[0]["old_pid"], worker);
+}
+
+TEST(Farm, SigtermThenRunAgainRendersOnlyTheMissingFrames) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  // One worker takes frames in order; frame 3 is slow, so frames 0-2 are done when the farm is stopped.
+  const pid_t farm = spawn_farm(job, "--workers 1", "BULBFARM_FAULT=slow-frame=3:seconds=60", dir.path());
+  ASSERT_TRUE(wait_until([&] { return worker_on(job, 3, 1) > 0; })) << test::read_file(dir.file("err"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(::kill(farm, SIGTERM), 0);
+  EXPECT_EQ(wait_exit(farm), 130);
+  EXPECT_NE(test::read_file(dir.file("err")).find("interrupted by SIGTERM"), std::string::npos)
+      << test::read_file(dir.file("err"));
+  const auto interrupted = events(job, "job_interrupted");
+  ASSERT_EQ(interrupted.size(), 1u);
+  EXPECT_EQ(interrupted[0]["not_done"], Json::array({3, 4, 5}));
+  // Nothing partial under a final name, no temporary files left.
+  EXPECT_FALSE(fs::exists(job + "/frames/small.0003.exr"));
+  EXPECT_FALSE(fs::exists(job + "/records/small.0003.json"));
+  for (const char* sub : {"/frames", "/records", "/logs"})
+    for (const auto& e : fs::directory_iterator(job + sub)) {
+      const std::string name = e.path().filename().string();
+      EXPECT_EQ(name.find(".tmp-"), std::string::npos) << name;
+      EXPECT_EQ(name.find(".part"), std::string::npos) << name;
+    }
+
+  const auto again = run_farm(job, "--workers 2");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const auto resumed = events(job, "job_resumed");
+  ASSERT_EQ(resumed.size(), 1u);
+  EXPECT_EQ(resumed[0]["to_render"], Json::array({3, 4, 5}));
+  EXPECT_EQ(frames_done_in_last_run(job), std::vector<int>({3, 4, 5}));
+  EXPECT_EQ(hashes(job), clean_hashes());
+  // The interrupted attempt keeps its log; the rerun used the next attempt number.
+  EXPECT_TRUE(fs::exists(job + "/logs/small.0003.attempt-1.log"));
+  EXPECT_EQ(Json::parse(test::read_file(job + "/records/small.0003.json"))["attempts"], 2);
+}
+
+TEST(Farm, CorruptedFrameIsFoundByVerifyAndOnlyItIsRerendered) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  ASSERT_EQ(run_farm(job, "--workers 2").exit_code, 0);
+  ASSERT_EQ(test::bulbfarm("verify " + quote(job)).exit_code, 0);
+
+  // Flip bytes at the end of frame 2's EXR (pixel data), truncate frame 4's, delete frame 5's PNG.
+  const std::string exr2 = job + "/frames/small.0002.exr";
+  std::string bytes = test::read_file(exr2);
+  for (size_t i = bytes.size() - 40; i < bytes.size() - 8; ++i) bytes[i] = static_cast<char>(bytes[i] ^ 0x5a);
+  test::write_file(exr2, bytes);
+  const std::string exr4 = job + "/frames/small.0004.exr";
+  fs::resize_file(exr4, fs::file_size(exr4) / 2);
+  fs::remove(job + "/frames/small.0005.png");
+
+  const auto verify = test::bulbfarm("verify " + quote(job));
+  EXPECT_EQ(verify.exit_code, 3) << verify.out << verify.err;
+  EXPECT_NE(verify.out.find("small.0002.exr"), std::string::npos) << verify.out;
+  EXPECT_NE(verify.out.find("small.0004.exr"), std::string::npos) << verify.out;
+  EXPECT_NE(verify.out.find("small.0005.exr: PNG missing"), std::string::npos) << verify.out;
+  EXPECT_EQ(verify.out.find("small.0003.exr"), std::string::npos) << verify.out;
+  EXPECT_NE(verify.err.find("frame(s) 2, 4-5"), std::string::npos) << verify.err;
+
+  const auto resume = test::bulbfarm("resume " + quote(job) + " --no-video");
+  ASSERT_EQ(resume.exit_code, 0) << resume.err;
+  const auto resumed = events(job, "job_resumed");
+  ASSERT_EQ(resumed.size(), 1u);
+  EXPECT_EQ(resumed[0]["to_render"], Json::array({2, 4, 5}));
+  EXPECT_EQ(resumed[0]["redo"].size(), 3u);
+  EXPECT_EQ(frames_done_in_last_run(job), std::vector<int>({2, 4, 5}));
+  EXPECT_EQ(test::bulbfarm("verify " + quote(job)).exit_code, 0);
+  EXPECT_EQ(hashes(job), clean_hashes());
+}
+
+TEST(Farm, FrameThatAlwaysFailsIsReportedAfterItsAttemptsWhileTheRestCompletes) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  const auto r = run_farm(job, "--workers 2 --retries 2", "BULBFARM_FAULT=fail-frame=3");
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_NE(r.err.find("1 frame(s) failed after 3 attempt(s)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("frame 3: log " + job + "/logs/small.0003.attempt-3.log"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no video"), std::string::npos) << r.err;
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    const std::string log =
+        test::read_file(job + "/logs/small.0003.attempt-" + std::to_string(attempt) + ".log");
+    EXPECT_NE(log.find("injected failure"), std::string::npos) << log;
+  }
+  EXPECT_FALSE(fs::exists(job + "/logs/small.0003.attempt-4.log"));
+  for (int f : {0, 1, 2, 4, 5})
+    EXPECT_TRUE(fs::exists(job + "/records/small.000" + std::to_string(f) + ".json"));
+  EXPECT_FALSE(fs::exists(job + "/records/small.0003.json"));
+  const auto failed = events(job, "frame_failed");
+  ASSERT_EQ(failed.size(), 1u);
+  EXPECT_EQ(failed[0]["frame"], 3);
+  EXPECT_EQ(failed[0]["attempts"], 3);
+
+  const auto status = test::bulbfarm("status " + quote(job));
+  EXPECT_EQ(status.exit_code, 0) << status.err;
+  EXPECT_NE(status.out.find("5 done, 1 failed, 0 not done"), std::string::npos) << status.out;
+  EXPECT_NE(status.out.find("frame 3 after 3 attempt(s)"), std::string::npos) << status.out;
+
+  // Without the fault, resume retries only frame 3 (attempt numbers continue).
+  const auto resume = test::bulbfarm("resume " + quote(job) + " --no-video");
+  ASSERT_EQ(resume.exit_code, 0) << resume.err;
+  EXPECT_EQ(frames_done_in_last_run(job), std::vector<int>({3}));
+  EXPECT_EQ(Json::parse(test::read_file(job + "/records/small.0003.json"))["attempts"], 4);
+  EXPECT_EQ(hashes(job), clean_hashes());
+}
+
+TEST(Farm, FramePastItsTimeoutIsKilledAndRetried) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  const auto r =
+      run_farm(job, "--workers 1 --frame-timeout 2", "BULBFARM_FAULT=slow-frame=1:attempt=1:seconds=60");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto failed = events(job, "attempt_failed");
+  ASSERT_EQ(failed.size(), 1u);
+  EXPECT_NE(failed[0]["reason"].get<std::string>().find("timeout"), std::string::npos) << failed[0].dump();
+  EXPECT_EQ(hashes(job), clean_hashes());
+}
+
+TEST(Farm, WorkerWhoseHeartbeatStopsIsKilledAndTheFrameRetried) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  const auto r = run_farm(job, "--workers 2 --heartbeat-timeout 2", "BULBFARM_FAULT=hang-frame=4:attempt=1");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto failed = events(job, "attempt_failed");
+  ASSERT_EQ(failed.size(), 1u);
+  EXPECT_EQ(failed[0]["frame"], 4);
+  EXPECT_NE(failed[0]["reason"].get<std::string>().find("no heartbeat"), std::string::npos)
+      << failed[0].dump();
+  EXPECT_EQ(hashes(job), clean_hashes());
+}
+
+TEST(Farm, ChangedTimelineIsRefusedWithWhatChanged) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  const std::string timeline = dir.file("t.json");
+  Json doc = Json::parse(test::read_file(kTimeline));
+  test::write_file(timeline, doc.dump(2));
+  const auto first =
+      test::bulbfarm("run " + quote(timeline) + " --job " + quote(job) + " --no-video --frames 0-1");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+
+  doc["output"]["width"] = 64;
+  doc["tracks"][0]["keys"][1]["value"] = Json::array({1, 1, -2});
+  test::write_file(timeline, doc.dump(2));
+  const auto r = test::bulbfarm("run " + quote(timeline) + " --job " + quote(job) + " --no-video");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("different timeline"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/output/width: 48 -> 64"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("track /camera/position: /keys/1/value: [1.2,0.4,-2.6] -> [1,1,-2]"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--job NEWDIR"), std::string::npos) << r.err;
+  // The job itself is untouched and still verifies; resume uses its frozen copy.
+  EXPECT_EQ(test::bulbfarm("verify " + quote(job)).exit_code, 0);
+  EXPECT_EQ(test::bulbfarm("resume " + quote(job) + " --no-video").exit_code, 0);
+}
+
+TEST(Farm, FrameStepSelectsFramesAndBadRangesAreUsageErrors) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  const auto r = run_farm(job, "--workers 2 --frames 1-5x2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(frames_done_in_last_run(job), std::vector<int>({1, 3, 5}));
+  EXPECT_FALSE(fs::exists(job + "/records/small.0002.json"));
+  // Widening the selection later renders only the new frames; hashes agree with the clean run.
+  ASSERT_EQ(run_farm(job, "--workers 2 --frames 0-5").exit_code, 0);
+  EXPECT_EQ(frames_done_in_last_run(job), std::vector<int>({0, 2, 4}));
+  EXPECT_EQ(hashes(job), clean_hashes());
+
+  const auto backwards = run_farm(dir.file("other"), "--frames 5-2");
+  EXPECT_EQ(backwards.exit_code, 2);
+  EXPECT_NE(backwards.err.find("bad frame range"), std::string::npos) << backwards.err;
+  const auto outside = run_farm(dir.file("other"), "--frames 0-9");
+  EXPECT_EQ(outside.exit_code, 2);
+  EXPECT_NE(outside.err.find("outside the timeline"), std::string::npos) << outside.err;
+}
+
+TEST(Farm, UnwritableJobDirectoryIsAClearError) {
+  test::TempDir dir;
+  test::write_file(dir.file("file"), "not a directory");
+  const auto r = run_farm(dir.file("file") + "/job");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("cannot create directory"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("hint:"), std::string::npos) << r.err;
+}
+
+TEST(Farm, ResumeOfSomethingThatIsNotAJobIsABadInput) {
+  test::TempDir dir;
+  const auto r = test::bulbfarm("resume " + quote(dir.path()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not a job directory"), std::string::npos) << r.err;
+  EXPECT_EQ(test::bulbfarm("status " + quote(dir.file("none"))).exit_code, 2);
+}
+
+TEST(Farm, OneShotWorkerRendersTheSameFrameAsTheFarm) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  ASSERT_EQ(run_farm(job, "--workers 2").exit_code, 0);
+  fs::remove(job + "/records/small.0004.json");
+  const auto once = test::bulbfarm("worker --job " + quote(job) + " --frame 4");
+  ASSERT_EQ(once.exit_code, 0) << once.err;
+  EXPECT_EQ(Json::parse(once.out)["attempts"], 2);
+  EXPECT_EQ(hashes(job), clean_hashes());
+  const auto again = test::bulbfarm("worker --job " + quote(job) + " --frame 4");
+  EXPECT_EQ(again.exit_code, 0);
+  EXPECT_NE(again.err.find("already done"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace bulbfarm
