@@ -141,6 +141,7 @@ FrameRecord render_and_publish_frame(const Job& job, int frame, int attempt,
 
   RenderOptions render_options;
   render_options.threads = options.threads;
+  render_options.progress = [&](double f) { progress(0.9 * f); };  // rendering is the first 90% of an attempt
   RenderStats stats;
   const auto render_start = Clock::now();
   const Film film = render_frame(scene, frame, render_options, &stats);

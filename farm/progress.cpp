@@ -96,16 +96,9 @@ void ProgressView::draw(const std::vector<WorkerView>& workers, bool force) {
     if (w.frame < 0) {
       std::fprintf(out_, "  worker %d (pid %d): idle\n", w.index, w.pid);
     } else {
-      // The renderer reports no progress inside a frame; estimate it from the mean frame time so far.
+      // Rendering is the first 90% of an attempt (the renderer reports tiles done); then files are written.
       std::string phase = "writing files";
-      if (w.fraction < 0.9) {
-        phase = "rendering";
-        if (done_this_run_ > 0) {
-          const double mean = seconds_this_run_ / done_this_run_;
-          const int percent = static_cast<int>(std::min(0.99, w.seconds / std::max(mean, 1e-3)) * 100);
-          phase += " ~" + std::to_string(percent) + "%";
-        }
-      }
+      if (w.fraction < 0.9) phase = "rendering " + std::to_string(static_cast<int>(w.fraction / 0.9 * 100)) + "%";
       std::fprintf(out_, "  worker %d (pid %d): frame %d, attempt %d, %s, %s\n", w.index, w.pid, w.frame,
                    w.attempt, format_duration(w.seconds).c_str(), phase.c_str());
     }

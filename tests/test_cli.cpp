@@ -41,7 +41,9 @@ TEST(Cli, BadScenesExitTwoNamingFileLineColumnAndField) {
       const CommandResult r = bulbfarm(cmd);
       EXPECT_EQ(r.exit_code, 2) << cmd << "\n" << r.err;
       EXPECT_NE(r.err.find(path + ":" + c.where + ": error: "), std::string::npos) << r.err;
-      if (*c.field) EXPECT_NE(r.err.find(std::string("at ") + c.field + ":"), std::string::npos) << r.err;
+      if (*c.field) {
+        EXPECT_NE(r.err.find(std::string("at ") + c.field + ":"), std::string::npos) << r.err;
+      }
       EXPECT_NE(r.err.find(c.words), std::string::npos) << r.err;
       EXPECT_EQ(r.err.find("terminate"), std::string::npos) << "no crash: " << r.err;
     }

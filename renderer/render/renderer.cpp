@@ -4,6 +4,7 @@
 #include "renderer/render/renderer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -408,15 +409,20 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   std::mutex counters_mutex;
   KernelCounters total;
+  const int tile_count = tiles_x * tiles_y;
+  const int report_every = std::max(1, tile_count / 50);
+  std::atomic<int> tiles_done{0};
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& range) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const tbb::blocked_range<int>& range) {
       KernelCounters local;
       for (int tile = range.begin(); tile != range.end(); ++tile) {
         const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
         if (f.use_double) render_tile<double>(scene, f, kernel, frame, x0, y0, film, local);
         else render_tile<float>(scene, f, kernel, frame, x0, y0, film, local);
+        const int done = tiles_done.fetch_add(1) + 1;
+        if (options.progress && done % report_every == 0) options.progress(static_cast<double>(done) / tile_count);
       }
       std::lock_guard lock(counters_mutex);
       total.add(local);  // integer sums: order does not matter

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,9 @@ namespace bulbfarm {
 struct RenderOptions {
   int threads = 0;            // 0: all cores
   std::string simd = "auto";  // "auto", "scalar", or a Highway target name ("SSE4", "AVX2", "AVX3", ...)
+  // Called with the fraction of tiles done (about every 2%), from whichever render thread finished the
+  // tile: it must be thread-safe. Never affects pixels.
+  std::function<void(double)> progress;
 };
 
 struct RenderStats {
