@@ -204,10 +204,11 @@ TEST(SceneJson, StillIsThePaperFigureSetUp) {
 }
 
 TEST(SceneJson, TimelineKeysAreAcceptedAndIgnored) {
-  const Scene s = from_text(R"({"version": 1, "tracks": [{"path": "/x"}], "zoom": {"a": 1},
+  const Scene s = from_text(R"({"version": 1, "tracks": [{"path": "/x"}], "zoom": {"a": 1}, "orbit": {},
                                 "objects": [{"type": "sphere"}]})");
   EXPECT_EQ(std::string(kTimelineKeys[0]), "version");
-  EXPECT_EQ(kTimelineKeys[3], nullptr);
+  EXPECT_EQ(std::string(kTimelineKeys[3]), "orbit");
+  EXPECT_EQ(kTimelineKeys[4], nullptr);
   EXPECT_EQ(s.objects.size(), 1u);
 }
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "renderer/render/film.h"
@@ -13,6 +14,9 @@
 namespace bulbfarm {
 
 struct RenderOptions {
+  RenderOptions() = default;
+  RenderOptions(int threads_, std::string simd_ = "auto") : threads(threads_), simd(std::move(simd_)) {}
+
   int threads = 0;            // 0: all cores
   std::string simd = "auto";  // "auto", "scalar", or a Highway target name ("SSE4", "AVX2", "AVX3", ...)
   // Called with the fraction of tiles done (about every 2%), from whichever render thread finished the
