@@ -53,9 +53,11 @@ void add_render_commands(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* render = app.add_subcommand("render", "Render one frame of a scene or timeline to an EXR or PNG");
   render->add_option("file", args->file, "Scene or timeline JSON")->required();
-  render->add_option("--frame", args->frame, "Frame number (default: the first frame)")->check(CLI::NonNegativeNumber);
+  render->add_option("--frame", args->frame, "Frame number (default: the first frame)")
+      ->check(CLI::NonNegativeNumber);
   render->add_option("--out", args->out, "Output image: .exr (scene-linear, passes) or .png (display)");
-  render->add_option("--threads", args->threads, "Render threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  render->add_option("--threads", args->threads, "Render threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
   render->add_option("--width", args->width, "Override output.width")->check(CLI::Range(1, 16384));
   render->add_option("--height", args->height, "Override output.height")->check(CLI::Range(1, 16384));
   render->add_option("--samples", args->samples, "Override output.samples")->check(CLI::Range(1, 1024));

@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", [] {
     std::string targets;
     for (const auto& t : bulbfarm::available_simd_targets()) targets += (targets.empty() ? "" : " ") + t;
-    return "bulbfarm " + bulbfarm::version() + "\nsimd: " + bulbfarm::best_simd_target() + " (available: " + targets +
+    return "bulbfarm " + bulbfarm::version() + "\nsimd: " + bulbfarm::best_simd_target() +
+           " (available: " + targets +
            ")\nbuild: " + bulbfarm::build_fingerprint(bulbfarm::best_simd_target(), "auto");
   });
   bulbfarm::cli::add_render_commands(app);

@@ -5,7 +5,7 @@
 #include <sys/statvfs.h>
 #include <unistd.h>
 
-#include <array>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -13,6 +13,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <OpenImageIO/hash.h>
 
 namespace bulbfarm::farm {
 
@@ -25,9 +27,7 @@ const char* const kWritableHint =
     "with "
     "'bulbfarm resume DIR' once it is";
 
-std::string errno_text(int err) {
-  return std::strerror(err);
-}
+std::string errno_text(int err) { return std::strerror(err); }
 
 void write_all(int fd, const std::string& data, const std::string& path) {
   size_t done = 0;
@@ -47,78 +47,6 @@ void fsync_directory(const std::string& dir) {
   ::fsync(fd);
   ::close(fd);
 }
-
-// SHA-1 as specified in FIPS 180-4, section 6.1.
-class Sha1 {
- public:
-  void update(const unsigned char* data, size_t size) {
-    for (size_t i = 0; i < size; ++i) {
-      block_[block_used_++] = data[i];
-      if (block_used_ == 64) {
-        compress();
-        block_used_ = 0;
-      }
-    }
-    length_bits_ += static_cast<uint64_t>(size) * 8;
-  }
-  std::string hex() {
-    const uint64_t length = length_bits_;
-    const unsigned char one = 0x80, zero = 0;
-    update(&one, 1);
-    while (block_used_ != 56) update(&zero, 1);
-    unsigned char tail[8];
-    for (int i = 0; i < 8; ++i) tail[i] = static_cast<unsigned char>(length >> (56 - 8 * i));
-    update(tail, 8);
-    static const char* const kDigits = "0123456789abcdef";
-    std::string out;
-    for (uint32_t word : state_)
-      for (int shift = 28; shift >= 0; shift -= 4) out += kDigits[(word >> shift) & 0xf];
-    return out;
-  }
-
- private:
-  static uint32_t rotl(uint32_t x, int n) { return (x << n) | (x >> (32 - n)); }
-  void compress() {
-    uint32_t w[80];
-    for (int t = 0; t < 16; ++t)
-      w[t] = (uint32_t(block_[4 * t]) << 24) | (uint32_t(block_[4 * t + 1]) << 16) |
-             (uint32_t(block_[4 * t + 2]) << 8) | uint32_t(block_[4 * t + 3]);
-    for (int t = 16; t < 80; ++t) w[t] = rotl(w[t - 3] ^ w[t - 8] ^ w[t - 14] ^ w[t - 16], 1);
-    uint32_t a = state_[0], b = state_[1], c = state_[2], d = state_[3], e = state_[4];
-    for (int t = 0; t < 80; ++t) {
-      uint32_t f, k;
-      if (t < 20) {
-        f = (b & c) | (~b & d);
-        k = 0x5a827999;
-      } else if (t < 40) {
-        f = b ^ c ^ d;
-        k = 0x6ed9eba1;
-      } else if (t < 60) {
-        f = (b & c) | (b & d) | (c & d);
-        k = 0x8f1bbcdc;
-      } else {
-        f = b ^ c ^ d;
-        k = 0xca62c1d6;
-      }
-      const uint32_t temp = rotl(a, 5) + f + e + k + w[t];
-      e = d;
-      d = c;
-      c = rotl(b, 30);
-      b = a;
-      a = temp;
-    }
-    state_[0] += a;
-    state_[1] += b;
-    state_[2] += c;
-    state_[3] += d;
-    state_[4] += e;
-  }
-
-  std::array<uint32_t, 5> state_{0x67452301, 0xefcdab89, 0x98badcfe, 0x10325476, 0xc3d2e1f0};
-  unsigned char block_[64] = {};
-  size_t block_used_ = 0;
-  uint64_t length_bits_ = 0;
-};
 
 }  // namespace
 
@@ -203,16 +131,24 @@ std::vector<std::string> sweep_temp_files(const std::string& dir) {
   return removed;
 }
 
+namespace {
+// Records keep SHA-1s in lower-case hex; OIIO's digest is upper-case.
+std::string lower_digest(OIIO::SHA1& sha) {
+  std::string hex = sha.digest();
+  for (char& c : hex) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return hex;
+}
+}  // namespace
+
 std::string sha1_hex(const std::string& bytes) {
-  Sha1 sha;
-  sha.update(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
-  return sha.hex();
+  OIIO::SHA1 sha(bytes.data(), bytes.size());
+  return lower_digest(sha);
 }
 
 std::string file_sha1(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw failure("cannot read " + path + ": " + errno_text(errno));
-  Sha1 sha;
+  OIIO::SHA1 sha;
   unsigned char buffer[1 << 16];
   for (;;) {
     const ssize_t n = ::read(fd, buffer, sizeof buffer);
@@ -223,10 +159,10 @@ std::string file_sha1(const std::string& path) {
       throw failure("cannot read " + path + ": " + errno_text(err));
     }
     if (n == 0) break;
-    sha.update(buffer, static_cast<size_t>(n));
+    sha.append(buffer, static_cast<size_t>(n));
   }
   ::close(fd);
-  return sha.hex();
+  return lower_digest(sha);
 }
 
 std::string utc_timestamp() {

@@ -98,7 +98,8 @@ void ProgressView::draw(const std::vector<WorkerView>& workers, bool force) {
     } else {
       // Rendering is the first 90% of an attempt (the renderer reports tiles done); then files are written.
       std::string phase = "writing files";
-      if (w.fraction < 0.9) phase = "rendering " + std::to_string(static_cast<int>(w.fraction / 0.9 * 100)) + "%";
+      if (w.fraction < 0.9)
+        phase = "rendering " + std::to_string(static_cast<int>(w.fraction / 0.9 * 100)) + "%";
       std::fprintf(out_, "  worker %d (pid %d): frame %d, attempt %d, %s, %s\n", w.index, w.pid, w.frame,
                    w.attempt, format_duration(w.seconds).c_str(), phase.c_str());
     }

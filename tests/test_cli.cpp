@@ -37,7 +37,8 @@ TEST(Cli, BadScenesExitTwoNamingFileLineColumnAndField) {
   for (const BadCase& c : cases) {
     SCOPED_TRACE(c.file);
     const std::string path = kScenes + "/bad/" + c.file;
-    for (const std::string& cmd : {"check " + quote(path), "render " + quote(path) + " --out " + quote(dir.file("x.png"))}) {
+    for (const std::string& cmd :
+         {"check " + quote(path), "render " + quote(path) + " --out " + quote(dir.file("x.png"))}) {
       const CommandResult r = bulbfarm(cmd);
       EXPECT_EQ(r.exit_code, 2) << cmd << "\n" << r.err;
       EXPECT_NE(r.err.find(path + ":" + c.where + ": error: "), std::string::npos) << r.err;
@@ -64,8 +65,8 @@ TEST(Cli, UsageErrorsExitTwo) {
 TEST(Cli, RenderWritesPngAndExrWithPasses) {
   TempDir dir;
   const std::string scene = kTimelines + "/still.json";
-  const CommandResult png =
-      bulbfarm("render " + quote(scene) + " --width 64 --height 36 --samples 2 --out " + quote(dir.file("b.png")));
+  const CommandResult png = bulbfarm("render " + quote(scene) + " --width 64 --height 36 --samples 2 --out " +
+                                     quote(dir.file("b.png")));
   ASSERT_EQ(png.exit_code, 0) << png.err;
   EXPECT_TRUE(std::filesystem::file_size(dir.file("b.png")) > 100);
   const CommandResult exr =
@@ -73,9 +74,9 @@ TEST(Cli, RenderWritesPngAndExrWithPasses) {
   ASSERT_EQ(exr.exit_code, 0) << exr.err;
   const CommandResult header = run("exrheader " + quote(dir.file("b.exr")));
   ASSERT_EQ(header.exit_code, 0) << header.err;
-  for (const char* needle : {"R, 16-bit floating-point", "G, 16-bit", "B, 16-bit", "A, 16-bit", "Z, 32-bit floating-point",
-                             "N.X, 32-bit", "N.Y, 32-bit", "N.Z, 32-bit", "chromaticities", "framesPerSecond",
-                             "bulbfarm:build", "simd="})
+  for (const char* needle : {"R, 16-bit floating-point", "G, 16-bit", "B, 16-bit", "A, 16-bit",
+                             "Z, 32-bit floating-point", "N.X, 32-bit", "N.Y, 32-bit", "N.Z, 32-bit",
+                             "chromaticities", "framesPerSecond", "bulbfarm:build", "simd="})
     EXPECT_NE(header.out.find(needle), std::string::npos) << needle << "\n" << header.out;
 }
 
@@ -83,26 +84,28 @@ TEST(Cli, OutputExtensionMustBeKnownAndExistingFilesSurviveBadInput) {
   TempDir dir;
   const std::string keep = dir.file("keep.png");
   write_file(keep, "precious");
-  const CommandResult r = bulbfarm("render " + quote(kScenes + "/bad/power_low.json") + " --out " + quote(keep));
+  const CommandResult r =
+      bulbfarm("render " + quote(kScenes + "/bad/power_low.json") + " --out " + quote(keep));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(read_file(keep), "precious") << "a failed render must not touch an existing file";
-  const CommandResult tiff =
-      bulbfarm("render " + quote(kTimelines + "/still.json") + " --width 8 --height 8 --out " + quote(dir.file("x.tiff")));
+  const CommandResult tiff = bulbfarm("render " + quote(kTimelines + "/still.json") +
+                                      " --width 8 --height 8 --out " + quote(dir.file("x.tiff")));
   EXPECT_EQ(tiff.exit_code, 2) << tiff.err;
   EXPECT_NE(tiff.err.find(".tiff"), std::string::npos) << tiff.err;
 }
 
 TEST(Cli, SimdChoiceIsValidatedAndRecorded) {
   TempDir dir;
-  const CommandResult bad = bulbfarm("render " + quote(kTimelines + "/still.json") + " --simd NEON9000 --out " +
-                                     quote(dir.file("x.png")));
+  const CommandResult bad = bulbfarm("render " + quote(kTimelines + "/still.json") +
+                                     " --simd NEON9000 --out " + quote(dir.file("x.png")));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("scalar"), std::string::npos) << "lists what exists: " << bad.err;
   const CommandResult version = bulbfarm("--version");
   EXPECT_EQ(version.exit_code, 0);
   EXPECT_NE(version.out.find("simd: "), std::string::npos) << version.out;
-  const CommandResult scalar = bulbfarm("render " + quote(kTimelines + "/still.json") +
-                                        " --width 16 --height 8 --simd scalar --out " + quote(dir.file("s.png")));
+  const CommandResult scalar =
+      bulbfarm("render " + quote(kTimelines + "/still.json") + " --width 16 --height 8 --simd scalar --out " +
+               quote(dir.file("s.png")));
   EXPECT_EQ(scalar.exit_code, 0) << scalar.err;
   EXPECT_NE(scalar.out.find("[scalar, float]"), std::string::npos) << scalar.out;
 }

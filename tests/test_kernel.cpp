@@ -70,8 +70,8 @@ std::vector<NamedShape> fractals() {
   julia.c = {-0.2, 0.6, 0.2};
   Mandelbulb trig8 = bulb(8);
   trig8.form = BulbForm::kTrig;
-  return {{"bulb2", bulb(2)},   {"bulb3", bulb(3)},  {"bulb8", bulb(8)},
-          {"bulb8trig", trig8}, {"julia8", julia},   {"mandelbox", Mandelbox{}}};
+  return {{"bulb2", bulb(2)},   {"bulb3", bulb(3)}, {"bulb8", bulb(8)},
+          {"bulb8trig", trig8}, {"julia8", julia},  {"mandelbox", Mandelbox{}}};
 }
 
 // The DE is a lower bound: from any point on a ray, the DE never exceeds the distance to the first

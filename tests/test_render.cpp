@@ -72,7 +72,8 @@ TEST(Render, NormalsAreExactOnAnAnalyticSphere) {
       EXPECT_GE(nl, 1.0 - 1e-4) << "hit point inside the sphere at " << x << "," << y;
       EXPECT_LE(nl, 1.0 + 1.05 * eps) << "hit point beyond epsilon at " << x << "," << y;
       const double dotn = (n[0] * film.at(Film::kNX, x, y) + n[1] * film.at(Film::kNY, x, y) +
-                           n[2] * film.at(Film::kNZ, x, y)) / nl;
+                           n[2] * film.at(Film::kNZ, x, y)) /
+                          nl;
       worst = std::max(worst, 1 - dotn);
     }
   EXPECT_GT(hits, film.width * film.height / 5);

@@ -11,7 +11,8 @@ std::string build_fingerprint(const std::string& simd_target, const std::string&
 #elif defined(__GNUC__)
   compiler = "gcc-" + std::to_string(__GNUC__) + "." + std::to_string(__GNUC_MINOR__);
 #endif
-  return "bulbfarm-" + version() + " commit=" BULBFARM_GIT_COMMIT " " + compiler + " fp-contract=off simd=" + simd_target + " precision=" + precision;
+  return "bulbfarm-" + version() + " commit=" BULBFARM_GIT_COMMIT " " + compiler +
+         " fp-contract=off simd=" + simd_target + " precision=" + precision;
 }
 
 }  // namespace bulbfarm

@@ -10,10 +10,10 @@ namespace bulbfarm {
 // Documented in the README; scripts depend on these numbers.
 enum class ExitCode : int {
   kOk = 0,
-  kFailure = 1,      // anything that is not the user's input: I/O, a missing tool, a crash
-  kBadInput = 2,     // bad usage, a bad scene/timeline, a refused job directory
-  kFramesFailed = 3, // the farm finished but some frames failed or do not verify
-  kInterrupted = 130 // stopped by SIGINT/SIGTERM; the job can be resumed
+  kFailure = 1,       // anything that is not the user's input: I/O, a missing tool, a crash
+  kBadInput = 2,      // bad usage, a bad scene/timeline, a refused job directory
+  kFramesFailed = 3,  // the farm finished but some frames failed or do not verify
+  kInterrupted = 130  // stopped by SIGINT/SIGTERM; the job can be resumed
 };
 
 // Where in a source file an error is. line/column are 1-based; 0 means unknown.
@@ -29,7 +29,8 @@ class Error : public std::runtime_error {
       : std::runtime_error(message), code_(code), hint_(std::move(hint)) {}
 
   // An error in a JSON document: `pointer` is the RFC 6901 pointer of the offending value.
-  static Error at(const SourceLocation& where, std::string pointer, std::string message, std::string hint = {}) {
+  static Error at(const SourceLocation& where, std::string pointer, std::string message,
+                  std::string hint = {}) {
     Error e(ExitCode::kBadInput, std::move(message), std::move(hint));
     e.where_ = where;
     e.pointer_ = std::move(pointer);

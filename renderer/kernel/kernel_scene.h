@@ -34,8 +34,12 @@ struct KernelNode {
   float object_f = 0;  // kShape: index of the leaf (material lookup), as the float the kernel carries
   double object_d = 0;
 
-  template <class T> const Affine<T>& xf() const {
-    if constexpr (sizeof(T) == 4) return xf_f; else return xf_d;
+  template <class T>
+  const Affine<T>& xf() const {
+    if constexpr (sizeof(T) == 4)
+      return xf_f;
+    else
+      return xf_d;
   }
 };
 
@@ -53,7 +57,7 @@ struct KernelLight {
 };
 
 struct KernelSettings {
-  double eps_per_t = 1e-3;   // epsilon = max(eps_per_t * t, eps_floor): detail x pixel angle
+  double eps_per_t = 1e-3;  // epsilon = max(eps_per_t * t, eps_floor): detail x pixel angle
   double eps_floor = 1e-12;
   int max_steps = 300;
   double max_distance = 100;
@@ -103,10 +107,10 @@ struct GBuffer {
 };
 
 struct KernelCounters {
-  uint64_t de_evaluations = 0;        // active lanes per DE call
+  uint64_t de_evaluations = 0;  // active lanes per DE call
   uint64_t de_iterations = 0;
   uint64_t primary_de_iterations = 0;
-  uint64_t lane_slots = 0;            // lanes per DE call, active or not
+  uint64_t lane_slots = 0;  // lanes per DE call, active or not
   void add(const KernelCounters& o) {
     de_evaluations += o.de_evaluations;
     de_iterations += o.de_iterations;

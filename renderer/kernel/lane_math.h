@@ -15,8 +15,12 @@ HWY_BEFORE_NAMESPACE();
 namespace bulbfarm::HWY_NAMESPACE {
 
 namespace detail {
-template <class F> constexpr bool kIsDouble = sizeof(Elem<F>) == 8;
-template <class F> HWY_INLINE F c(double v) { return F(static_cast<Elem<F>>(v)); }
+template <class F>
+constexpr bool kIsDouble = sizeof(Elem<F>) == 8;
+template <class F>
+HWY_INLINE F c(double v) {
+  return F(static_cast<Elem<F>>(v));
+}
 }  // namespace detail
 
 // Natural log for x > 0 (normal numbers). log x = e ln2 + 2 atanh(s), s = (m-1)/(m+1), m in [sqrt.5, sqrt2).
@@ -59,7 +63,10 @@ HWY_INLINE F exp(F x) {
 }
 
 // x^y for x > 0.
-template <class F> HWY_INLINE F pow(F x, F y) { return exp(y * log(x)); }
+template <class F>
+HWY_INLINE F pow(F x, F y) {
+  return exp(y * log(x));
+}
 
 // x^n for a small integer n >= 0 by repeated squaring; n is the same for every lane.
 template <class F>

@@ -23,6 +23,8 @@ namespace bulbfarm::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
 // ---- one ray: float or double ------------------------------------------------------------------------
+// clang-format off
+// (one-line definitions read best as a table)
 // min/max mirror x86 minps/maxps (second operand when unordered or equal) so scalar matches SIMD bitwise.
 template <class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
 HWY_INLINE T min(T a, T b) { return a < b ? a : b; }
@@ -39,6 +41,7 @@ HWY_INLINE T floor(T a) { return std::floor(a); }
 HWY_INLINE bool any(bool m) { return m; }
 HWY_INLINE bool all(bool m) { return m; }
 HWY_INLINE size_t count_true(bool m) { return m ? 1 : 0; }
+// clang-format on
 
 // x = m * 2^e with m in [1, 2), for finite x > 0 (normal numbers); e is returned as an integer-valued T.
 template <class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
@@ -47,7 +50,8 @@ HWY_INLINE T split_exponent(T x, T* exponent) {
   constexpr int kMant = sizeof(T) == 4 ? 23 : 52;
   constexpr U kBias = sizeof(T) == 4 ? 127 : 1023;
   const U bits = std::bit_cast<U>(x);
-  *exponent = static_cast<T>(static_cast<std::make_signed_t<U>>(bits >> kMant) - static_cast<std::make_signed_t<U>>(kBias));
+  *exponent = static_cast<T>(static_cast<std::make_signed_t<U>>(bits >> kMant) -
+                             static_cast<std::make_signed_t<U>>(kBias));
   return std::bit_cast<T>((bits & ((U{1} << kMant) - 1)) | (kBias << kMant));
 }
 // 2^n for an integer-valued n inside the normal exponent range.
@@ -100,17 +104,42 @@ struct Simd {
   friend HWY_INLINE Mask operator==(Simd a, Simd b) { return {hn::Eq(a.v, b.v)}; }
 };
 
-template <class D> HWY_INLINE Simd<D> min(Simd<D> a, Simd<D> b) { return {hn::Min(a.v, b.v)}; }
-template <class D> HWY_INLINE Simd<D> max(Simd<D> a, Simd<D> b) { return {hn::Max(a.v, b.v)}; }
-template <class D> HWY_INLINE Simd<D> select(SimdMask<D> m, Simd<D> a, Simd<D> b) {
+template <class D>
+HWY_INLINE Simd<D> min(Simd<D> a, Simd<D> b) {
+  return {hn::Min(a.v, b.v)};
+}
+template <class D>
+HWY_INLINE Simd<D> max(Simd<D> a, Simd<D> b) {
+  return {hn::Max(a.v, b.v)};
+}
+template <class D>
+HWY_INLINE Simd<D> select(SimdMask<D> m, Simd<D> a, Simd<D> b) {
   return {hn::IfThenElse(m.m, a.v, b.v)};
 }
-template <class D> HWY_INLINE Simd<D> abs(Simd<D> a) { return {hn::Abs(a.v)}; }
-template <class D> HWY_INLINE Simd<D> sqrt(Simd<D> a) { return {hn::Sqrt(a.v)}; }
-template <class D> HWY_INLINE Simd<D> floor(Simd<D> a) { return {hn::Floor(a.v)}; }
-template <class D> HWY_INLINE bool any(SimdMask<D> m) { return !hn::AllFalse(D(), m.m); }
-template <class D> HWY_INLINE bool all(SimdMask<D> m) { return hn::AllTrue(D(), m.m); }
-template <class D> HWY_INLINE size_t count_true(SimdMask<D> m) { return hn::CountTrue(D(), m.m); }
+template <class D>
+HWY_INLINE Simd<D> abs(Simd<D> a) {
+  return {hn::Abs(a.v)};
+}
+template <class D>
+HWY_INLINE Simd<D> sqrt(Simd<D> a) {
+  return {hn::Sqrt(a.v)};
+}
+template <class D>
+HWY_INLINE Simd<D> floor(Simd<D> a) {
+  return {hn::Floor(a.v)};
+}
+template <class D>
+HWY_INLINE bool any(SimdMask<D> m) {
+  return !hn::AllFalse(D(), m.m);
+}
+template <class D>
+HWY_INLINE bool all(SimdMask<D> m) {
+  return hn::AllTrue(D(), m.m);
+}
+template <class D>
+HWY_INLINE size_t count_true(SimdMask<D> m) {
+  return hn::CountTrue(D(), m.m);
+}
 
 template <class D>
 HWY_INLINE Simd<D> split_exponent(Simd<D> x, Simd<D>* exponent) {
@@ -137,26 +166,36 @@ HWY_INLINE Simd<D> pow2i(Simd<D> n) {
 }
 
 // ---- traits -------------------------------------------------------------------------------------------
-template <class F> struct LaneTraits {
+template <class F>
+struct LaneTraits {
   using T = F;
   using Mask = bool;
   static constexpr size_t kLanes = 1;
   static HWY_INLINE F load(const T* p) { return *p; }
   static HWY_INLINE void store(F v, T* p) { *p = v; }
 };
-template <class D> struct LaneTraits<Simd<D>> {
+template <class D>
+struct LaneTraits<Simd<D>> {
   using T = hn::TFromD<D>;
   using Mask = SimdMask<D>;
   static constexpr size_t kLanes = hn::MaxLanes(D());
   static HWY_INLINE Simd<D> load(const T* p) { return Simd<D>::load(p); }
   static HWY_INLINE void store(Simd<D> v, T* p) { v.store(p); }
 };
-template <class F> using Elem = typename LaneTraits<F>::T;
-template <class F> using MaskOf = typename LaneTraits<F>::Mask;
+template <class F>
+using Elem = typename LaneTraits<F>::T;
+template <class F>
+using MaskOf = typename LaneTraits<F>::Mask;
 
-template <class F> HWY_INLINE F clamp(F x, F lo, F hi) { return min(max(x, lo), hi); }
+template <class F>
+HWY_INLINE F clamp(F x, F lo, F hi) {
+  return min(max(x, lo), hi);
+}
 // 1.0 where m, else 0.0: turns a lane mask into something that can be stored or summed.
-template <class F> HWY_INLINE F ones_where(MaskOf<F> m) { return select(m, F(Elem<F>(1)), F(Elem<F>(0))); }
+template <class F>
+HWY_INLINE F ones_where(MaskOf<F> m) {
+  return select(m, F(Elem<F>(1)), F(Elem<F>(0)));
+}
 
 }  // namespace bulbfarm::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();

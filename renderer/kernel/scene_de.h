@@ -40,7 +40,8 @@ HWY_INLINE DeSample<F> de_leaf(const KernelNode& node, const Vec3<F>& p) {
     s = de_any_shape(node.shape, p);
   } else {
     const F x = p.x - F(a.t[0]), y = p.y - F(a.t[1]), z = p.z - F(a.t[2]);
-    const Vec3<F> q(F(a.m[0]) * x + F(a.m[1]) * y + F(a.m[2]) * z, F(a.m[3]) * x + F(a.m[4]) * y + F(a.m[5]) * z,
+    const Vec3<F> q(F(a.m[0]) * x + F(a.m[1]) * y + F(a.m[2]) * z,
+                    F(a.m[3]) * x + F(a.m[4]) * y + F(a.m[5]) * z,
                     F(a.m[6]) * x + F(a.m[7]) * y + F(a.m[8]) * z);
     s = de_any_shape(node.shape, q);
     s.d = s.d * F(a.scale);
@@ -73,8 +74,12 @@ HWY_INLINE DeSample<F> scene_de(const KernelScene& scene, const Vec3<F>& p) {
     for (int i = first + 1; i < top; ++i) {
       const DeSample<F>& b = stack[i];
       switch (node.kind) {
-        case KernelNode::kUnion: acc = csg_union(acc, b); break;
-        case KernelNode::kIntersection: acc = select(b.d > acc.d, b, acc); break;
+        case KernelNode::kUnion:
+          acc = csg_union(acc, b);
+          break;
+        case KernelNode::kIntersection:
+          acc = select(b.d > acc.d, b, acc);
+          break;
         case KernelNode::kDifference: {
           const F cut = -b.d;
           acc.d = max(acc.d, cut);
@@ -89,7 +94,8 @@ HWY_INLINE DeSample<F> scene_de(const KernelScene& scene, const Vec3<F>& p) {
           acc = nearer;
           break;
         }
-        case KernelNode::kShape: break;
+        case KernelNode::kShape:
+          break;
       }
     }
     top = first + 1;

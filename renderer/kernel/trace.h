@@ -90,7 +90,7 @@ struct Tracer {
   // a step of omega*d is taken and, if the unbounding spheres of two steps do not overlap, taken back and
   // replaced by a plain step. fixed_eps > 0 uses that epsilon everywhere (shadow rays).
   HWY_NOINLINE March march(const Vec3<F>& o, const Vec3<F>& d, F t_enter, F t_exit, M active, int max_steps,
-                         F fixed_eps) {
+                           F fixed_eps) {
     March r{t_enter, k(0) > k(0), k(0), k(0), {}};  // hit starts all-false
     M done = !active | (t_enter >= t_exit);
     const F omega0 = k(scene.settings.relaxation);
@@ -211,7 +211,8 @@ struct Tracer {
           to = Vec3<F>(k(light.to_light[0]), k(light.to_light[1]), k(light.to_light[2]));
           t_light = k(1e30);
         } else {
-          const Vec3<F> delta = Vec3<F>(k(light.position[0]), k(light.position[1]), k(light.position[2])) - start;
+          const Vec3<F> delta =
+              Vec3<F>(k(light.position[0]), k(light.position[1]), k(light.position[2])) - start;
           t_light = length(delta);
           const F inv_len = k(1) / max(t_light, k(1e-30));
           to = delta * inv_len;
@@ -266,8 +267,8 @@ struct Tracer {
 
   // Soft shadow: min over the shadow ray's steps of d / (softness * s), i.e. how close it passed to the
   // surface relative to how far it had gone; a hit (d < eps) makes it 0.
-  HWY_NOINLINE F soft_visibility(const Vec3<F>& o, const Vec3<F>& d, F s_enter, F s_exit, M active, double softness,
-                               F eps) {
+  HWY_NOINLINE F soft_visibility(const Vec3<F>& o, const Vec3<F>& d, F s_enter, F s_exit, M active,
+                                 double softness, F eps) {
     F s = s_enter, res = k(1);
     M done = !active | (s >= s_exit);
     const F inv_soft = k(1.0 / softness);

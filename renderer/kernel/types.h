@@ -22,13 +22,21 @@ struct Vec3 {
   friend HWY_INLINE Vec3 operator*(const Vec3& a, F s) { return {a.x * s, a.y * s, a.z * s}; }
 };
 
-template <class F> HWY_INLINE F dot(const Vec3<F>& a, const Vec3<F>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-template <class F> HWY_INLINE F length(const Vec3<F>& a) { return sqrt(dot(a, a)); }
-template <class F> HWY_INLINE Vec3<F> select(MaskOf<F> m, const Vec3<F>& a, const Vec3<F>& b) {
+template <class F>
+HWY_INLINE F dot(const Vec3<F>& a, const Vec3<F>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class F>
+HWY_INLINE F length(const Vec3<F>& a) {
+  return sqrt(dot(a, a));
+}
+template <class F>
+HWY_INLINE Vec3<F> select(MaskOf<F> m, const Vec3<F>& a, const Vec3<F>& b) {
   return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
 }
 // p + d * t, the point on a ray.
-template <class F> HWY_INLINE Vec3<F> along(const Vec3<F>& p, const Vec3<F>& d, F t) {
+template <class F>
+HWY_INLINE Vec3<F> along(const Vec3<F>& p, const Vec3<F>& d, F t) {
   return {p.x + d.x * t, p.y + d.y * t, p.z + d.z * t};
 }
 
@@ -42,7 +50,8 @@ struct DeSample {
   F object;
 };
 
-template <class F> HWY_INLINE DeSample<F> select(MaskOf<F> m, const DeSample<F>& a, const DeSample<F>& b) {
+template <class F>
+HWY_INLINE DeSample<F> select(MaskOf<F> m, const DeSample<F>& a, const DeSample<F>& b) {
   return {select(m, a.d, b.d), select(m, a.trap, b.trap), select(m, a.iterations, b.iterations),
           select(m, a.object, b.object)};
 }

@@ -13,10 +13,16 @@ namespace bulbfarm {
 // zeroing ~40 MB per 1080p frame first was a measurable share of a frame's time.
 template <class T>
 struct FilmAllocator : std::allocator<T> {
-  template <class U> struct rebind { using other = FilmAllocator<U>; };
-  template <class U, class... Args> void construct(U* p, Args&&... args) {
-    if constexpr (sizeof...(Args) > 0) ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-    else ::new (static_cast<void*>(p)) U;
+  template <class U>
+  struct rebind {
+    using other = FilmAllocator<U>;
+  };
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    if constexpr (sizeof...(Args) > 0)
+      ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    else
+      ::new (static_cast<void*>(p)) U;
   }
 };
 
@@ -27,7 +33,8 @@ struct Film {
   // R,G,B,A: filtered over the pixel's samples (alpha = coverage). Z: camera distance of the pixel's first
   // sample (infinity where it missed). N.X/N.Y/N.Z: world normal of the first sample (0 where it missed).
   // steps / iterations: sphere-tracing steps and DE iterations summed over the pixel's samples.
-  static constexpr const char* kChannels[] = {"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "steps", "iterations"};
+  static constexpr const char* kChannels[] = {"R",   "G",   "B",   "A",     "Z",
+                                              "N.X", "N.Y", "N.Z", "steps", "iterations"};
   static constexpr int kChannelCount = 10;
   enum Channel { kR, kG, kB, kA, kZ, kNX, kNY, kNZ, kSteps, kIterations };
 

@@ -35,7 +35,8 @@ void de_with(const KernelScene& s, const T* x, const T* y, const T* z, size_t n,
 }
 
 #if HWY_TARGET != HWY_SCALAR && HWY_TARGET != HWY_EMU128  // one-lane Highway adds nothing to "scalar"
-template <class T> using Wide = Simd<hn::ScalableTag<T>>;
+template <class T>
+using Wide = Simd<hn::ScalableTag<T>>;
 
 KernelEntry simd_entry() {
   KernelEntry e;
@@ -107,8 +108,7 @@ const KernelEntry& find_kernel(const std::string& simd) {
     if (e.name == simd) return e;
     names += (names.empty() ? "" : ", ") + e.name;
   }
-  throw bad_input("unknown or unsupported SIMD target '" + simd + "'",
-                  "this CPU supports: auto, " + names);
+  throw bad_input("unknown or unsupported SIMD target '" + simd + "'", "this CPU supports: auto, " + names);
 }
 
 }  // namespace bulbfarm

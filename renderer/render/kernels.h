@@ -17,8 +17,10 @@ struct KernelEntry {
   void (*trace_f32)(const KernelScene&, const RayBatch<float>&, GBuffer<float>&, KernelCounters&) = nullptr;
   void (*trace_f64)(const KernelScene&, const RayBatch<double>&, GBuffer<double>&, KernelCounters&) = nullptr;
   // The scene DE at n points (SoA x, y, z); for tests and the benchmark.
-  void (*de_f32)(const KernelScene&, const float* x, const float* y, const float* z, size_t n, float* d) = nullptr;
-  void (*de_f64)(const KernelScene&, const double* x, const double* y, const double* z, size_t n, double* d) = nullptr;
+  void (*de_f32)(const KernelScene&, const float* x, const float* y, const float* z, size_t n,
+                 float* d) = nullptr;
+  void (*de_f64)(const KernelScene&, const double* x, const double* y, const double* z, size_t n,
+                 double* d) = nullptr;
 };
 
 // The kernel's view of a scene: the CSG program with world transforms and bounds, lights, settings.

@@ -30,7 +30,9 @@ Vec3d sub(Vec3d a, Vec3d b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 Vec3d mul(Vec3d a, double s) { return {a.x * s, a.y * s, a.z * s}; }
 Vec3d hadamard(Vec3d a, Vec3d b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
 double dot(Vec3d a, Vec3d b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-Vec3d cross(Vec3d a, Vec3d b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+Vec3d cross(Vec3d a, Vec3d b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
 double norm(Vec3d a) { return std::sqrt(dot(a, a)); }
 Vec3d normalize(Vec3d a) { return mul(a, 1.0 / norm(a)); }
 
@@ -48,7 +50,8 @@ struct Similarity {
     Similarity c;
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
-        c.r[i * 3 + j] = r[i * 3] * child.r[j] + r[i * 3 + 1] * child.r[3 + j] + r[i * 3 + 2] * child.r[6 + j];
+        c.r[i * 3 + j] =
+            r[i * 3] * child.r[j] + r[i * 3 + 1] * child.r[3 + j] + r[i * 3 + 2] * child.r[6 + j];
     c.t = add(t, mul(apply_rotation(child.t), s));
     c.s = s * child.s;
     return c;
@@ -100,7 +103,8 @@ BoundSphere enclosing(const std::vector<BoundSphere>& spheres) {
   for (const auto& s : spheres)
     for (int i = 0; i < 3; ++i) b.center[i] += s.center[i] / spheres.size();
   for (const auto& s : spheres) {
-    const double dx = s.center[0] - b.center[0], dy = s.center[1] - b.center[1], dz = s.center[2] - b.center[2];
+    const double dx = s.center[0] - b.center[0], dy = s.center[1] - b.center[1],
+                 dz = s.center[2] - b.center[2];
     b.radius = std::max(b.radius, std::sqrt(dx * dx + dy * dy + dz * dz) + s.radius);
   }
   return b;
@@ -112,7 +116,8 @@ struct SceneBuilder {
 
   // Emits the node's postfix program; returns its world bound.
   BoundSphere emit(const Object& obj, const Similarity& parent, int depth) {
-    if (depth >= kMaxCsgDepth) throw bad_input("CSG nesting deeper than " + std::to_string(kMaxCsgDepth) + " levels");
+    if (depth >= kMaxCsgDepth)
+      throw bad_input("CSG nesting deeper than " + std::to_string(kMaxCsgDepth) + " levels");
     const Similarity world = parent.then(to_similarity(obj.transform));
     if (const auto* shape = std::get_if<ShapeParams>(&obj.node)) {
       KernelNode n;
@@ -135,23 +140,33 @@ struct SceneBuilder {
     n.smooth_d = csg.smoothness * world.s;
     n.smooth_f = static_cast<float>(n.smooth_d);
     switch (csg.op) {
-      case CsgOp::kUnion: n.kind = KernelNode::kUnion; break;
-      case CsgOp::kIntersection: n.kind = KernelNode::kIntersection; break;
-      case CsgOp::kDifference: n.kind = KernelNode::kDifference; break;
-      case CsgOp::kSmoothUnion: n.kind = KernelNode::kSmoothUnion; break;
+      case CsgOp::kUnion:
+        n.kind = KernelNode::kUnion;
+        break;
+      case CsgOp::kIntersection:
+        n.kind = KernelNode::kIntersection;
+        break;
+      case CsgOp::kDifference:
+        n.kind = KernelNode::kDifference;
+        break;
+      case CsgOp::kSmoothUnion:
+        n.kind = KernelNode::kSmoothUnion;
+        break;
     }
     ks.program.push_back(n);
     switch (csg.op) {
       case CsgOp::kIntersection:
         return *std::min_element(child_bounds.begin(), child_bounds.end(),
                                  [](const auto& a, const auto& b) { return a.radius < b.radius; });
-      case CsgOp::kDifference: return child_bounds.front();
+      case CsgOp::kDifference:
+        return child_bounds.front();
       case CsgOp::kSmoothUnion: {
         BoundSphere b = enclosing(child_bounds);
         b.radius += n.smooth_d;  // the blend can bulge by at most k/4; k is a safe margin
         return b;
       }
-      case CsgOp::kUnion: break;
+      case CsgOp::kUnion:
+        break;
     }
     return enclosing(child_bounds);
   }
@@ -239,7 +254,8 @@ Frame build_frame(const Scene& scene) {
 // One 64-bit finaliser (splitmix64's) over the packed key; its two halves give the two offsets.
 uint64_t sample_hash(int frame, int x, int y, int sample) {
   uint64_t h = static_cast<uint64_t>(static_cast<uint32_t>(frame)) * 0x9E3779B97F4A7C15ull;
-  h ^= (static_cast<uint64_t>(static_cast<uint32_t>(y)) << 40) ^ (static_cast<uint64_t>(static_cast<uint32_t>(x)) << 16) ^
+  h ^= (static_cast<uint64_t>(static_cast<uint32_t>(y)) << 40) ^
+       (static_cast<uint64_t>(static_cast<uint32_t>(x)) << 16) ^
        static_cast<uint64_t>(static_cast<uint32_t>(sample));
   h ^= h >> 30;
   h *= 0xBF58476D1CE4E5B9ull;
@@ -318,8 +334,8 @@ struct TileScratch {
 };
 
 template <class T>
-void render_tile(const Scene& scene, const Frame& f, const KernelEntry& k, int frame, int x0, int y0, Film& film,
-                 KernelCounters& counters) {
+void render_tile(const Scene& scene, const Frame& f, const KernelEntry& k, int frame, int x0, int y0,
+                 Film& film, KernelCounters& counters) {
   const int w = scene.output.width, h = scene.output.height, spp = scene.output.samples;
   const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
   thread_local TileScratch<T> scratch;
@@ -359,8 +375,10 @@ void render_tile(const Scene& scene, const Frame& f, const KernelEntry& k, int f
   }
   GBuffer<T>& g = scratch.g;
   g.resize(rays.count, scene.lights.size());
-  if constexpr (sizeof(T) == 4) k.trace_f32(f.kernel, rays, g, counters);
-  else k.trace_f64(f.kernel, rays, g, counters);
+  if constexpr (sizeof(T) == 4)
+    k.trace_f32(f.kernel, rays, g, counters);
+  else
+    k.trace_f64(f.kernel, rays, g, counters);
 
   for (size_t i = 0; i < np; ++i) {
     const auto [x, y] = pixels[i];
@@ -419,10 +437,13 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
       KernelCounters local;
       for (int tile = range.begin(); tile != range.end(); ++tile) {
         const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
-        if (f.use_double) render_tile<double>(scene, f, kernel, frame, x0, y0, film, local);
-        else render_tile<float>(scene, f, kernel, frame, x0, y0, film, local);
+        if (f.use_double)
+          render_tile<double>(scene, f, kernel, frame, x0, y0, film, local);
+        else
+          render_tile<float>(scene, f, kernel, frame, x0, y0, film, local);
         const int done = tiles_done.fetch_add(1) + 1;
-        if (options.progress && done % report_every == 0) options.progress(static_cast<double>(done) / tile_count);
+        if (options.progress && done % report_every == 0)
+          options.progress(static_cast<double>(done) / tile_count);
       }
       std::lock_guard lock(counters_mutex);
       total.add(local);  // integer sums: order does not matter

@@ -25,14 +25,14 @@ struct RenderOptions {
 };
 
 struct RenderStats {
-  uint64_t rays = 0;           // primary samples traced
-  uint64_t de_evaluations = 0; // calls of the scene distance estimator, all ray kinds, per lane
-  uint64_t de_iterations = 0;  // fractal iterations inside those calls, per lane
+  uint64_t rays = 0;                   // primary samples traced
+  uint64_t de_evaluations = 0;         // calls of the scene distance estimator, all ray kinds, per lane
+  uint64_t de_iterations = 0;          // fractal iterations inside those calls, per lane
   uint64_t primary_de_iterations = 0;  // of which spent marching primary rays
-  uint64_t lane_slots = 0;     // lanes offered to SIMD DE calls (active or not): utilisation = evals / slots
+  uint64_t lane_slots = 0;  // lanes offered to SIMD DE calls (active or not): utilisation = evals / slots
   double seconds = 0;
-  std::string simd_target;     // what actually ran: "scalar", "AVX2", ...
-  std::string precision;       // "float" or "double"
+  std::string simd_target;  // what actually ran: "scalar", "AVX2", ...
+  std::string precision;    // "float" or "double"
 };
 
 // Throws Error(kBadInput) for an unknown --simd name or one this CPU cannot run.

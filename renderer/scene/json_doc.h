@@ -22,7 +22,8 @@ using Json = nlohmann::ordered_json;
 
 class JsonDoc {
  public:
-  // Throws Error (kBadInput) naming file:line:col for a missing file, bad UTF-8, a syntax error, a duplicate key.
+  // Throws Error (kBadInput) naming file:line:col for a missing file, bad UTF-8, a syntax error, a duplicate
+  // key.
   static JsonDoc parse_file(const std::string& path);
   static JsonDoc parse_text(const std::string& text, const std::string& file_name);
 
@@ -80,7 +81,8 @@ class JsonReader {
   Vec3d color(const std::string& key, const Vec3d& fallback);  // three finite numbers >= 0
   std::string string(const std::string& key, const std::string& fallback);
   // A string that must be one of `choices`; the message lists them.
-  std::string choice(const std::string& key, const std::string& fallback, std::initializer_list<const char*> choices);
+  std::string choice(const std::string& key, const std::string& fallback,
+                     std::initializer_list<const char*> choices);
   // [a, b] of two integers.
   std::pair<int, int> int_pair(const std::string& key, std::pair<int, int> fallback);
   std::vector<Vec3d> colors(const std::string& key);  // an array of colours; empty if absent

@@ -16,9 +16,9 @@ namespace bulbfarm {
 struct OutputSettings {
   int width = 1280;
   int height = 720;
-  int samples = 1;          // samples per pixel
+  int samples = 1;  // samples per pixel
   double fps = 30;
-  int first_frame = 0;      // output.frames = [first, last], inclusive
+  int first_frame = 0;  // output.frames = [first, last], inclusive
   int last_frame = 0;
   std::string name = "frame";  // frame file stem: frames/NAME.####.exr
 };
@@ -88,15 +88,15 @@ struct Fog {
 enum class Precision { kAuto, kFloat, kDouble };
 
 struct RenderSettings {
-  double detail = 1.0;          // epsilon = detail * t * pixel angle (in pixel footprints)
-  double epsilon_floor = 1e-12; // epsilon never goes below this
+  double detail = 1.0;           // epsilon = detail * t * pixel angle (in pixel footprints)
+  double epsilon_floor = 1e-12;  // epsilon never goes below this
   int max_steps = 300;
   double max_distance = 100;
-  int refine_steps = 4;         // steps toward the epsilon surface after a hit, against banding
-  double relaxation = 1.0;      // over-relaxation factor for sphere tracing (1 = classic)
-  double normal_offset = 0.5;   // central-difference offset, in units of epsilon at the hit
-  int ao_samples = 5;           // 0 disables ambient occlusion
-  double ao_radius = 0.02;      // AO reach as a fraction of the hit distance (keeps its look in a zoom)
+  int refine_steps = 4;        // steps toward the epsilon surface after a hit, against banding
+  double relaxation = 1.0;     // over-relaxation factor for sphere tracing (1 = classic)
+  double normal_offset = 0.5;  // central-difference offset, in units of epsilon at the hit
+  int ao_samples = 5;          // 0 disables ambient occlusion
+  double ao_radius = 0.02;     // AO reach as a fraction of the hit distance (keeps its look in a zoom)
   double ao_strength = 1.0;
   Vec3d ambient{0.12, 0.14, 0.18};  // sky light, scaled by AO
   int shadow_steps = 160;

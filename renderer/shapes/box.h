@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "renderer/scene/json_doc.h"
 #include "renderer/core/vec3d.h"
+#include "renderer/scene/json_doc.h"
 
 namespace bulbfarm {
 

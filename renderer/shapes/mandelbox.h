@@ -25,8 +25,7 @@ struct Mandelbox {
     m.fold_limit = r.positive("fold_limit", m.fold_limit);
     m.min_radius = r.positive("min_radius", m.min_radius);
     m.fixed_radius = r.positive("fixed_radius", m.fixed_radius);
-    if (m.min_radius > m.fixed_radius)
-      throw r.error("min_radius", "min_radius must not exceed fixed_radius");
+    if (m.min_radius > m.fixed_radius) throw r.error("min_radius", "min_radius must not exceed fixed_radius");
     m.iterations = r.integer("iterations", m.iterations, 1, 1000);
     m.bailout = r.positive("bailout", m.bailout, 1);
     return m;

@@ -25,16 +25,21 @@ struct Mandelbulb {
   BulbForm form = BulbForm::kAuto;
 
   bool integer_power() const { return power == std::floor(power) && power <= 64; }
-  bool polynomial() const { return form == BulbForm::kPolynomial || (form == BulbForm::kAuto && integer_power()); }
+  bool polynomial() const {
+    return form == BulbForm::kPolynomial || (form == BulbForm::kAuto && integer_power());
+  }
 
   static void parse_into(JsonReader& r, Mandelbulb& b) {
     b.power = r.number("power", b.power, 2, 64);
     b.iterations = r.integer("iterations", b.iterations, 1, 1000);
     b.bailout = r.positive("bailout", b.bailout, 1);
     const std::string form = r.choice("form", "auto", {"auto", "trig", "polynomial"});
-    b.form = form == "trig" ? BulbForm::kTrig : form == "polynomial" ? BulbForm::kPolynomial : BulbForm::kAuto;
+    b.form = form == "trig"         ? BulbForm::kTrig
+             : form == "polynomial" ? BulbForm::kPolynomial
+                                    : BulbForm::kAuto;
     if (b.form == BulbForm::kPolynomial && !b.integer_power())
-      throw r.error("form", "the polynomial form needs an integer power (power is " + std::to_string(b.power) + ")",
+      throw r.error("form",
+                    "the polynomial form needs an integer power (power is " + std::to_string(b.power) + ")",
                     "use \"form\": \"trig\" or \"auto\" for fractional powers");
   }
   static Mandelbulb parse(JsonReader& r) {

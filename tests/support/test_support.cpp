@@ -22,8 +22,10 @@ CommandResult run(const std::string& command) {
   const std::string out = capture.file("out"), err = capture.file("err");
   const int status = std::system((command + " >" + quote(out) + " 2>" + quote(err) + " </dev/null").c_str());
   CommandResult r;
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  else if (WIFSIGNALED(status)) r.exit_code = 128 + WTERMSIG(status);
+  if (WIFEXITED(status))
+    r.exit_code = WEXITSTATUS(status);
+  else if (WIFSIGNALED(status))
+    r.exit_code = 128 + WTERMSIG(status);
   r.out = read_file(out);
   r.err = read_file(err);
   return r;
