@@ -122,8 +122,10 @@ std::string find_on_path(const std::string& tool) {
   return {};
 }
 
-std::vector<std::string> h264_arguments(const std::string& pattern, int start_number, double fps, int frames,
-                                        const std::string& output) {
+namespace {
+// What both encodings start with: read exactly `frames` PNGs of the sequence at the job's frame rate.
+std::vector<std::string> sequence_input(const std::string& pattern, int start_number, double fps,
+                                        int frames) {
   return {"-hide_banner",
           "-nostdin",
           "-loglevel",
@@ -136,70 +138,68 @@ std::vector<std::string> h264_arguments(const std::string& pattern, int start_nu
           "-i",
           pattern,
           "-frames:v",
-          std::to_string(frames),
-          "-vf",
-          std::string(kPadEven) + ",scale=out_color_matrix=bt709:out_range=tv,format=yuv420p",
-          "-c:v",
-          "libx264",
-          "-preset",
-          "medium",
-          "-crf",
-          "18",
-          "-pix_fmt",
-          "yuv420p",
-          "-colorspace",
-          "bt709",
-          "-color_primaries",
-          "bt709",
-          "-color_trc",
-          "iec61966-2-1",
-          "-color_range",
-          "tv",
-          "-movflags",
-          "+faststart",
-          "-f",
-          "mp4",
-          output};
+          std::to_string(frames)};
+}
+}  // namespace
+
+std::vector<std::string> h264_arguments(const std::string& pattern, int start_number, double fps, int frames,
+                                        const std::string& output) {
+  std::vector<std::string> args = sequence_input(pattern, start_number, fps, frames);
+  args.insert(args.end(),
+              {"-vf",
+               std::string(kPadEven) + ",scale=out_color_matrix=bt709:out_range=tv,format=yuv420p",
+               "-c:v",
+               "libx264",
+               "-preset",
+               "medium",
+               "-crf",
+               "18",
+               "-pix_fmt",
+               "yuv420p",
+               "-colorspace",
+               "bt709",
+               "-color_primaries",
+               "bt709",
+               "-color_trc",
+               "iec61966-2-1",
+               "-color_range",
+               "tv",
+               "-movflags",
+               "+faststart",
+               "-f",
+               "mp4",
+               output});
+  return args;
 }
 
 std::vector<std::string> prores_arguments(const std::string& pattern, int start_number, double fps,
                                           int frames, const std::string& output) {
-  return {"-hide_banner",
-          "-nostdin",
-          "-loglevel",
-          "error",
-          "-y",
-          "-framerate",
-          number_text(fps),
-          "-start_number",
-          std::to_string(start_number),
-          "-i",
-          pattern,
-          "-frames:v",
-          std::to_string(frames),
-          "-vf",
-          std::string(kPadEven) + ",scale=out_color_matrix=bt709:out_range=tv,format=yuv422p10le",
-          "-c:v",
-          "prores_ks",
-          "-profile:v",
-          "3",
-          "-vendor",
-          "apl0",
-          "-pix_fmt",
-          "yuv422p10le",
-          "-colorspace",
-          "bt709",
-          "-color_primaries",
-          "bt709",
-          "-color_trc",
-          "bt709",
-          "-color_range",
-          "tv",
-          "-bsf:v",
-          "prores_metadata=color_primaries=bt709:color_trc=bt709:colorspace=bt709",
-          "-f",
-          "mov",
-          output};
+  std::vector<std::string> args = sequence_input(pattern, start_number, fps, frames);
+  args.insert(args.end(),
+              {"-vf",
+               std::string(kPadEven) + ",scale=out_color_matrix=bt709:out_range=tv,format=yuv422p10le",
+               "-c:v",
+               "prores_ks",
+               "-profile:v",
+               "3",
+               "-vendor",
+               "apl0",
+               "-pix_fmt",
+               "yuv422p10le",
+               "-colorspace",
+               "bt709",
+               "-color_primaries",
+               "bt709",
+               "-color_trc",
+               "bt709",
+               "-color_range",
+               "tv",
+               "-bsf:v",
+               "prores_metadata=color_primaries=bt709:color_trc=bt709:colorspace=bt709",
+               "-f",
+               "mov",
+               output});
+  return args;
 }
 
 std::vector<VideoResult> make_videos(const Job& job, bool prores, const Journal& journal) {
