@@ -72,7 +72,6 @@ struct KernelSettings {
 
 struct KernelScene {
   std::vector<KernelNode> program;  // postfix: operands before their operator; the whole program is one union
-  int root_count = 0;               // values left on the stack at the end (implicit union of the roots)
   std::vector<BoundSphere> bounds;  // world bounding sphere of each root
   std::vector<KernelLight> lights;
   KernelSettings settings;

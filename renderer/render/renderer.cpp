@@ -180,7 +180,6 @@ KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>*
   std::vector<const Material*> local;
   SceneBuilder builder{ks_out, materials ? *materials : local};
   for (const Object& obj : scene.objects) ks_out.bounds.push_back(builder.emit(obj, Similarity{}, 0));
-  ks_out.root_count = static_cast<int>(scene.objects.size());
   const double pixel_angle = 2 * std::tan(scene.camera.fov * kPi / 360) / scene.output.height;
   const RenderSettings& rs = scene.render;
   KernelSettings& ks = ks_out.settings;
