@@ -13,14 +13,13 @@
 #include "farm/job_runner.h"
 #include "farm/worker.h"
 #include "renderer/core/error.h"
+#include "renderer/image/image_io.h"
 
 namespace bulbfarm::cli {
 
 namespace {
 
-int machine_cores() {
-  return std::max(1u, std::thread::hardware_concurrency());
-}
+int machine_cores() { return std::max(1u, std::thread::hardware_concurrency()); }
 
 struct RunArgs {
   std::string timeline;
@@ -168,6 +167,7 @@ void add_farm_commands(CLI::App& app) {
                      "attempt number for the one-shot mode (default: the next)");
   worker->callback([worker_args] {
     const WorkerArgs& a = *worker_args;
+    set_image_threads(a.threads);  // the scheduler sized workers x threads to the cores
     if (a.frame < 0) {
       const int status = farm::run_worker_loop(a.job, a.threads);
       if (status != 0) throw failure("worker ended with status " + std::to_string(status));

@@ -34,6 +34,7 @@ void run_render(const RenderArgs& a) {
   const std::string out = a.out.empty() ? std::filesystem::path(a.file).stem().string() + ".png" : a.out;
 
   RenderStats stats;
+  set_image_threads(a.threads);
   const Film film = render_frame(scene, frame, RenderOptions{a.threads, a.simd}, &stats);
   FrameMetadata meta;
   meta.frame = frame;

@@ -2,4 +2,4 @@
 file(GLOB BULBFARM_FARM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(bulbfarm_farm STATIC ${BULBFARM_FARM_SOURCES})
 target_include_directories(bulbfarm_farm PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(bulbfarm_farm PUBLIC bulbfarm_renderer PRIVATE PkgConfig::OIIO Threads::Threads)
+target_link_libraries(bulbfarm_farm PUBLIC bulbfarm_renderer PRIVATE Threads::Threads)

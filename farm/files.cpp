@@ -5,7 +5,6 @@
 #include <sys/statvfs.h>
 #include <unistd.h>
 
-#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -14,7 +13,7 @@
 #include <fstream>
 #include <sstream>
 
-#include <OpenImageIO/hash.h>
+#include "renderer/core/sha1.h"
 
 namespace bulbfarm::farm {
 
@@ -53,7 +52,10 @@ void fsync_directory(const std::string& dir) {
 std::string temp_path_for(const std::string& path) {
   const fs::path p(path);
   const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-  return (dir / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid()))).string();
+  std::string name = ".";  // appended, not "." + ...: GCC 12 gives a false -Wrestrict for the latter
+  name += p.filename().string();
+  name += ".tmp-" + std::to_string(::getpid());
+  return (dir / name).string();
 }
 
 bool is_temp_name(const std::string& name) {
@@ -131,24 +133,13 @@ std::vector<std::string> sweep_temp_files(const std::string& dir) {
   return removed;
 }
 
-namespace {
-// Records keep SHA-1s in lower-case hex; OIIO's digest is upper-case.
-std::string lower_digest(OIIO::SHA1& sha) {
-  std::string hex = sha.digest();
-  for (char& c : hex) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return hex;
-}
-}  // namespace
-
-std::string sha1_hex(const std::string& bytes) {
-  OIIO::SHA1 sha(bytes.data(), bytes.size());
-  return lower_digest(sha);
-}
+// Records keep SHA-1s in lower-case hex.
+std::string sha1_hex(const std::string& bytes) { return sha1_digest(bytes, HexCase::kLower); }
 
 std::string file_sha1(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw failure("cannot read " + path + ": " + errno_text(errno));
-  OIIO::SHA1 sha;
+  Sha1 sha;
   unsigned char buffer[1 << 16];
   for (;;) {
     const ssize_t n = ::read(fd, buffer, sizeof buffer);
@@ -159,10 +150,10 @@ std::string file_sha1(const std::string& path) {
       throw failure("cannot read " + path + ": " + errno_text(err));
     }
     if (n == 0) break;
-    sha.append(buffer, static_cast<size_t>(n));
+    sha.update(buffer, static_cast<size_t>(n));
   }
   ::close(fd);
-  return lower_digest(sha);
+  return sha.finish(HexCase::kLower);
 }
 
 std::string utc_timestamp() {

@@ -11,7 +11,7 @@ cxx=${CXX_FUZZ:-clang++-14}
 mkdir -p "$out"
 
 # The sources a timeline needs: errors, the JSON document, the scene parser, the timeline itself.
-sources="renderer/core/error.cpp renderer/scene/json_doc.cpp renderer/scene/scene_json.cpp
+sources="renderer/core/error.cpp renderer/core/sha1.cpp renderer/scene/json_doc.cpp renderer/scene/scene_json.cpp
          renderer/scene/timeline.cpp renderer/scene/interpolate.cpp fuzz/fuzz_timeline.cpp"
 objects=""
 for s in $sources; do
@@ -21,12 +21,12 @@ for s in $sources; do
     # shellcheck disable=SC2046
     "$cxx" -std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined \
       -fno-sanitize-recover=undefined -ffp-contract=off -DHWY_DISABLED_TARGETS=HWY_SSSE3 \
-      -I"$root" $(pkg-config --cflags OpenImageIO) -c "$root/$s" -o "$o"
+      -I"$root" $(pkg-config --cflags libcrypto) -c "$root/$s" -o "$o"
   fi
   objects="$objects $o"
 done
 # shellcheck disable=SC2046,SC2086
-"$cxx" -fsanitize=fuzzer,address,undefined $objects -o "$out/fuzz_timeline" $(pkg-config --libs OpenImageIO) -lhwy
+"$cxx" -fsanitize=fuzzer,address,undefined $objects -o "$out/fuzz_timeline" $(pkg-config --libs libcrypto) -lhwy
 echo "built $out/fuzz_timeline"
 
 if [ "${1:-}" = run ]; then

@@ -10,7 +10,7 @@ add_library(bulbfarm_renderer STATIC ${BULBFARM_RENDERER_SOURCES})
 target_include_directories(bulbfarm_renderer PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bulbfarm_renderer
   PUBLIC nlohmann_json::nlohmann_json hwy::hwy
-  PRIVATE PkgConfig::OIIO PkgConfig::OCIO PkgConfig::OPENEXR embree TBB::tbb Threads::Threads)
+  PRIVATE PkgConfig::OCIO PkgConfig::OPENEXR PkgConfig::PNG PkgConfig::CRYPTO embree TBB::tbb Threads::Threads)
 target_compile_definitions(bulbfarm_renderer PUBLIC
   BULBFARM_VERSION="${PROJECT_VERSION}"
   BULBFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

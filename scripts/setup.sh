@@ -8,7 +8,7 @@ packages=(
   build-essential cmake pkg-config git
   libopenimageio-dev openimageio-tools
   libopencolorio-dev opencolorio-tools
-  libopenexr-dev openexr
+  libopenexr-dev openexr libpng-dev libssl-dev
   libembree-dev libhwy-dev libtbb-dev
   nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -12,3 +12,6 @@ foreach(src ${BULBFARM_TEST_SOURCES})
   add_dependencies(${name} bulbfarm)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+# OpenImageIO is an independent reader for checking our files (the product does not link it); OCIO and
+# OpenEXR are called directly by the image tests too.
+target_link_libraries(test_image_io PRIVATE PkgConfig::OIIO PkgConfig::OCIO PkgConfig::OPENEXR)

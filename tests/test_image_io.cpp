@@ -1,10 +1,12 @@
 // Film -> EXR / PNG / pixel hash, checked with the real libraries and tools (OIIO, OCIO, exrheader,
-// ociocheck).
+// ociocheck). OpenImageIO is linked here only, as a reader independent of the code under test.
 #include "renderer/image/image_io.h"
 
 #include <gtest/gtest.h>
 
 #include <OpenColorIO/OpenColorIO.h>
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 #include <Imath/half.h>
@@ -17,6 +19,7 @@
 #include <optional>
 
 #include "renderer/core/error.h"
+#include "renderer/core/sha1.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {
@@ -88,6 +91,33 @@ Film awkward_film() {
       film.at(Film::kSteps, x, y) = 16777217.0f + k;
     }
   return film;
+}
+
+// Taller than every strip the writers and hashes use (32 and 64 rows) and not a multiple of either, wider
+// than a SIMD register: strip boundaries and the last, short strip are all exercised.
+Film tall_film() {
+  Film film = patterned_film(37, 150);
+  for (int y = 0; y < film.height; ++y)
+    for (int x = 0; x < film.width; ++x) film.at(Film::kNZ, x, y) = 0.001f * y - 0.0001f * x;
+  return film;
+}
+
+// The canonical interleaved buffer of the hash definition in image_io.h, built independently.
+std::vector<float> canonical_pixels(const Film& film) {
+  const size_t n = static_cast<size_t>(film.width) * film.height;
+  std::vector<float> pixels(n * Film::kChannelCount);
+  for (size_t i = 0; i < n; ++i)
+    for (int c = 0; c < Film::kChannelCount; ++c) {
+      const float v = film.planes[c][i];
+      pixels[i * Film::kChannelCount + c] = c <= Film::kA ? static_cast<float>(Imath::half(v)) : v;
+    }
+  return pixels;
+}
+
+std::string oiio_whole_image_sha1(int width, int height, std::vector<float>& pixels) {
+  OIIO::ImageBuf buf(OIIO::ImageSpec(width, height, Film::kChannelCount, OIIO::TypeDesc::FLOAT),
+                     pixels.data());
+  return OIIO::ImageBufAlgo::computePixelHashSHA1(buf, "", OIIO::ROI::All(), /*blocksize=*/0);
 }
 
 FrameMetadata metadata(int frame = 12, double fps = 30) {
@@ -250,9 +280,8 @@ TEST(OcioConfig, EnvConfigIsUsed) {
 
 // ----------------------------------------------------------------------------------------------------- EXR
 
-TEST(Exr, RoundTripsEveryChannelByName) {
+void expect_exr_round_trip(const Film& film) {
   TempDir dir;
-  const Film film = patterned_film();
   write_exr(film, metadata(), dir.file("frame.exr"));
 
   auto in = OIIO::ImageInput::open(dir.file("frame.exr"));
@@ -279,6 +308,21 @@ TEST(Exr, RoundTripsEveryChannelByName) {
         if (!(stored == expected)) ++mismatches;  // inf == inf holds; the film has no NaN
       }
     EXPECT_EQ(mismatches, 0) << Film::kChannels[c];
+  }
+}
+
+TEST(Exr, RoundTripsEveryChannelByName) {
+  {
+    SCOPED_TRACE("patterned");
+    expect_exr_round_trip(patterned_film());
+  }
+  {
+    SCOPED_TRACE("awkward values");
+    expect_exr_round_trip(awkward_film());
+  }
+  {
+    SCOPED_TRACE("several strips");
+    expect_exr_round_trip(tall_film());
   }
 }
 
@@ -328,7 +372,20 @@ TEST(Exr, ExrheaderListsChannelsChromaticitiesAndFrameRate) {
   EXPECT_NE(r.out.find("chromaticities (type chromaticities)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("framesPerSecond (type rational): 30/1"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("zip"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("bulbfarm:sceneHash"), std::string::npos) << r.out;
+  for (const std::string channel : {"R", "G", "B", "A"})
+    EXPECT_NE(r.out.find("\n    " + channel + ", 16-bit floating-point"), std::string::npos) << channel;
+  for (const std::string channel : {"Z", "N.X", "N.Y", "N.Z", "steps", "iterations"})
+    EXPECT_NE(r.out.find("\n    " + channel + ", 32-bit floating-point"), std::string::npos) << channel;
+  EXPECT_NE(r.out.find("compression (type compression): zip"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("bulbfarm:frame (type int): 12\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("bulbfarm:sceneHash (type string): \"" + metadata().scene_hash + "\""),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("bulbfarm:build (type string): \"" + metadata().build_fingerprint + "\""),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("red   (0.64 0.33)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("white (0.3127 0.329)"), std::string::npos) << r.out;
 }
 
 TEST(Exr, PublishesAtomicallyAndReplaces) {
@@ -366,11 +423,38 @@ TEST(Exr, UnwritableDestinationIsAFailureAndLeavesNoTempFile) {
 
 TEST(PixelHash, EqualsTheHashOfTheWrittenExr) {
   TempDir dir;
-  for (const Film& film : {patterned_film(), awkward_film()}) {
+  for (const Film& film : {patterned_film(), awkward_film(), tall_film()}) {
     write_exr(film, metadata(), dir.file("frame.exr"));
     const std::string hash = film_pixel_hash(film);
     EXPECT_EQ(hash.size(), 40u) << hash;
     EXPECT_EQ(exr_pixel_hash(dir.file("frame.exr")), hash);
+  }
+}
+
+TEST(PixelHash, IsOiiosWholeImageSha1OfTheCanonicalPixels) {
+  // The definition in image_io.h, checked against an implementation that shares no code with ours.
+  for (const Film& film : {patterned_film(), awkward_film(), tall_film(), patterned_film(1, 1)}) {
+    std::vector<float> canonical = canonical_pixels(film);
+    EXPECT_EQ(film_pixel_hash(film), oiio_whole_image_sha1(film.width, film.height, canonical))
+        << film.width << "x" << film.height;
+  }
+}
+
+TEST(PixelHash, ExrHashEqualsOiiosHashOfTheFileReadByName) {
+  TempDir dir;
+  for (const Film& film : {awkward_film(), tall_film()}) {
+    write_exr(film, metadata(), dir.file("frame.exr"));
+    auto in = OIIO::ImageInput::open(dir.file("frame.exr"));
+    ASSERT_TRUE(in) << OIIO::geterror();
+    const OIIO::ImageSpec spec = in->spec();
+    std::vector<float> stored(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
+    ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, stored.data()));
+    std::vector<float> ordered(static_cast<size_t>(spec.width) * spec.height * Film::kChannelCount);
+    for (size_t i = 0; i < static_cast<size_t>(spec.width) * spec.height; ++i)
+      for (int c = 0; c < Film::kChannelCount; ++c)
+        ordered[i * Film::kChannelCount + c] =
+            stored[i * spec.nchannels + spec.channelindex(Film::kChannels[c])];
+    EXPECT_EQ(exr_pixel_hash(dir.file("frame.exr")), oiio_whole_image_sha1(spec.width, spec.height, ordered));
   }
 }
 
@@ -431,6 +515,9 @@ TEST(Png, IsEightBitRgbaTaggedSrgb) {
   EXPECT_EQ(chunks.at("sRGB").size(), 1u);
   ASSERT_TRUE(chunks.count("gAMA"));  // the fallback for readers without sRGB support: 1/2.2, not 1.0
   EXPECT_EQ(chunks.at("gAMA"), std::string("\x00\x00\xb1\x8f", 4));
+  EXPECT_TRUE(chunks.count("cHRM"));
+  EXPECT_EQ(png.spec.get_string_attribute("bulbfarm:display"), "sRGB");
+  EXPECT_EQ(png.spec.get_string_attribute("bulbfarm:view"), "ACES SDR");
   EXPECT_EQ(directory_entries(dir.path()), std::vector<std::string>{"frame.png"});
 }
 
@@ -498,6 +585,38 @@ TEST(Png, MatteStoresPremultipliedColourStraight) {
   EXPECT_EQ(half.at(0, 0, 3), 128);
 }
 
+TEST(Png, EveryRowOfATallImageIsInItsPlace) {
+  // A vertical ramp through the plain sRGB encoding: a strip written twice, skipped or shifted shows.
+  TempDir dir;
+  Film film = tall_film();
+  for (int y = 0; y < film.height; ++y)
+    for (int x = 0; x < film.width; ++x) {
+      const float v = static_cast<float>(y) / (film.height - 1);
+      for (int c = Film::kR; c <= Film::kB; ++c) film.at(Film::Channel(c), x, y) = v;
+      film.at(Film::kA, x, y) = 1.0f;
+    }
+  write_png(film, {"sRGB", "Raw"}, dir.file("ramp.png"));
+  const Png png = read_png(dir.file("ramp.png"));
+  ASSERT_EQ(png.spec.height, film.height);
+  for (int y = 0; y < film.height; ++y) {
+    const int want = static_cast<int>(std::lround(255.0 * y / (film.height - 1)));
+    EXPECT_NEAR(png.at(film.width - 1, y, 1), want, 1) << "row " << y;
+    EXPECT_EQ(png.at(0, y, 1), png.at(film.width - 1, y, 1)) << "row " << y;
+  }
+}
+
+TEST(Png, LibpngErrorsAreFailuresAndLeaveNoTempFile) {
+  // libpng refuses rows wider than a million pixels by default: its error path (the longjmp) must turn
+  // into an Error naming the file, with nothing left behind.
+  TempDir dir;
+  const Film film = grey_film(0.18f, 1.0f, 1000001, 1);
+  const Error e = expect_error([&] { write_png(film, {}, dir.file("wide.png")); });
+  EXPECT_EQ(e.code(), ExitCode::kFailure);
+  EXPECT_NE(std::string(e.what()).find(dir.file("wide.png")), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("libpng"), std::string::npos) << e.what();
+  EXPECT_TRUE(fs::is_empty(dir.path()));
+}
+
 TEST(Png, UnknownDisplayOrViewIsBadInputListingTheChoices) {
   TempDir dir;
   const Film film = grey_film(0.18f);
@@ -509,6 +628,21 @@ TEST(Png, UnknownDisplayOrViewIsBadInputListingTheChoices) {
   EXPECT_EQ(display.code(), ExitCode::kBadInput);
   EXPECT_NE(display.hint().find("'sRGB'"), std::string::npos) << display.hint();
   EXPECT_TRUE(fs::is_empty(dir.path()));
+}
+
+// ---------------------------------------------------------------------------------------------------- SHA-1
+
+TEST(Sha1, KnownDigestsInBothCasesAndInPieces) {
+  // FIPS 180-4 examples.
+  EXPECT_EQ(sha1_digest("abc", HexCase::kLower), "a9993e364706816aba3e25717850c26c9cd0d89d");
+  EXPECT_EQ(sha1_digest("abc", HexCase::kUpper), "A9993E364706816ABA3E25717850C26C9CD0D89D");
+  EXPECT_EQ(sha1_digest("", HexCase::kLower), "da39a3ee5e6b4b0d3255bfef95601890afd80709");
+  const std::string text = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
+  Sha1 pieces;
+  for (size_t at = 0; at < text.size(); at += 7) pieces.update(std::string_view(text).substr(at, 7));
+  pieces.update(nullptr, 0);
+  EXPECT_EQ(pieces.finish(HexCase::kLower), "84983e441c3bd26ebaae4aa1f95129e5e54670f1");
+  EXPECT_EQ(expect_error([&] { pieces.update("more"); }).code(), ExitCode::kFailure);
 }
 
 // --------------------------------------------------------------------------------------------- write_image

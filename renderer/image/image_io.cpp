@@ -1,34 +1,58 @@
 // Film -> EXR / PNG / pixel hash. See image_io.h for the contract; the decisions that are not obvious:
 //
-// - Canonical pixels (what the hash covers): all ten Film channels, in Film::kChannels order, as float, with
-//   R,G,B,A rounded through half exactly as the EXR stores them. film_pixel_hash and exr_pixel_hash both
-//   build this form (the EXR side reorders channels by name, since OpenEXR stores them sorted), then hash it
-//   with OIIO's computePixelHashSHA1 at a fixed block size; the result does not depend on the thread count.
+// - Straight to the format libraries (OpenEXR, libpng, libcrypto), not through OpenImageIO: OIIO drags
+//   about 250 shared libraries into every process (most of a small render's start-up time, ~130 MB RSS).
+// - No full-size copies of the film: the EXR's float channels are written from the film's planes as they
+//   are, and its half channels, the PNG and the pixel hashes go through strips of rows, so memory stays
+//   the film plus a few MB.
 // - PNG: the Film is premultiplied and its RGB already holds the background (at alpha 0), so the default
 //   PNG is the film over black, opaque: exactly the rendered picture. DisplayOptions::matte makes a cut-out
 //   instead: display transforms are non-linear and PNG alpha is straight by definition, so colour is
 //   un-premultiplied (where alpha > 0) before OCIO and the PNG carries the coverage as straight alpha.
+// - libpng reports errors by longjmp. Every libpng call runs inside a small guarded function whose frame
+//   holds only trivially destructible objects, so the jump never skips a C++ destructor; the C++ code
+//   (OCIO, buffers) runs between those calls.
 // - Files are written to "<dir>/.<name>.tmp-<pid>" and renamed into place: no reader sees half a file.
 
 #include "renderer/image/image_io.h"
 
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfIO.h>
+#include <ImfInputFile.h>
+#include <ImfIntAttribute.h>
+#include <ImfOutputFile.h>
+#include <ImfStandardAttributes.h>
+#include <ImfStringAttribute.h>
+#include <ImfThreading.h>
 #include <OpenColorIO/OpenColorIO.h>
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-#include <OpenImageIO/imageio.h>
+#include <png.h>
+#include <tbb/parallel_pipeline.h>
+#include <tbb/task_arena.h>
 #include <unistd.h>
 
 #include <Imath/half.h>
 #include <algorithm>
+#include <atomic>
+#include <bit>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <csetjmp>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <map>
 #include <mutex>
+#include <thread>
+#include <type_traits>
+#include <utility>
 
 #include "renderer/core/error.h"
+#include "renderer/core/sha1.h"
 
 namespace bulbfarm {
 
@@ -37,7 +61,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kHashBlockRows = 64;  // part of the hash definition: never change it
+// The canonical bytes are little-endian float32; on a little-endian machine that is the memory as is.
+static_assert(std::endian::native == std::endian::little, "the pixel hash streams floats as stored");
+
+// PNG zlib settings, measured on 1280x720 frames of /tmp/prim.json-like stills, timelines/still.json and
+// zoom-in.json frame 200 (CPU time of write_png; OCIO alone is ~90 ms of it): no row filter compressed
+// better than every filter and libpng's adaptive choice on all three (rendered noise defeats prediction),
+// and costs nothing. Level 3 compresses 3-8% better than level 1 for the same time; level 6 is another
+// 7-11% smaller but doubles zlib's time, and zlib is the serial stage of write_png's pipeline.
+constexpr int kPngZlibLevel = 3;
+constexpr int kPngFilters = PNG_FILTER_NONE;
+
+const char* const kWriteHint = "check that the directory exists, is writable and the disk is not full";
 
 void check_film(const Film& film) {
   if (film.width <= 0 || film.height <= 0) throw failure("cannot write an empty film");
@@ -45,6 +80,13 @@ void check_film(const Film& film) {
   for (const auto& plane : film.planes)
     if (plane.size() != n) throw failure("film planes do not match its size (internal error)");
 }
+
+// Rows per strip when streaming the film (PNG, film hash): a strip's buffers stay around a megabyte.
+constexpr int kStripRows = 32;
+// EXR strips: a multiple of the 16 scanlines OpenEXR's ZIP puts in one block, so a block is compressed or
+// decompressed once, and enough blocks per writePixels()/readPixels() call (four) to keep OpenEXR's
+// threads busy on this project's two cores.
+constexpr int kExrStripRows = 64;
 
 // ---------------------------------------------------------------------------------------------------------
 // Atomic publication.
@@ -75,45 +117,21 @@ void publish_atomically(const std::string& path, const std::function<void(const 
   }
 }
 
-// One OIIO ImageOutput session; every failure names the final path and carries OIIO's own message.
-void write_with_oiio(const char* format, const std::string& temp, const std::string& final_path,
-                     const OIIO::ImageSpec& spec, OIIO::TypeDesc pixel_type, const void* pixels) {
-  const std::string hint = "check that the directory exists, is writable and the disk is not full";
-  auto out = OIIO::ImageOutput::create(format);
-  if (!out)
-    throw failure("cannot write " + final_path + ": no OIIO " + format + " writer: " + OIIO::geterror());
-  if (!out->open(temp, spec)) throw failure("cannot write " + final_path + ": " + out->geterror(), hint);
-  if (!out->write_image(pixel_type, pixels)) {
-    const std::string why = out->geterror();
-    out->close();
-    throw failure("cannot write " + final_path + ": " + why, hint);
-  }
-  if (!out->close()) throw failure("cannot write " + final_path + ": " + out->geterror(), hint);
-}
-
 // ---------------------------------------------------------------------------------------------------------
 // Canonical pixels and the hash.
 
-float through_half(float v) {
-  return static_cast<float>(Imath::half(v));
-}
+float through_half(float v) { return static_cast<float>(Imath::half(v)); }
 
-bool rounds_through_half(int channel) {
-  return channel <= Film::kA;
-}
+bool rounds_through_half(int channel) { return channel <= Film::kA; }
 
-// planes[c] gives channel c (Film order) of pixel i at planes[c][i].
-std::string hash_canonical(int width, int height, const std::function<float(int channel, size_t i)>& value) {
-  const size_t n = static_cast<size_t>(width) * height;
-  std::vector<float> pixels(n * Film::kChannelCount);
-  for (size_t i = 0; i < n; ++i)
-    for (int c = 0; c < Film::kChannelCount; ++c) {
-      const float v = value(c, i);
-      pixels[i * Film::kChannelCount + c] = rounds_through_half(c) ? through_half(v) : v;
-    }
-  OIIO::ImageSpec spec(width, height, Film::kChannelCount, OIIO::TypeDesc::FLOAT);
-  OIIO::ImageBuf buf(spec, pixels.data());
-  return OIIO::ImageBufAlgo::computePixelHashSHA1(buf, "", OIIO::ROI::All(), kHashBlockRows, 0);
+// Hashes `pixels` strip-interleaved canonical pixels (kChannelCount floats each), after rounding R,G,B,A
+// through half in place.
+void hash_canonical_strip(Sha1& sha, float* strip, size_t pixels) {
+  for (size_t i = 0; i < pixels; ++i) {
+    float* p = strip + i * Film::kChannelCount;
+    for (int c = Film::kR; c <= Film::kA; ++c) p[c] = through_half(p[c]);
+  }
+  sha.update(strip, pixels * Film::kChannelCount * sizeof(float));
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -210,7 +228,199 @@ uint8_t to_8bit(float v) {
   return static_cast<uint8_t>(std::lround(v * 255.0f));
 }
 
+// ---------------------------------------------------------------------------------------------------------
+// EXR.
+
+// OpenEXR's own thread pool (de)compresses the 16-row ZIP blocks in parallel: writing a 1280x720 frame
+// took 130-140 ms with two threads against 210 ms with none (when the second core was free). Sized once,
+// on first use: resizing the global pool while another thread writes is not safe.
+std::atomic<int> image_threads{0};
+
+int threads_for_images() {
+  const int n = image_threads.load();
+  return n > 0 ? n : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+int exr_threads() {
+  static const int threads = [] {
+    const int n = threads_for_images();
+    Imf::setGlobalThreadCount(n);
+    return n;
+  }();
+  return threads;
+}
+
+// OpenEXR's own file stream cannot report a failure while the file is being finished (OutputFile's
+// destructor writes the line offset table and swallows errors; std::ofstream's close is unchecked), so a
+// full disk could publish a truncated EXR. This stream remembers the first failure and close() reports it.
+class ExrFile : public Imf::OStream {
+ public:
+  ExrFile(const std::string& temp, const std::string& final_path)
+      : Imf::OStream(temp.c_str()), final_path_(final_path) {
+    file_ = std::fopen(temp.c_str(), "wbe");
+    if (!file_) fail(errno);
+  }
+  ~ExrFile() override {
+    if (file_) std::fclose(file_);
+  }
+
+  void write(const char c[], int n) override {
+    if (!errno_ && std::fwrite(c, 1, static_cast<size_t>(n), file_) != static_cast<size_t>(n))
+      errno_ = errno ? errno : EIO;
+    if (errno_) fail(errno_);
+  }
+  uint64_t tellp() override {
+    const off_t at = ::ftello(file_);
+    if (at < 0) fail(errno_ = errno);
+    return static_cast<uint64_t>(at);
+  }
+  void seekp(uint64_t pos) override {
+    if (::fseeko(file_, static_cast<off_t>(pos), SEEK_SET) != 0) fail(errno_ = errno);
+  }
+  // After the OutputFile is gone (it writes the offsets on destruction).
+  void close() {
+    std::FILE* file = std::exchange(file_, nullptr);
+    if (std::fclose(file) != 0 && !errno_) errno_ = errno;
+    if (errno_) fail(errno_);
+  }
+
+ private:
+  [[noreturn]] void fail(int err) {
+    throw failure("cannot write " + final_path_ + ": " + std::strerror(err), kWriteHint);
+  }
+
+  std::string final_path_;
+  std::FILE* file_ = nullptr;
+  int errno_ = 0;
+};
+
+// ---------------------------------------------------------------------------------------------------------
+// PNG through libpng.
+//
+// libpng reports an error by calling the error callback, which must not return: ours records the message
+// and longjmps back into the guarded function that made the libpng call. Those functions (png_begin,
+// png_rows, png_end) and the callbacks hold only trivially destructible objects, so the jump skips no
+// destructor; the session they share is plain data owned by a C++ frame above them.
+
+struct PngSession {
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+  std::FILE* file = nullptr;
+  int write_errno = 0;  // errno of a failed fwrite: a more useful message than libpng's
+  char message[256] = "";
+  char warning[256] = "";  // libpng explains some errors in a warning just before ("Invalid IHDR data")
+};
+static_assert(std::is_trivially_destructible_v<PngSession>);
+
+struct PngSettings {
+  int width, height;
+  int zlib_level;
+  int filters;
+  png_text* text;
+  int text_count;
+};
+static_assert(std::is_trivially_destructible_v<PngSettings>);
+
+void png_on_error(png_structp png, png_const_charp message) {
+  auto* session = static_cast<PngSession*>(png_get_error_ptr(png));
+  std::snprintf(session->message, sizeof session->message, "%s", message);
+  png_longjmp(png, 1);
+}
+
+void png_on_warning(png_structp png, png_const_charp message) {
+  auto* session = static_cast<PngSession*>(png_get_error_ptr(png));
+  std::snprintf(session->warning, sizeof session->warning, "%s", message);
+}
+
+void png_on_write(png_structp png, png_bytep data, size_t size) {
+  auto* session = static_cast<PngSession*>(png_get_io_ptr(png));
+  if (std::fwrite(data, 1, size, session->file) != size) {
+    session->write_errno = errno;
+    png_error(png, "write failed");
+  }
+}
+
+void png_on_flush(png_structp) {}  // the file is flushed once, by fclose
+
+[[gnu::noinline]] bool png_begin(PngSession& s, const PngSettings& settings) {
+  if (setjmp(png_jmpbuf(s.png))) return false;
+  png_set_write_fn(s.png, &s, png_on_write, png_on_flush);
+  png_set_IHDR(s.png, s.info, static_cast<png_uint_32>(settings.width),
+               static_cast<png_uint_32>(settings.height), 8, PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  // sRGB plus the gAMA (1/2.2) and cHRM fallbacks for readers that do not know the sRGB chunk.
+  png_set_sRGB_gAMA_and_cHRM(s.png, s.info, PNG_sRGB_INTENT_ABSOLUTE);
+  png_set_text(s.png, s.info, settings.text, settings.text_count);
+  png_set_compression_level(s.png, settings.zlib_level);
+  png_set_filter(s.png, PNG_FILTER_TYPE_BASE, settings.filters);
+  png_write_info(s.png, s.info);
+  return true;
+}
+
+[[gnu::noinline]] bool png_rows(PngSession& s, png_bytepp rows, int count) {
+  if (setjmp(png_jmpbuf(s.png))) return false;
+  png_write_rows(s.png, rows, static_cast<png_uint_32>(count));
+  return true;
+}
+
+[[gnu::noinline]] bool png_end(PngSession& s) {
+  if (setjmp(png_jmpbuf(s.png))) return false;
+  png_write_end(s.png, s.info);
+  return true;
+}
+
+// Owns the session's libpng structures and file; the guarded functions above only borrow them.
+class PngWriter {
+ public:
+  PngWriter(const std::string& temp, const std::string& final_path) : final_path_(final_path) {
+    s_.file = std::fopen(temp.c_str(), "wbe");
+    if (!s_.file) fail_errno(errno);
+    s_.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &s_, png_on_error, png_on_warning);
+    if (s_.png) s_.info = png_create_info_struct(s_.png);
+    if (!s_.png || !s_.info) {
+      release();  // a constructor that throws gets no destructor call
+      throw failure("cannot write " + final_path_ + ": libpng is out of memory");
+    }
+  }
+  ~PngWriter() { release(); }
+  PngWriter(const PngWriter&) = delete;
+  PngWriter& operator=(const PngWriter&) = delete;
+
+  void begin(const PngSettings& settings) {
+    if (!png_begin(s_, settings)) fail();
+  }
+  void rows(png_bytepp rows, int count) {
+    if (!png_rows(s_, rows, count)) fail();
+  }
+  void end() {
+    if (!png_end(s_)) fail();
+    std::FILE* file = std::exchange(s_.file, nullptr);
+    if (std::fclose(file) != 0) fail_errno(errno);
+  }
+
+ private:
+  void release() {
+    png_destroy_write_struct(&s_.png, s_.info ? &s_.info : nullptr);
+    if (s_.file) std::fclose(std::exchange(s_.file, nullptr));
+  }
+  [[noreturn]] void fail() {
+    if (s_.write_errno) fail_errno(s_.write_errno);
+    std::string why = s_.message;
+    if (*s_.warning) why += std::string(" (") + s_.warning + ")";
+    throw failure("cannot write " + final_path_ + ": libpng: " + why,
+                  "libpng writes at most 1000000 pixels a side; write a .exr for larger frames");
+  }
+  [[noreturn]] void fail_errno(int err) {
+    throw failure("cannot write " + final_path_ + ": " + std::strerror(err), kWriteHint);
+  }
+
+  PngSession s_;
+  std::string final_path_;
+};
+
 }  // namespace
+
+void set_image_threads(int threads) { image_threads.store(std::max(0, threads)); }
 
 std::string ocio_config_path() {
   if (const char* env = std::getenv("OCIO"); env && *env) return env;
@@ -229,31 +439,57 @@ void write_exr(const Film& film, const FrameMetadata& meta, const std::string& p
   check_film(film);
   const auto [fps_num, fps_den] = fps_as_rational(meta.fps);
 
-  OIIO::ImageSpec spec(film.width, film.height, Film::kChannelCount, OIIO::TypeDesc::FLOAT);
-  spec.channelnames.assign(std::begin(Film::kChannels), std::end(Film::kChannels));
-  spec.channelformats.resize(Film::kChannelCount, OIIO::TypeDesc::FLOAT);
+  Imf::Header header(film.width, film.height);
+  header.compression() = Imf::ZIP_COMPRESSION;
   for (int c = 0; c < Film::kChannelCount; ++c)
-    if (rounds_through_half(c)) spec.channelformats[c] = OIIO::TypeDesc::HALF;
-  spec.alpha_channel = Film::kA;
-  spec.z_channel = Film::kZ;
-  spec.attribute("compression", "zip");
-  // Linear Rec.709 / sRGB primaries, D65 white: red, green, blue, white (x, y).
-  const float chromaticities[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
-  spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), chromaticities);
-  const int fps[2] = {fps_num, fps_den};
-  spec.attribute("framesPerSecond", OIIO::TypeRational, fps);
-  spec.attribute("bulbfarm:frame", meta.frame);
-  spec.attribute("bulbfarm:sceneHash", meta.scene_hash);
-  spec.attribute("bulbfarm:build", meta.build_fingerprint);
+    header.channels().insert(Film::kChannels[c],
+                             Imf::Channel(rounds_through_half(c) ? Imf::HALF : Imf::FLOAT));
+  // Linear Rec.709 / sRGB primaries, D65 white.
+  Imf::addChromaticities(header, Imf::Chromaticities(Imath::V2f(0.64f, 0.33f), Imath::V2f(0.30f, 0.60f),
+                                                     Imath::V2f(0.15f, 0.06f), Imath::V2f(0.3127f, 0.3290f)));
+  Imf::addFramesPerSecond(header, Imf::Rational(fps_num, static_cast<unsigned int>(fps_den)));
+  header.insert("bulbfarm:frame", Imf::IntAttribute(meta.frame));
+  header.insert("bulbfarm:sceneHash", Imf::StringAttribute(meta.scene_hash));
+  header.insert("bulbfarm:build", Imf::StringAttribute(meta.build_fingerprint));
 
-  const size_t n = static_cast<size_t>(film.width) * film.height;
-  std::vector<float> interleaved(n * Film::kChannelCount);
-  for (size_t i = 0; i < n; ++i)
-    for (int c = 0; c < Film::kChannelCount; ++c)
-      interleaved[i * Film::kChannelCount + c] = film.planes[c][i];
+  // OpenEXR does not convert between a slice's type and the file's on output, so R,G,B,A go through a
+  // strip of halves (rounded by Imath::half, the same rounding the pixel hash uses); the float channels
+  // are written straight from the film's planes.
+  const size_t width = static_cast<size_t>(film.width);
+  const int strip = std::min(film.height, kExrStripRows);
+  std::vector<Imath::half> rgba(width * strip * 4);
+  const size_t rgba_pixel = 4 * sizeof(Imath::half);
+  Imf::FrameBuffer frame_buffer;
+  const Imath::Box2i window = header.dataWindow();
+  for (int c = Film::kZ; c < Film::kChannelCount; ++c)
+    frame_buffer.insert(Film::kChannels[c], Imf::Slice::Make(Imf::FLOAT, film.planes[c].data(), window,
+                                                             sizeof(float), sizeof(float) * width));
 
+  const int threads = exr_threads();
   publish_atomically(path, [&](const std::string& temp) {
-    write_with_oiio("openexr", temp, path, spec, OIIO::TypeDesc::FLOAT, interleaved.data());
+    ExrFile file(temp, path);
+    try {
+      Imf::OutputFile out(file, header, threads);
+      for (int y0 = 0; y0 < film.height; y0 += strip) {
+        const int count = std::min(strip, film.height - y0);
+        const size_t first = static_cast<size_t>(y0) * width, n = count * width;
+        for (int c = Film::kR; c <= Film::kA; ++c) {
+          const float* plane = film.planes[c].data() + first;
+          for (size_t i = 0; i < n; ++i) rgba[i * 4 + c] = Imath::half(plane[i]);
+        }
+        for (int c = Film::kR; c <= Film::kA; ++c)
+          frame_buffer.insert(Film::kChannels[c],
+                              Imf::Slice::Make(Imf::HALF, rgba.data() + c, Imath::V2i(0, y0), film.width,
+                                               count, rgba_pixel, rgba_pixel * width));
+        out.setFrameBuffer(frame_buffer);
+        out.writePixels(count);
+      }
+    } catch (const Error&) {
+      throw;                             // from ExrFile: already names the path and the reason
+    } catch (const std::exception& e) {  // Iex::BaseExc is a std::exception
+      throw failure("cannot write " + path + ": " + e.what(), kWriteHint);
+    }
+    file.close();
   });
 }
 
@@ -276,35 +512,83 @@ void write_png(const Film& film, const DisplayOptions& display, const std::strin
                   config_hint(config_path));
   }
 
-  // Over black: the premultiplied colour as is. Matte: straight colour (the transform is non-linear).
-  const size_t n = static_cast<size_t>(film.width) * film.height;
-  std::vector<float> rgba(n * 4);
-  std::vector<uint8_t> bytes(n * 4);
-  for (size_t i = 0; i < n; ++i) {
-    const float coverage = film.planes[Film::kA][i];
-    const float alpha = display.matte ? std::clamp(coverage, 0.0f, 1.0f) : 1.0f;
-    const float scale = display.matte && coverage > 0.0f ? 1.0f / coverage : 1.0f;
-    for (int c = 0; c < 3; ++c) rgba[i * 4 + c] = film.planes[c][i] * scale;
-    rgba[i * 4 + 3] = alpha;
-    bytes[i * 4 + 3] = to_8bit(alpha);
+  // libpng copies the text into its own structures; png_text's fields are not const-qualified.
+  std::string keys[2] = {"bulbfarm:display", "bulbfarm:view"};
+  std::string values[2] = {target.display, target.view};
+  png_text text[2] = {};
+  for (int i = 0; i < 2; ++i) {
+    text[i].compression = PNG_TEXT_COMPRESSION_NONE;
+    text[i].key = keys[i].data();
+    text[i].text = values[i].data();
+    text[i].text_length = values[i].size();
   }
-  OCIO::PackedImageDesc desc(rgba.data(), film.width, film.height, 4);
-  cpu->apply(desc);
-  for (size_t i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) bytes[i * 4 + c] = to_8bit(rgba[i * 4 + c]);
+  const PngSettings settings{film.width, film.height, kPngZlibLevel, kPngFilters, text, 2};
 
-  OIIO::ImageSpec spec(film.width, film.height, 4, OIIO::TypeDesc::UINT8);
-  spec.channelnames = {"R", "G", "B", "A"};
-  spec.alpha_channel = 3;
-  // Tag the file sRGB (an sRGB chunk); without this OIIO writes gamma 1.0.
-  spec.attribute("oiio:ColorSpace", "sRGB");
-  // Our alpha is already straight: stop OIIO from un-premultiplying a second time.
-  spec.attribute("oiio:UnassociatedAlpha", 1);
-  spec.attribute("bulbfarm:display", target.display);
-  spec.attribute("bulbfarm:view", target.view);
+  const size_t width = static_cast<size_t>(film.width);
+  // A pipeline over strips of rows: the OCIO transform (most of the time) runs on several strips at once
+  // while libpng compresses the finished ones in order. The ring holds one buffer per token in flight:
+  // strip k reuses the buffer of strip k - tokens, which has left the pipeline before k can enter it,
+  // because tokens are returned in order by the last (serial, in-order) stage.
+  struct Strip {
+    std::vector<float> rgba;
+    std::vector<uint8_t> bytes;
+    std::vector<png_bytep> rows;
+    int y0 = 0, count = 0;
+  };
+  const int strip = std::min(film.height, kStripRows);
+  const int strips = (film.height + strip - 1) / strip;
+  const int tokens = std::clamp(2 * threads_for_images(), 1, strips);
+  std::vector<Strip> ring(tokens);
+  for (Strip& st : ring) {
+    st.rgba.resize(width * strip * 4);
+    st.bytes.resize(width * strip * 4);
+    for (int r = 0; r < strip; ++r) st.rows.push_back(st.bytes.data() + r * width * 4);
+  }
+
+  const auto convert = [&](Strip* st) {
+    const size_t first = static_cast<size_t>(st->y0) * width, n = st->count * width;
+    float* rgba = st->rgba.data();
+    uint8_t* bytes = st->bytes.data();
+    // Over black: the premultiplied colour as is. Matte: straight colour (the transform is non-linear).
+    for (size_t i = 0; i < n; ++i) {
+      const float coverage = film.planes[Film::kA][first + i];
+      const float alpha = display.matte ? std::clamp(coverage, 0.0f, 1.0f) : 1.0f;
+      const float scale = display.matte && coverage > 0.0f ? 1.0f / coverage : 1.0f;
+      for (int c = 0; c < 3; ++c) rgba[i * 4 + c] = film.planes[c][first + i] * scale;
+      rgba[i * 4 + 3] = alpha;
+      bytes[i * 4 + 3] = to_8bit(alpha);  // as given, whatever the processor does to the fourth channel
+    }
+    OCIO::PackedImageDesc desc(rgba, film.width, st->count, 4);
+    cpu->apply(desc);
+    for (size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) bytes[i * 4 + c] = to_8bit(rgba[i * 4 + c]);
+    return st;
+  };
 
   publish_atomically(path, [&](const std::string& temp) {
-    write_with_oiio("png", temp, path, spec, OIIO::TypeDesc::UINT8, bytes.data());
+    PngWriter png(temp, path);
+    png.begin(settings);
+    int next = 0;
+    const auto take_strip = [&](tbb::flow_control& control) -> Strip* {
+      if (next == strips) {
+        control.stop();
+        return nullptr;
+      }
+      Strip* st = &ring[next % tokens];
+      st->y0 = next * strip;
+      st->count = std::min(strip, film.height - st->y0);
+      ++next;
+      return st;
+    };
+    const auto compress = [&](Strip* st) { png.rows(st->rows.data(), st->count); };
+    tbb::task_arena arena(threads_for_images());
+    arena.execute([&] {
+      tbb::parallel_pipeline(tokens,
+                             tbb::make_filter<void, Strip*>(tbb::filter_mode::serial_in_order, take_strip) &
+                                 tbb::make_filter<Strip*, Strip*>(tbb::filter_mode::parallel, convert) &
+                                 tbb::make_filter<Strip*, void>(tbb::filter_mode::serial_in_order, compress));
+    });
+    png.end();
   });
 }
 
@@ -319,28 +603,58 @@ void write_image(const Film& film, const FrameMetadata& meta, const DisplayOptio
 
 std::string film_pixel_hash(const Film& film) {
   check_film(film);
-  return hash_canonical(film.width, film.height, [&](int c, size_t i) { return film.planes[c][i]; });
+  const size_t width = static_cast<size_t>(film.width);
+  const int strip = std::min(film.height, kStripRows);
+  std::vector<float> pixels(width * strip * Film::kChannelCount);
+  Sha1 sha;
+  for (int y0 = 0; y0 < film.height; y0 += strip) {
+    const size_t first = static_cast<size_t>(y0) * width;
+    const size_t n = std::min(strip, film.height - y0) * width;
+    for (int c = 0; c < Film::kChannelCount; ++c) {
+      const float* plane = film.planes[c].data() + first;
+      for (size_t i = 0; i < n; ++i) pixels[i * Film::kChannelCount + c] = plane[i];
+    }
+    hash_canonical_strip(sha, pixels.data(), n);
+  }
+  return sha.finish(HexCase::kUpper);
 }
 
 std::string exr_pixel_hash(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw failure("cannot read " + path + ": " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  int source_channel[Film::kChannelCount];
-  for (int c = 0; c < Film::kChannelCount; ++c) {
-    source_channel[c] = spec.channelindex(Film::kChannels[c]);
-    if (source_channel[c] < 0)
-      throw bad_input(path + " has no channel '" + std::string(Film::kChannels[c]) + "'",
-                      "pixel hashes are defined for EXRs written by bulbfarm");
+  try {
+    Imf::InputFile in(path.c_str(), exr_threads());
+    const Imf::Header& header = in.header();
+    for (const char* name : Film::kChannels)
+      if (!header.channels().findChannel(name))
+        throw bad_input(path + " has no channel '" + std::string(name) + "'",
+                        "pixel hashes are defined for EXRs written by bulbfarm");
+    const Imath::Box2i window = header.dataWindow();
+    const int64_t width = static_cast<int64_t>(window.max.x) - window.min.x + 1;
+    const int height = window.max.y - window.min.y + 1;
+    if (width <= 0 || height <= 0) throw bad_input(path + " has an empty data window");
+    // Every channel is read by name as float straight into the canonical interleaved layout, one strip
+    // of rows at a time: the slices' origin is the strip's first pixel.
+    const int strip = std::min(height, kExrStripRows);
+    const size_t pixel_bytes = Film::kChannelCount * sizeof(float);
+    std::vector<float> pixels(static_cast<size_t>(width) * strip * Film::kChannelCount);
+    Sha1 sha;
+    for (int y0 = window.min.y; y0 <= window.max.y; y0 += strip) {
+      const int count = std::min(strip, window.max.y - y0 + 1);
+      Imf::FrameBuffer frame_buffer;
+      for (int c = 0; c < Film::kChannelCount; ++c)
+        frame_buffer.insert(
+            Film::kChannels[c],
+            Imf::Slice::Make(Imf::FLOAT, pixels.data() + c, Imath::V2i(window.min.x, y0), width, count,
+                             pixel_bytes, pixel_bytes * static_cast<size_t>(width)));
+      in.setFrameBuffer(frame_buffer);
+      in.readPixels(y0, y0 + count - 1);
+      hash_canonical_strip(sha, pixels.data(), static_cast<size_t>(width) * count);
+    }
+    return sha.finish(HexCase::kUpper);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {  // Iex::BaseExc is a std::exception
+    throw failure("cannot read " + path + ": " + e.what());
   }
-  const int nchannels = spec.nchannels;
-  const size_t n = static_cast<size_t>(spec.width) * spec.height;
-  std::vector<float> pixels(n * nchannels);
-  if (!in->read_image(0, 0, 0, nchannels, OIIO::TypeDesc::FLOAT, pixels.data()))
-    throw failure("cannot read " + path + ": " + in->geterror());
-  in->close();
-  return hash_canonical(spec.width, spec.height,
-                        [&](int c, size_t i) { return pixels[i * nchannels + source_channel[c]]; });
 }
 
 }  // namespace bulbfarm

@@ -2,13 +2,13 @@
 // "unknown field" check (with did-you-mean) are uniform; cross-field rules (camera, CSG, frames) are here.
 #include "renderer/scene/scene_json.h"
 
-#include <OpenImageIO/hash.h>
-
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <utility>
+
+#include "renderer/core/sha1.h"
 
 namespace bulbfarm {
 
@@ -432,7 +432,8 @@ std::string describe_scene(const Scene& scene) {
 std::string json_sha1(const Json& value) {
   // nlohmann::json keeps object keys sorted, so its dump is canonical for a given value.
   const std::string canonical = nlohmann::json(value).dump();
-  return OIIO::SHA1(canonical.data(), canonical.size()).digest();
+  // Upper-case hex: the scene hashes already in job directories and EXR headers are written that way.
+  return sha1_digest(canonical, HexCase::kUpper);
 }
 
 }  // namespace bulbfarm
