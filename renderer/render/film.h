@@ -2,27 +2,42 @@
 // Plain row-major float planes, top row first. The image/ module turns it into files and hashes.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace bulbfarm {
 
+// Film planes are big (4 bytes x pixels each) and written once per frame. Pages of this size are asked for
+// as transparent huge pages: first-touch page faults on 4 KiB pages were over half the cost of writing the
+// film in a VM (a 1080p frame's film is ~20,000 of them). Falls back to ordinary pages where the kernel
+// has no THP. Defined in film.cpp.
+void* allocate_film_memory(size_t bytes);
+void free_film_memory(void* p, size_t bytes) noexcept;
+
 // The film's allocator: resize() leaves floats uninitialised, because the renderer writes every pixel and
 // zeroing ~40 MB per 1080p frame first was a measurable share of a frame's time.
 template <class T>
-struct FilmAllocator : std::allocator<T> {
+struct FilmAllocator {
+  using value_type = T;
+  FilmAllocator() = default;
   template <class U>
-  struct rebind {
-    using other = FilmAllocator<U>;
-  };
+  FilmAllocator(const FilmAllocator<U>&) noexcept {}
+  T* allocate(size_t n) { return static_cast<T*>(allocate_film_memory(n * sizeof(T))); }
+  void deallocate(T* p, size_t n) noexcept { free_film_memory(p, n * sizeof(T)); }
   template <class U, class... Args>
   void construct(U* p, Args&&... args) {
     if constexpr (sizeof...(Args) > 0)
       ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
     else
       ::new (static_cast<void*>(p)) U;
+  }
+  template <class U>
+  bool operator==(const FilmAllocator<U>&) const noexcept {
+    return true;
   }
 };
 
