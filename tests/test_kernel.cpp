@@ -173,6 +173,44 @@ TEST(DistanceEstimator, TrigAndPolynomialFormsAgree) {
   }
 }
 
+// Other integer powers take the generic repeated-squaring loop instead of power 8's closed form.
+TEST(DistanceEstimator, PolynomialMatchesTrigForOtherIntegerPowers) {
+  for (double power : {2.0, 3.0, 5.0, 7.0, 9.0, 12.0}) {
+    Mandelbulb poly = bulb(power), trig = bulb(power);
+    poly.form = BulbForm::kPolynomial;
+    trig.form = BulbForm::kTrig;
+    const KernelScene kp = build_kernel_scene(scene_of(poly)), kt = build_kernel_scene(scene_of(trig));
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<double> u(-1.3, 1.3);
+    for (int i = 0; i < 500; ++i) {
+      const double x = u(rng), y = u(rng), z = u(rng);
+      const double a = de_at(kp, x, y, z), b = de_at(kt, x, y, z);
+      EXPECT_NEAR(a, b, 1e-9 + 1e-6 * std::fabs(a))
+          << "power " << power << " at " << x << "," << y << "," << z;
+    }
+  }
+}
+
+// Power 8's closed form divides by (x^2 + y^2)^4: near the z axis it must neither overflow nor lose the
+// azimuthal term, in float as in double (it rescales x, y by a power of two first).
+TEST(DistanceEstimator, PowerEightIsAccurateNearTheAxis) {
+  Mandelbulb poly = bulb(8), trig = bulb(8);
+  poly.form = BulbForm::kPolynomial;
+  trig.form = BulbForm::kTrig;
+  const KernelScene kp = build_kernel_scene(scene_of(poly)), kt = build_kernel_scene(scene_of(trig));
+  Points p;
+  for (double rho : {1e-3, 1e-6, 1e-12, 1e-20, 1e-30, 0.0})
+    for (double z : {-1.15, -0.7, 0.3, 0.9, 1.2}) p.add(rho * 0.6, rho * 0.8, z);
+  const auto d32 = de_f32(kernel_entries().back(), kp, p);
+  const auto d64 = de_f64(kernel_entries().back(), kp, p);
+  for (size_t i = 0; i < p.x.size(); ++i) {
+    const double ref = de_at(kt, p.x[i], p.y[i], p.z[i]);
+    EXPECT_TRUE(std::isfinite(d32[i]) && std::isfinite(d64[i])) << i;
+    EXPECT_NEAR(d64[i], ref, 1e-9 + 1e-6 * std::fabs(ref)) << "double at rho " << std::hypot(p.x[i], p.y[i]);
+    EXPECT_NEAR(d32[i], ref, 1e-5 + 1e-4 * std::fabs(ref)) << "float at rho " << std::hypot(p.x[i], p.y[i]);
+  }
+}
+
 TEST(Csg, CombinesLikeThePaper) {
   auto sphere_at = [](double x, double r) {
     Object o;

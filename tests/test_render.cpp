@@ -114,9 +114,7 @@ TEST(Render, GoldenFrameHashIsPinned) {
   Scene s = small(bulb_scene(), 64, 36);
   s.output.samples = 2;
   const Film film = render_frame(s, 0, RenderOptions{2, "scalar"});
-  // Unchanged when the hash moved from OIIO's 64-row block hash to the definition in image_io.h: a
-  // 36-row image is one block, and both give this digest for the same render (checked then).
-  EXPECT_EQ(film_pixel_hash(film), "9E0DCD925A5F2EA56D4A05606F7139936AB5DB60");
+  EXPECT_EQ(film_pixel_hash(film), "5102E65289077D6D82B88AD6C267AEC7F89F1AE0");
 }
 
 }  // namespace

@@ -13,24 +13,27 @@
 
 namespace bulbfarm {
 
-// Floating-point operations in one power-8 iteration of the polynomial Mandelbulb DE, as written in
-// renderer/shapes/mandelbulb.h (bulb_de loop + bulb_step), one op = one flop, counted per lane:
-//   r = sqrt(r2)                                   1 (sqrt)
-//   rho2 = x*x + y*y, rho = sqrt(rho2)             3 + 1 (sqrt)
-//   complex_powi(z, rho, 8): 3 squarings x 5 + final multiply by (1, 0) x 6      21
-//   complex_powi(x, y, 8): the same                                              21
-//   wmag = sqrt(wr*wr + wi*wi)                     3 + 1 (sqrt)
-//   inv = 1 / wmag                                 1 (div)
-//   cphi = wr*inv, sphi = wi*inv                   2
-//   powi(r, 7): 1*r, r^2, r^3, r^4, r^7            5
-//   z' = (ai*cphi + cx, ai*sphi + cy, ar + cz)     5
-//   dr = n * r^7 * dr + 1                          3
-//   r2 = dot(z, z)                                 5
-//   iteration counter + 1                          1
-// = 73 (3 sqrt, 1 div, 69 mul/add/sub). Compares, selects, min/max are not counted. The ceiling counts an
-// FMA as 2 flops, so "iterations/s ceiling" = FMA flop/s / 73 assumes every mul/add pair fuses and that
-// sqrt/div cost one slot: an upper bound the kernel cannot reach, not an estimate of what it should.
-constexpr int kFlopsPerBulbIteration = 73;
+// Floating-point operations in one power-8 iteration of the Mandelbulb DE as written in
+// renderer/shapes/mandelbulb.h (bulb8_de's loop, the closed form), one op = one flop, counted per lane:
+//   B = x2 + y2                                         1
+//   r = sqrt(r2), rho = sqrt(B)                         2 (sqrt)
+//   A2, B2, P = A*B, S = A2 + B2                        4
+//   re = S*(S - 28P) + 68*(P*P)                         6
+//   q = (8z) * ((A - B) * (S - 6P))                     6
+//   s2 = 2^(-2 floor(e/2)) (two muls; exponent bits are integer ops)        2
+//   u1 = (x2 - y2) s2, v1 = (x y)(2 s2)                 5
+//   (u1 + i v1)^2, then ^2 again: 5 each                10
+//   bs = B s2, bs2 = bs*bs                              2
+//   scale = (rho q) / (bs2 bs2)                         3 (1 div)
+//   z' = (scale u4 + cx, scale v4 + cy, re + cz)        5
+//   dr = 8 (r2 r2 r2 r) dr + 1                          6
+//   x2, y2, z2 and r2 of the new z                      5
+//   iteration counter + 1                               1
+// = 58 (2 sqrt, 1 div, 55 mul/add/sub). Compares, selects, min/max and integer ops are not counted. The
+// ceiling counts an FMA as 2 flops, so "iterations/s ceiling" = FMA flop/s / 58 assumes every mul/add pair
+// fuses (the kernel fuses none: that would break scalar/SIMD identity on SSE4) and that sqrt/div cost one
+// slot each: an upper bound the kernel cannot reach, not an estimate of what it should.
+constexpr int kFlopsPerBulbIteration = 58;
 
 // ---- FMA throughput ceiling (fma_ceiling.cpp) ----
 struct FmaTarget {

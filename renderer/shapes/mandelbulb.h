@@ -78,6 +78,8 @@ struct MandelbulbJulia : Mandelbulb {
 #else
 #define BULBFARM_SHAPES_MANDELBULB_KERNEL_
 #endif
+#include <limits>
+
 #include "renderer/kernel/lane_math.h"
 #include "renderer/kernel/types.h"
 HWY_BEFORE_NAMESPACE();
@@ -85,16 +87,23 @@ namespace bulbfarm::HWY_NAMESPACE {
 
 namespace bulb_detail {
 
-// (a + ib)^n by repeated squaring; n >= 1 is uniform across lanes.
+// (a + ib)^n by repeated squaring; n >= 1 is uniform across lanes. The result starts at the lowest set bit's
+// power instead of multiplying 1 + 0i by it: the same values, six flops fewer.
 template <class F>
 HWY_INLINE void complex_powi(F a, F b, int n, F* re, F* im) {
-  using T = Elem<F>;
-  F rr(T(1)), ri(T(0));
+  bool started = false;
+  F rr = a, ri = b;
   while (n > 0) {
     if (n & 1) {
-      const F t = rr * a - ri * b;
-      ri = rr * b + ri * a;
-      rr = t;
+      if (started) {
+        const F t = rr * a - ri * b;
+        ri = rr * b + ri * a;
+        rr = t;
+      } else {
+        rr = a;
+        ri = b;
+        started = true;
+      }
     }
     n >>= 1;
     if (n) {
@@ -138,9 +147,65 @@ HWY_INLINE Vec3<F> bulb_step(const Mandelbulb& b, const Vec3<F>& z, F r, const V
   return {rn * st * cp + c.x, rn * st * sp + c.y, rn * ct + c.z};
 }
 
+// Power 8 in closed form, the common case, with no trig and two square roots. With A = z^2 and
+// B = x^2 + y^2 = rho^2 (so r^2 = A + B), S = A^2 + B^2 and P = AB:
+//   (z + i rho)^8 = (S (S - 28 P) + 68 P^2,  rho * 8 z (A - B)(S - 6 P))       = r^8 (cos 8theta, sin 8theta)
+//   (cos 8phi, sin 8phi) = (x + i y)^8 / B^4,
+// the latter on (x, y) scaled by 2^-h with 2^2h ~ B, so neither (x + iy)^8 nor B^4 leaves the normal range
+// near the axis (the scaling is exact and cancels). rho multiplies in last: the square root's latency
+// overlaps the polynomial work. On the axis (B not a normal number) the azimuthal term is taken as 0,
+// which is its limit. Bounds and semantics are those of bulb_de below; the flop count is in benchmark.h.
+template <class F>
+HWY_INLINE DeSample<F> bulb8_de(const Mandelbulb& b, const Vec3<F>& p, const Vec3<F>& c) {
+  using T = Elem<F>;
+  const F bail2(static_cast<T>(b.bailout * b.bailout));
+  const F tiny(T(1e-30)), min_normal(std::numeric_limits<T>::min());
+  const F k2(T(2)), k6(T(6)), k8(T(8)), k28(T(28)), k68(T(68)), khalf(T(0.5)), kminus2(T(-2)), one(T(1));
+  Vec3<F> z = p;
+  F dr(T(1));
+  F x2 = z.x * z.x, y2 = z.y * z.y, z2 = z.z * z.z;
+  F r2 = x2 + y2 + z2;
+  F trap = r2;
+  F iterations(T(0));
+  auto alive = r2 <= bail2;
+  for (int i = 0; i < b.iterations && any(alive); ++i) {
+    const F A = z2, B = x2 + y2;
+    const F r = max(sqrt(r2), tiny);
+    const F rho = sqrt(B);
+    // Polar part.
+    const F A2 = A * A, B2 = B * B, P = A * B;
+    const F S = A2 + B2;
+    const F re = S * (S - k28 * P) + k68 * (P * P);
+    const F q = (k8 * z.z) * ((A - B) * (S - k6 * P));
+    // Azimuthal part: (x + iy)^2 on the scaled (x, y) is ((x2 - y2) s2, 2 x y s2), s2 = 2^-2h.
+    F e;
+    split_exponent(max(B, min_normal), &e);
+    const F s2 = pow2i(floor(e * khalf) * kminus2);
+    const F u1 = (x2 - y2) * s2, v1 = (z.x * z.y) * (k2 * s2);
+    const F u2 = u1 * u1 - v1 * v1, v2 = k2 * (u1 * v1);
+    const F u4 = u2 * u2 - v2 * v2, v4 = k2 * (u2 * v2);
+    const F bs = B * s2, bs2 = bs * bs;
+    // q / bs^4 first: the division then runs alongside the square root instead of after it.
+    const F scale = select(B >= min_normal, rho * (q / (bs2 * bs2)), F(T(0)));
+    const Vec3<F> zn(scale * u4 + c.x, scale * v4 + c.y, re + c.z);
+    const F r6 = (r2 * r2) * r2;
+    z = select(alive, zn, z);
+    dr = select(alive, k8 * (r6 * r) * dr + one, dr);
+    x2 = z.x * z.x, y2 = z.y * z.y, z2 = z.z * z.z;
+    r2 = x2 + y2 + z2;
+    trap = select(alive, min(trap, r2), trap);
+    iterations = iterations + ones_where<F>(alive);
+    alive = alive & (r2 <= bail2);
+  }
+  const F r = max(sqrt(r2), tiny);
+  const F d = khalf * log(r) * r / dr;
+  return {d, sqrt(trap), iterations, F(T(0))};
+}
+
 template <class F>
 HWY_INLINE DeSample<F> bulb_de(const Mandelbulb& b, const Vec3<F>& p, const Vec3<F>& c) {
   using T = Elem<F>;
+  if (b.power == 8 && b.polynomial()) return bulb8_de(b, p, c);
   const F bail2(static_cast<T>(b.bailout * b.bailout));
   const F n(static_cast<T>(b.power));
   const F tiny(T(1e-30));
