@@ -27,7 +27,8 @@ void check_render_block(const json& r) {
   for (const char* key :
        {"seconds", "mpix_per_s", "rays", "de_evaluations", "de_iterations", "primary_de_iterations",
         "lane_slots", "de_evaluations_per_s", "de_iterations_per_s", "de_iterations_per_evaluation",
-        "primary_de_iterations_per_s", "lane_utilisation", "share_of_ceiling"})
+        "primary_de_iterations_per_s", "lane_utilisation", "share_of_ceiling", "primary_march_thread_seconds",
+        "marching_de_iterations_per_s_per_thread", "marching_share_of_ceiling"})
     expect_positive(r, key);
   EXPECT_EQ(r["rays"].get<int>(), 64 * 36);  // 1 spp at the bench size
   EXPECT_LE(r["lane_utilisation"].get<double>(), 1.0);

@@ -109,12 +109,14 @@ struct KernelCounters {
   uint64_t de_evaluations = 0;  // active lanes per DE call
   uint64_t de_iterations = 0;
   uint64_t primary_de_iterations = 0;
-  uint64_t lane_slots = 0;  // lanes per DE call, active or not
+  uint64_t lane_slots = 0;        // lanes per DE call, active or not
+  uint64_t primary_march_ns = 0;  // thread time inside the primary-ray march, summed over threads
   void add(const KernelCounters& o) {
     de_evaluations += o.de_evaluations;
     de_iterations += o.de_iterations;
     primary_de_iterations += o.primary_de_iterations;
     lane_slots += o.lane_slots;
+    primary_march_ns += o.primary_march_ns;
   }
 };
 

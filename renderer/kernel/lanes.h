@@ -165,6 +165,106 @@ HWY_INLINE Simd<D> pow2i(Simd<D> n) {
   return {hn::BitCast(D(), hn::ShiftLeft<kMant>(i))};
 }
 
+// ---- two vectors of rays in lockstep -------------------------------------------------------------------
+// Every operation is issued for two independent vectors. One vector's DE is a long dependency chain
+// (square roots, a division, squarings) that leaves the FP pipes idle; a second chain in the same
+// instruction stream fills them (NOTES: two interleaved 8-lane packets gave 1.46x). The price is a
+// wider packet: all 2N rays step until the last one finishes. Used where registers suffice (AVX2, AVX3).
+template <class D>
+struct Simd2Mask {
+  hn::Mask<D> a, b;
+  friend HWY_INLINE Simd2Mask operator&(Simd2Mask x, Simd2Mask y) {
+    return {hn::And(x.a, y.a), hn::And(x.b, y.b)};
+  }
+  friend HWY_INLINE Simd2Mask operator|(Simd2Mask x, Simd2Mask y) {
+    return {hn::Or(x.a, y.a), hn::Or(x.b, y.b)};
+  }
+  friend HWY_INLINE Simd2Mask operator!(Simd2Mask x) { return {hn::Not(x.a), hn::Not(x.b)}; }
+};
+
+template <class D>
+struct Simd2 {
+  using T = hn::TFromD<D>;
+  using Mask = Simd2Mask<D>;
+  using V = hn::Vec<D>;
+  V a, b;
+
+  Simd2() = default;
+  HWY_INLINE Simd2(V x, V y) : a(x), b(y) {}
+  HWY_INLINE Simd2(T s) : a(hn::Set(D(), s)), b(a) {}  // see Simd(T)
+
+  static constexpr size_t lanes() { return 2 * hn::MaxLanes(D()); }
+  static HWY_INLINE Simd2 load(const T* p) {
+    return {hn::LoadU(D(), p), hn::LoadU(D(), p + hn::MaxLanes(D()))};
+  }
+  HWY_INLINE void store(T* p) const {
+    hn::StoreU(a, D(), p);
+    hn::StoreU(b, D(), p + hn::MaxLanes(D()));
+  }
+
+  friend HWY_INLINE Simd2 operator+(Simd2 x, Simd2 y) { return {hn::Add(x.a, y.a), hn::Add(x.b, y.b)}; }
+  friend HWY_INLINE Simd2 operator-(Simd2 x, Simd2 y) { return {hn::Sub(x.a, y.a), hn::Sub(x.b, y.b)}; }
+  friend HWY_INLINE Simd2 operator*(Simd2 x, Simd2 y) { return {hn::Mul(x.a, y.a), hn::Mul(x.b, y.b)}; }
+  friend HWY_INLINE Simd2 operator/(Simd2 x, Simd2 y) { return {hn::Div(x.a, y.a), hn::Div(x.b, y.b)}; }
+  friend HWY_INLINE Simd2 operator-(Simd2 x) { return {hn::Neg(x.a), hn::Neg(x.b)}; }
+  HWY_INLINE Simd2& operator+=(Simd2 y) { return *this = *this + y; }
+  HWY_INLINE Simd2& operator-=(Simd2 y) { return *this = *this - y; }
+  HWY_INLINE Simd2& operator*=(Simd2 y) { return *this = *this * y; }
+  friend HWY_INLINE Mask operator<(Simd2 x, Simd2 y) { return {hn::Lt(x.a, y.a), hn::Lt(x.b, y.b)}; }
+  friend HWY_INLINE Mask operator<=(Simd2 x, Simd2 y) { return {hn::Le(x.a, y.a), hn::Le(x.b, y.b)}; }
+  friend HWY_INLINE Mask operator>(Simd2 x, Simd2 y) { return {hn::Gt(x.a, y.a), hn::Gt(x.b, y.b)}; }
+  friend HWY_INLINE Mask operator>=(Simd2 x, Simd2 y) { return {hn::Ge(x.a, y.a), hn::Ge(x.b, y.b)}; }
+  friend HWY_INLINE Mask operator==(Simd2 x, Simd2 y) { return {hn::Eq(x.a, y.a), hn::Eq(x.b, y.b)}; }
+};
+
+template <class D>
+HWY_INLINE Simd2<D> min(Simd2<D> x, Simd2<D> y) {
+  return {hn::Min(x.a, y.a), hn::Min(x.b, y.b)};
+}
+template <class D>
+HWY_INLINE Simd2<D> max(Simd2<D> x, Simd2<D> y) {
+  return {hn::Max(x.a, y.a), hn::Max(x.b, y.b)};
+}
+template <class D>
+HWY_INLINE Simd2<D> select(Simd2Mask<D> m, Simd2<D> x, Simd2<D> y) {
+  return {hn::IfThenElse(m.a, x.a, y.a), hn::IfThenElse(m.b, x.b, y.b)};
+}
+template <class D>
+HWY_INLINE Simd2<D> abs(Simd2<D> x) {
+  return {hn::Abs(x.a), hn::Abs(x.b)};
+}
+template <class D>
+HWY_INLINE Simd2<D> sqrt(Simd2<D> x) {
+  return {hn::Sqrt(x.a), hn::Sqrt(x.b)};
+}
+template <class D>
+HWY_INLINE Simd2<D> floor(Simd2<D> x) {
+  return {hn::Floor(x.a), hn::Floor(x.b)};
+}
+template <class D>
+HWY_INLINE bool any(Simd2Mask<D> m) {
+  return !hn::AllFalse(D(), hn::Or(m.a, m.b));
+}
+template <class D>
+HWY_INLINE bool all(Simd2Mask<D> m) {
+  return hn::AllTrue(D(), hn::And(m.a, m.b));
+}
+template <class D>
+HWY_INLINE size_t count_true(Simd2Mask<D> m) {
+  return hn::CountTrue(D(), m.a) + hn::CountTrue(D(), m.b);
+}
+template <class D>
+HWY_INLINE Simd2<D> split_exponent(Simd2<D> x, Simd2<D>* exponent) {
+  Simd<D> ea, eb;
+  const Simd<D> ma = split_exponent(Simd<D>{x.a}, &ea), mb = split_exponent(Simd<D>{x.b}, &eb);
+  *exponent = {ea.v, eb.v};
+  return {ma.v, mb.v};
+}
+template <class D>
+HWY_INLINE Simd2<D> pow2i(Simd2<D> n) {
+  return {pow2i(Simd<D>{n.a}).v, pow2i(Simd<D>{n.b}).v};
+}
+
 // ---- traits -------------------------------------------------------------------------------------------
 template <class F>
 struct LaneTraits {
@@ -181,6 +281,14 @@ struct LaneTraits<Simd<D>> {
   static constexpr size_t kLanes = hn::MaxLanes(D());
   static HWY_INLINE Simd<D> load(const T* p) { return Simd<D>::load(p); }
   static HWY_INLINE void store(Simd<D> v, T* p) { v.store(p); }
+};
+template <class D>
+struct LaneTraits<Simd2<D>> {
+  using T = hn::TFromD<D>;
+  using Mask = Simd2Mask<D>;
+  static constexpr size_t kLanes = 2 * hn::MaxLanes(D());
+  static HWY_INLINE Simd2<D> load(const T* p) { return Simd2<D>::load(p); }
+  static HWY_INLINE void store(Simd2<D> v, T* p) { v.store(p); }
 };
 template <class F>
 using Elem = typename LaneTraits<F>::T;

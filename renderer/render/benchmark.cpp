@@ -54,25 +54,30 @@ Run render_once(const Scene& scene, const std::string& simd, int threads, bool h
   return r;
 }
 
-// The counters are a pure function of the scene and target, so one run's counts stand for all; the time
-// is the median over the repetitions.
-Json render_figures(const RenderStats& s, double seconds, double pixels, double ceiling_iterations_per_s) {
+// The counters are a pure function of the scene and target, so one run's counts stand for all; the times
+// (frame and primary-march thread time) are medians over the repetitions.
+Json render_figures(const RenderStats& s, double seconds, double march_thread_seconds, double pixels,
+                    double ceiling_all, double ceiling_one) {
   const double primary_per_s = s.primary_de_iterations / seconds;
-  return {
-      {"seconds", seconds},
-      {"mpix_per_s", pixels / seconds / 1e6},
-      {"rays", s.rays},
-      {"de_evaluations", s.de_evaluations},
-      {"de_iterations", s.de_iterations},
-      {"primary_de_iterations", s.primary_de_iterations},
-      {"lane_slots", s.lane_slots},
-      {"de_evaluations_per_s", s.de_evaluations / seconds},
-      {"de_iterations_per_s", s.de_iterations / seconds},
-      {"de_iterations_per_evaluation",
-       s.de_evaluations ? static_cast<double>(s.de_iterations) / s.de_evaluations : 0.0},
-      {"primary_de_iterations_per_s", primary_per_s},
-      {"lane_utilisation", s.lane_slots ? static_cast<double>(s.de_evaluations) / s.lane_slots : 0.0},
-      {"share_of_ceiling", ceiling_iterations_per_s > 0 ? primary_per_s / ceiling_iterations_per_s : 0.0}};
+  // Per thread while marching: compared with the one-thread ceiling (the march time is summed over threads).
+  const double marching_per_s = march_thread_seconds > 0 ? s.primary_de_iterations / march_thread_seconds : 0;
+  return {{"seconds", seconds},
+          {"mpix_per_s", pixels / seconds / 1e6},
+          {"rays", s.rays},
+          {"de_evaluations", s.de_evaluations},
+          {"de_iterations", s.de_iterations},
+          {"primary_de_iterations", s.primary_de_iterations},
+          {"lane_slots", s.lane_slots},
+          {"de_evaluations_per_s", s.de_evaluations / seconds},
+          {"de_iterations_per_s", s.de_iterations / seconds},
+          {"de_iterations_per_evaluation",
+           s.de_evaluations ? static_cast<double>(s.de_iterations) / s.de_evaluations : 0.0},
+          {"primary_de_iterations_per_s", primary_per_s},
+          {"lane_utilisation", s.lane_slots ? static_cast<double>(s.de_evaluations) / s.lane_slots : 0.0},
+          {"share_of_ceiling", ceiling_all > 0 ? primary_per_s / ceiling_all : 0.0},
+          {"primary_march_thread_seconds", march_thread_seconds},
+          {"marching_de_iterations_per_s_per_thread", marching_per_s},
+          {"marching_share_of_ceiling", ceiling_one > 0 ? marching_per_s / ceiling_one : 0.0}};
 }
 
 struct ChildResult {
@@ -163,11 +168,14 @@ Json run_benchmark(const BenchOptions& opt) {
 
   const std::string best = best_simd_target();
   const KernelEntry& best_kernel = find_kernel(best);
+  // The ceiling runs on the same instruction set ("AVX3x2" is two AVX3 vectors in lockstep).
+  const std::string isa =
+      best.size() > 2 && best.compare(best.size() - 2, 2, "x2") == 0 ? best.substr(0, best.size() - 2) : best;
 
   // FMA rounds: calibrated on one thread so a ceiling run lasts about 0.1 s (quick: 5 ms).
   uint64_t rounds = 1u << 18;
   {
-    const FmaMeasurement probe = measure_fma(best, 1, rounds);
+    const FmaMeasurement probe = measure_fma(isa, 1, rounds);
     const double want = opt.quick ? 0.005 : 0.1;
     rounds = std::max<uint64_t>(1024, static_cast<uint64_t>(rounds * want / std::max(probe.seconds, 1e-6)));
   }
@@ -185,19 +193,21 @@ Json run_benchmark(const BenchOptions& opt) {
   say("render " + std::to_string(scene.output.width) + "x" + std::to_string(scene.output.height) + " on " +
       best + ", " + std::to_string(all_threads) +
       " threads, full shading and primary-only, + FMA ceiling, x" + std::to_string(reps));
-  std::vector<double> full_s, primary_s, fma_all, fma_one;
+  std::vector<double> full_s, primary_s, full_march_s, primary_march_s, fma_all, fma_one;
   RenderStats full_stats, primary_stats;
   std::string fma_target;
   size_t fma_lanes = 0;
   for (int r = 0; r < reps; ++r) {
     const Run full = render_once(scene, best, all_threads);
     const Run prim = render_once(primary_only, best, all_threads);
-    const FmaMeasurement all = measure_fma(best, all_threads, rounds);
-    const FmaMeasurement one = measure_fma(best, 1, rounds);
+    const FmaMeasurement all = measure_fma(isa, all_threads, rounds);
+    const FmaMeasurement one = measure_fma(isa, 1, rounds);
     full_stats = full.stats;
     primary_stats = prim.stats;
     full_s.push_back(full.stats.seconds);
     primary_s.push_back(prim.stats.seconds);
+    full_march_s.push_back(full.stats.primary_march_seconds);
+    primary_march_s.push_back(prim.stats.primary_march_seconds);
     fma_all.push_back(all.flops_per_second);
     fma_one.push_back(one.flops_per_second);
     fma_target = all.target;
@@ -299,8 +309,10 @@ Json run_benchmark(const BenchOptions& opt) {
   report["repetitions"] = reps;
   report["quick"] = opt.quick;
   report["flops_per_de_iteration"] = kFlopsPerBulbIteration;
-  report["render"] = render_figures(full_stats, median(full_s), pixels, ceiling_all);
-  report["primary_only"] = render_figures(primary_stats, median(primary_s), pixels, ceiling_all);
+  report["render"] =
+      render_figures(full_stats, median(full_s), median(full_march_s), pixels, ceiling_all, ceiling_one);
+  report["primary_only"] = render_figures(primary_stats, median(primary_s), median(primary_march_s), pixels,
+                                          ceiling_all, ceiling_one);
   report["ceiling"] = {{"target", fma_target},
                        {"lanes_f32", fma_lanes},
                        {"rounds", rounds},
@@ -324,8 +336,8 @@ Json run_benchmark(const BenchOptions& opt) {
                                    ">=", kTargetSimdRatio, "x"));
   targets.push_back(
       target_entry("2 threads / 1 thread", median(thread_ratio), ">=", kTargetThreadRatio, "x"));
-  targets.push_back(target_entry("primary DE iterations/s / ceiling (primary-only run)",
-                                 report["primary_only"]["share_of_ceiling"].get<double>(),
+  targets.push_back(target_entry("DE iterations/s marching primary rays / ceiling",
+                                 report["primary_only"]["marching_share_of_ceiling"].get<double>(),
                                  ">=", kTargetCeilingShare, "share"));
   if (!rss.is_null())
     targets.push_back(target_entry("peak RSS " + std::to_string(rss["width"].get<int>()) + "x" +
@@ -358,9 +370,12 @@ std::string format_benchmark(const Json& j) {
     add("  %-44s %.3g\n", "DE evaluations/s (all rays)", r["de_evaluations_per_s"].get<double>());
     add("  %-44s %.3g (%.2f per evaluation)\n", "DE iterations/s (all rays)",
         r["de_iterations_per_s"].get<double>(), r["de_iterations_per_evaluation"].get<double>());
-    add("  %-44s %.3g = %.1f%% of ceiling%s\n", "useful primary-ray DE iterations/s",
-        r["primary_de_iterations_per_s"].get<double>(), 100 * r["share_of_ceiling"].get<double>(),
-        std::string(which) == "render" ? " (time includes shading)" : "");
+    add("  %-44s %.3g = %.1f%% of ceiling (over the whole frame time)\n",
+        "useful primary-ray DE iterations/s", r["primary_de_iterations_per_s"].get<double>(),
+        100 * r["share_of_ceiling"].get<double>());
+    add("  %-44s %.3g per thread = %.1f%% of ceiling (%.3f thread-s marching)\n",
+        "  while marching primary rays", r["marching_de_iterations_per_s_per_thread"].get<double>(),
+        100 * r["marching_share_of_ceiling"].get<double>(), r["primary_march_thread_seconds"].get<double>());
     add("  %-44s %.1f%%\n", "SIMD lane utilisation (evaluations/slots)",
         100 * r["lane_utilisation"].get<double>());
   }

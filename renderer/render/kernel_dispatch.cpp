@@ -37,17 +37,33 @@ void de_with(const KernelScene& s, const T* x, const T* y, const T* z, size_t n,
 #if HWY_TARGET != HWY_SCALAR && HWY_TARGET != HWY_EMU128  // one-lane Highway adds nothing to "scalar"
 template <class T>
 using Wide = Simd<hn::ScalableTag<T>>;
+template <class T>
+using Wide2 = Simd2<hn::ScalableTag<T>>;
 
-KernelEntry simd_entry() {
+template <template <class> class W>
+KernelEntry entry_for(const std::string& name) {
   KernelEntry e;
-  e.name = hwy::TargetName(HWY_TARGET);
-  e.lanes_f32 = LaneTraits<Wide<float>>::kLanes;
-  e.lanes_f64 = LaneTraits<Wide<double>>::kLanes;
-  e.trace_f32 = &trace_with<Wide<float>, float>;
-  e.trace_f64 = &trace_with<Wide<double>, double>;
-  e.de_f32 = &de_with<Wide<float>, float>;
-  e.de_f64 = &de_with<Wide<double>, double>;
+  e.name = name;
+  e.lanes_f32 = LaneTraits<W<float>>::kLanes;
+  e.lanes_f64 = LaneTraits<W<double>>::kLanes;
+  e.trace_f32 = &trace_with<W<float>, float>;
+  e.trace_f64 = &trace_with<W<double>, double>;
+  e.de_f32 = &de_with<W<float>, float>;
+  e.de_f64 = &de_with<W<double>, double>;
   return e;
+}
+
+// One entry per vector width, best first, preceded on AVX2 and AVX3 by a two-vector ("x2") entry, the
+// default there. Measured on the AVX-512 machine, one thread: the DE alone 1.86x faster per point
+// (11.1 vs 20.7 ns, all lanes iterating); whole 1920x1080 frames 1.1-1.3x, because a 32-ray packet steps
+// until its slowest ray is done.
+std::vector<KernelEntry> simd_entries() {
+  std::vector<KernelEntry> list;
+#if HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_AVX3
+  list.push_back(entry_for<Wide2>(std::string(hwy::TargetName(HWY_TARGET)) + "x2"));
+#endif
+  list.push_back(entry_for<Wide>(hwy::TargetName(HWY_TARGET)));
+  return list;
 }
 #endif
 
@@ -80,7 +96,8 @@ const std::vector<KernelEntry>& kernel_entries() {
     const int64_t supported = hwy::SupportedTargets();
     // Best (lowest bit) first. Each namespace exists only if Highway compiled that target.
 #define BULBFARM_ADD_TARGET(TARGET, NS) \
-  if (supported & TARGET) list.push_back(NS::simd_entry());
+  if (supported & TARGET)               \
+    for (KernelEntry & e : NS::simd_entries()) list.push_back(std::move(e));
 #if HWY_TARGETS & HWY_AVX3_DL
     BULBFARM_ADD_TARGET(HWY_AVX3_DL, N_AVX3_DL)
 #endif

@@ -454,6 +454,7 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
     stats->de_iterations = total.de_iterations;
     stats->primary_de_iterations = total.primary_de_iterations;
     stats->lane_slots = total.lane_slots;
+    stats->primary_march_seconds = static_cast<double>(total.primary_march_ns) * 1e-9;
     stats->simd_target = kernel.name;
     stats->precision = f.use_double ? "double" : "float";
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -30,6 +30,7 @@ struct RenderStats {
   uint64_t de_iterations = 0;          // fractal iterations inside those calls, per lane
   uint64_t primary_de_iterations = 0;  // of which spent marching primary rays
   uint64_t lane_slots = 0;  // lanes offered to SIMD DE calls (active or not): utilisation = evals / slots
+  double primary_march_seconds = 0;  // thread time spent marching primary rays, summed over threads
   double seconds = 0;
   std::string simd_target;  // what actually ran: "scalar", "AVX2", ...
   std::string precision;    // "float" or "double"
