@@ -60,6 +60,13 @@ void check_report(const json& j) {
   EXPECT_NEAR(c["de_iterations_per_s_all_threads"].get<double>() * kFlopsPerBulbIteration,
               c["flops_per_s_all_threads"].get<double>(), 1e-6 * c["flops_per_s_all_threads"].get<double>());
 
+  const json& dk = j["de_kernel"];
+  for (const char* key :
+       {"iterations", "points", "ns_per_point", "iterations_per_s_1_thread", "share_of_ceiling"})
+    expect_positive(dk, key);
+  EXPECT_NEAR(dk["iterations_per_s_1_thread"].get<double>() * dk["ns_per_point"].get<double>() * 1e-9,
+              dk["iterations"].get<double>(), 1e-6 * dk["iterations"].get<double>());
+
   const json& sv = j["simd_vs_scalar"];
   expect_positive(sv, "scalar_seconds");
   ASSERT_TRUE(sv["targets"].is_array());
@@ -99,7 +106,8 @@ TEST(Bench, CliQuickJsonHasEveryField) {
 TEST(Bench, CliTextReportShowsTargets) {
   const test::CommandResult r = test::bulbfarm("bench --quick --width 64 --height 36");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* text : {"Mpix/s", "FMA ceiling", "SIMD vs scalar", "Peak RSS", "Targets:"})
+  for (const char* text : {"Mpix/s", "FMA ceiling", "DE kernel alone", "while marching", "SIMD vs scalar",
+                           "Peak RSS", "Targets:"})
     EXPECT_NE(r.out.find(text), std::string::npos) << text << " not in:\n" << r.out;
   EXPECT_TRUE(r.out.find("PASS") != std::string::npos || r.out.find("MISS") != std::string::npos);
 }

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -247,6 +248,43 @@ Json run_benchmark(const BenchOptions& opt) {
                     {"ratio", median(target_ratio[i])},
                     {"identical_pixels", hashes[i] == hashes[scalar_index]}});
 
+  // 2b. The DE kernel alone: the best target's power-8 DE at points inside the set, so every lane runs all
+  // 12 iterations; one thread. The rate marching could approach if every lane of every DE call iterated.
+  say("DE kernel alone on " + best + ", 1 thread");
+  Json de_kernel;
+  {
+    constexpr int kIterations = 12;
+    Scene bulb_only;
+    Object o;
+    o.type = "mandelbulb";
+    Mandelbulb b;
+    b.iterations = kIterations;
+    o.node = ShapeParams{b};
+    bulb_only.objects.push_back(o);
+    const KernelScene ks = build_kernel_scene(bulb_only);
+    const size_t n = opt.quick ? 4096 : 1u << 16;
+    std::vector<float> x(n), y(n), z(n), d(n);
+    for (size_t i = 0; i < n; ++i) {  // a spiral over the sphere of radius 0.5: inside, never escaping
+      const double u = (i + 0.5) / n, phi = 2.399963229728653 * i;
+      const double zz = 1 - 2 * u, rho = std::sqrt(1 - zz * zz);
+      x[i] = static_cast<float>(0.5 * rho * std::cos(phi));
+      y[i] = static_cast<float>(0.5 * rho * std::sin(phi));
+      z[i] = static_cast<float>(0.5 * zz);
+    }
+    std::vector<double> seconds;
+    for (int r = 0; r < std::max(3, reps); ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      best_kernel.de_f32(ks, x.data(), y.data(), z.data(), n, d.data());
+      seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    const double per_s = n * kIterations / median(seconds);
+    de_kernel = {{"iterations", kIterations},
+                 {"points", n},
+                 {"ns_per_point", median(seconds) / n * 1e9},
+                 {"iterations_per_s_1_thread", per_s},
+                 {"share_of_ceiling", ceiling_one > 0 ? per_s / ceiling_one : 0.0}};
+  }
+
   // 3. One vs two threads on the best target, alternated.
   say("1 vs 2 threads on " + best + ", x" + std::to_string(reps));
   std::vector<double> one_s, two_s, thread_ratio;
@@ -328,6 +366,7 @@ Json run_benchmark(const BenchOptions& opt) {
                               {"seconds_2_threads", median(two_s)},
                               {"ratio", median(thread_ratio)},
                               {"fma_ratio", fma_scaling}};
+  report["de_kernel"] = de_kernel;
   report["peak_rss"] = rss;
 
   Json targets = Json::array();
@@ -392,6 +431,12 @@ std::string format_benchmark(const Json& j) {
     add("  %-8s %2d lanes  %.3f s  %5.2fx  pixels %s\n", t["target"].get<std::string>().c_str(),
         t["lanes_f32"].get<int>(), t["seconds"].get<double>(), t["ratio"].get<double>(),
         t["identical_pixels"].get<bool>() ? "identical to scalar" : "DIFFER from scalar");
+  const Json& dk = j["de_kernel"];
+  add("DE kernel alone (%s, 1 thread, every lane iterating %d times): %.2f ns per point, %.3g iterations/s "
+      "= %.1f%% of ceiling\n",
+      j["simd_target"].get<std::string>().c_str(), dk["iterations"].get<int>(),
+      dk["ns_per_point"].get<double>(), dk["iterations_per_s_1_thread"].get<double>(),
+      100 * dk["share_of_ceiling"].get<double>());
   const Json& ts = j["thread_scaling"];
   add("Threads: 1 thread %.3f s, 2 threads %.3f s: %.2fx (FMA kernel, same run: %.2fx on %d threads)\n",
       ts["seconds_1_thread"].get<double>(), ts["seconds_2_threads"].get<double>(), ts["ratio"].get<double>(),
