@@ -286,9 +286,12 @@ Json run_benchmark(const BenchOptions& opt) {
   }
 
   // 3. One vs two threads on the best target, alternated.
-  say("1 vs 2 threads on " + best + ", x" + std::to_string(reps));
+  // A round takes about 0.2 s and one disturbed round moves a median of three, so this figure gets at
+  // least nine rounds.
+  const int thread_rounds = opt.quick ? 1 : std::max(reps, 9);
+  say("1 vs 2 threads on " + best + ", x" + std::to_string(thread_rounds));
   std::vector<double> one_s, two_s, thread_ratio;
-  for (int r = 0; r < reps; ++r) {
+  for (int r = 0; r < thread_rounds; ++r) {
     const double a = render_once(scene, best, 1).stats.seconds;
     const double b = render_once(scene, best, 2).stats.seconds;
     one_s.push_back(a);
