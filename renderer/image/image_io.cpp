@@ -64,8 +64,8 @@ namespace {
 // The canonical bytes are little-endian float32; on a little-endian machine that is the memory as is.
 static_assert(std::endian::native == std::endian::little, "the pixel hash streams floats as stored");
 
-// PNG zlib settings, measured on 1280x720 frames of /tmp/prim.json-like stills, timelines/still.json and
-// zoom-in.json frame 200 (CPU time of write_png; OCIO alone is ~90 ms of it): no row filter compressed
+// PNG zlib settings, measured on 1280x720 frames of timelines/still.json (with and without AO and shadows)
+// and zoom-in.json frame 200 (CPU time of write_png; OCIO alone is ~90 ms of it): no row filter compressed
 // better than every filter and libpng's adaptive choice on all three (rendered noise defeats prediction),
 // and costs nothing. Level 3 compresses 3-8% better than level 1 for the same time; level 6 is another
 // 7-11% smaller but doubles zlib's time, and zlib is the serial stage of write_png's pipeline.
