@@ -49,9 +49,16 @@ std::vector<int> FrameSelection::frames() const {
 }
 
 std::string FrameSelection::to_string() const {
+  // Appended piecewise, not as "-" + ...: GCC 12 gives a false -Wrestrict for the latter.
   std::string out = std::to_string(first);
-  if (last != first || step != 1) out += "-" + std::to_string(last);
-  if (step != 1) out += "x" + std::to_string(step);
+  if (last != first || step != 1) {
+    out += '-';
+    out += std::to_string(last);
+  }
+  if (step != 1) {
+    out += 'x';
+    out += std::to_string(step);
+  }
   return out;
 }
 
@@ -62,7 +69,10 @@ std::string describe_frames(const std::vector<int>& frames) {
     while (j + 1 < frames.size() && frames[j + 1] == frames[j] + 1) ++j;
     if (!out.empty()) out += ", ";
     out += std::to_string(frames[i]);
-    if (j > i) out += "-" + std::to_string(frames[j]);
+    if (j > i) {
+      out += '-';
+      out += std::to_string(frames[j]);
+    }
     i = j + 1;
   }
   return out.empty() ? "none" : out;
