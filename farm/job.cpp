@@ -14,11 +14,10 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kFormat = "bulbfarm-job";
-constexpr int kFormatVersion = 1;
+// 2: records hold the pixel hash defined in image_io.h (bulbfarm 0.2); 1 held OIIO's block-wise hash.
+constexpr int kFormatVersion = 2;
 
-std::string job_json_path(const std::string& dir) {
-  return dir + "/job.json";
-}
+std::string job_json_path(const std::string& dir) { return dir + "/job.json"; }
 
 std::string short_value(const Json& value) {
   std::string text = value.dump();
@@ -158,8 +157,13 @@ Job Job::from_json(const std::string& dir, const Json& j) {
                      "it was edited or written by something else; start a new job with --job NEWDIR");
   };
   if (!j.is_object() || j.value("format", "") != kFormat) throw broken("no \"format\": \"bulbfarm-job\"");
+  if (j.value("format_version", 0) == 1)
+    throw bad_input(
+        where + " was written by bulbfarm 0.1, whose frame records hold an older pixel hash",
+        "finish that job with bulbfarm 0.1, or render it again into a new job directory with --job NEWDIR");
   if (j.value("format_version", 0) != kFormatVersion)
-    throw broken("format_version " + j.value("format_version", Json()).dump() + " (this bulbfarm reads 1)");
+    throw broken("format_version " + j.value("format_version", Json()).dump() + " (this bulbfarm reads " +
+                 std::to_string(kFormatVersion) + ")");
   for (const char* key : {"timeline", "timeline_hash", "settings", "source"})
     if (!j.contains(key)) throw broken(std::string("missing \"") + key + "\"");
   Job job;

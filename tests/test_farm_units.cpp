@@ -214,6 +214,25 @@ TEST(TimelineChanges, NameTheChangedValuesAndTracks) {
   EXPECT_TRUE(describe_timeline_changes(before, before).empty());
 }
 
+// A bulbfarm 0.1 job directory holds records with the older, block-wise pixel hash: it is refused with
+// what to do, not re-verified into a pile of "corrupt" frames.
+TEST(JobFile, FormatVersionOneIsRefusedWithAWayOut) {
+  const Json old_job = {{"format", "bulbfarm-job"},   {"format_version", 1},
+                        {"timeline", Json::object()}, {"timeline_hash", "x"},
+                        {"settings", Json::object()}, {"source", "t.json"}};
+  const test::TempDir dir;
+  test::write_file(dir.file("job.json"), old_job.dump());
+  try {
+    Job::open(dir.path());
+    ADD_FAILURE() << "accepted a version 1 job";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::kBadInput);
+    const std::string text = e.format();
+    EXPECT_NE(text.find("bulbfarm 0.1"), std::string::npos) << text;
+    EXPECT_NE(text.find("--job NEWDIR"), std::string::npos) << text;
+  }
+}
+
 TEST(Golden, ParsesLinesAndRejectsBadOnesWithTheirLine) {
   const std::string sha = "0123456789abcdef0123456789abcdef01234567";
   const auto entries = parse_golden("# comment\nx.0000.exr " + sha + "\n\nx.0001.exr " + sha + "\n", "g.txt");
