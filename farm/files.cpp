@@ -139,20 +139,19 @@ std::string sha1_hex(const std::string& bytes) { return sha1_digest(bytes, HexCa
 std::string file_sha1(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw failure("cannot read " + path + ": " + errno_text(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};  // also when SHA-1 throws
   Sha1 sha;
   unsigned char buffer[1 << 16];
   for (;;) {
     const ssize_t n = ::read(fd, buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      throw failure("cannot read " + path + ": " + errno_text(err));
-    }
+    if (n < 0) throw failure("cannot read " + path + ": " + errno_text(errno));
     if (n == 0) break;
     sha.update(buffer, static_cast<size_t>(n));
   }
-  ::close(fd);
   return sha.finish(HexCase::kLower);
 }
 

@@ -269,10 +269,15 @@ class ExrFile : public Imf::OStream {
       errno_ = errno ? errno : EIO;
     if (errno_) fail(errno_);
   }
+  // Never throws: OpenEXR 3.1's ~OutputFile calls tellp() outside its try block. A failure is kept for
+  // close() and the last good position returned.
   uint64_t tellp() override {
     const off_t at = ::ftello(file_);
-    if (at < 0) fail(errno_ = errno);
-    return static_cast<uint64_t>(at);
+    if (at < 0) {
+      if (!errno_) errno_ = errno ? errno : EIO;
+      return last_position_;
+    }
+    return last_position_ = static_cast<uint64_t>(at);
   }
   void seekp(uint64_t pos) override {
     if (::fseeko(file_, static_cast<off_t>(pos), SEEK_SET) != 0) fail(errno_ = errno);
@@ -292,6 +297,7 @@ class ExrFile : public Imf::OStream {
   std::string final_path_;
   std::FILE* file_ = nullptr;
   int errno_ = 0;
+  uint64_t last_position_ = 0;
 };
 
 // ---------------------------------------------------------------------------------------------------------
@@ -559,7 +565,12 @@ void write_png(const Film& film, const DisplayOptions& display, const std::strin
       bytes[i * 4 + 3] = to_8bit(alpha);  // as given, whatever the processor does to the fourth channel
     }
     OCIO::PackedImageDesc desc(rgba, film.width, st->count, 4);
-    cpu->apply(desc);
+    try {
+      cpu->apply(desc);
+    } catch (const OCIO::Exception& e) {  // one error type leaves this module
+      throw failure("OCIO could not convert the pixels for " + path + ": " + e.what(),
+                    config_hint(config_path));
+    }
     for (size_t i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c) bytes[i * 4 + c] = to_8bit(rgba[i * 4 + c]);
     return st;
