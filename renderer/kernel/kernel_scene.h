@@ -68,6 +68,7 @@ struct KernelSettings {
   double ao_radius = 0.02;
   double ao_strength = 1;
   int shadow_steps = 160;
+  bool time_primary_march = false;  // KernelCounters::primary_march_ns (see RenderOptions)
 };
 
 struct KernelScene {

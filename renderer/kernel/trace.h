@@ -152,13 +152,14 @@ struct Tracer {
     interval(o, d, &t_enter, &t_exit);
     flush_iterations();
     const uint64_t iterations_before = counters.de_iterations;
-    // Timed on its own: the benchmark's "iterations/s while marching primary rays" (a clock read costs
-    // ~30 ns against the microseconds a packet's march takes).
-    const auto march_start = std::chrono::steady_clock::now();
+    // Timed on its own when asked: the benchmark's "iterations/s while marching primary rays".
+    const auto march_start =
+        set.time_primary_march ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     March m = march(o, d, t_enter, t_exit, lanes_in_use, set.max_steps, k(-1));
-    counters.primary_march_ns += static_cast<uint64_t>(
-        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - march_start)
-            .count());
+    if (set.time_primary_march)
+      counters.primary_march_ns += static_cast<uint64_t>(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - march_start)
+              .count());
     flush_iterations();
     counters.primary_de_iterations += counters.de_iterations - iterations_before;
     const M hit = m.hit;

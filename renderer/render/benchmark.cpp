@@ -48,9 +48,12 @@ struct Run {
   std::string pixel_hash;
 };
 
-Run render_once(const Scene& scene, const std::string& simd, int threads, bool hash = false) {
+Run render_once(const Scene& scene, const std::string& simd, int threads, bool hash = false,
+                bool time_march = false) {
   Run r;
-  const Film film = render_frame(scene, 0, RenderOptions{threads, simd}, &r.stats);
+  RenderOptions options{threads, simd};
+  options.time_primary_march = time_march;
+  const Film film = render_frame(scene, 0, options, &r.stats);
   if (hash) r.pixel_hash = film_pixel_hash(film);
   return r;
 }
@@ -199,8 +202,8 @@ Json run_benchmark(const BenchOptions& opt) {
   std::string fma_target;
   size_t fma_lanes = 0;
   for (int r = 0; r < reps; ++r) {
-    const Run full = render_once(scene, best, all_threads);
-    const Run prim = render_once(primary_only, best, all_threads);
+    const Run full = render_once(scene, best, all_threads, false, true);
+    const Run prim = render_once(primary_only, best, all_threads, false, true);
     const FmaMeasurement all = measure_fma(isa, all_threads, rounds);
     const FmaMeasurement one = measure_fma(isa, 1, rounds);
     full_stats = full.stats;

@@ -37,7 +37,7 @@ constexpr int kFlopsPerBulbIteration = 58;
 
 // ---- FMA throughput ceiling (fma_ceiling.cpp) ----
 struct FmaTarget {
-  std::string name;  // Highway target name, as in kernel_entries()
+  std::string name;  // Highway target name, as kernel_entries() names its single-vector entries
   size_t lanes_f32 = 0;
 };
 // SIMD targets the ceiling kernel was compiled for and this CPU runs, best first (no scalar entry).

@@ -43,9 +43,7 @@ HWY_NOINLINE float fma_chains(uint64_t rounds, float seed) {
   return fma_hn::GetLane(fma_hn::SumOfLanes(d, sum));  // the result is used, so the loop cannot go away
 }
 
-size_t fma_lanes() {
-  return fma_hn::Lanes(fma_hn::ScalableTag<float>());
-}
+size_t fma_lanes() { return fma_hn::Lanes(fma_hn::ScalableTag<float>()); }
 
 }  // namespace bulbfarm::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
@@ -72,7 +70,8 @@ const std::vector<FmaEntry>& fma_entries() {
   static const std::vector<FmaEntry> entries = [] {
     std::vector<FmaEntry> list;
     const int64_t supported = hwy::SupportedTargets();
-    // Best (lowest bit) first, the same order and names as kernel_entries().
+    // Best (lowest bit) first, named like kernel_entries()' single-vector entries (an "x2" entry runs on
+    // its base target's ceiling).
 #define BULBFARM_ADD_FMA_TARGET(TARGET, NS) \
   if (supported & TARGET) list.push_back({{hwy::TargetName(TARGET), NS::fma_lanes()}, &NS::fma_chains});
 #if HWY_TARGETS & HWY_AVX3_DL

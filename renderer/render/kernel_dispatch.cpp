@@ -59,7 +59,7 @@ KernelEntry entry_for(const std::string& name) {
 // until its slowest ray is done.
 std::vector<KernelEntry> simd_entries() {
   std::vector<KernelEntry> list;
-#if HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_AVX3
+#if HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
   list.push_back(entry_for<Wide2>(std::string(hwy::TargetName(HWY_TARGET)) + "x2"));
 #endif
   list.push_back(entry_for<Wide>(hwy::TargetName(HWY_TARGET)));

@@ -420,7 +420,8 @@ std::string best_simd_target() { return kernel_entries().front().name; }
 Film render_frame(const Scene& scene, int frame, const RenderOptions& options, RenderStats* stats) {
   const auto start = std::chrono::steady_clock::now();
   const KernelEntry& kernel = find_kernel(options.simd);
-  const Frame f = build_frame(scene);
+  Frame f = build_frame(scene);
+  f.kernel.settings.time_primary_march = options.time_primary_march;
   const int w = scene.output.width, h = scene.output.height;
   Film film = Film::uninitialized(w, h);  // every tile writes all of its pixels
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;

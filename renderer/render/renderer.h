@@ -22,6 +22,9 @@ struct RenderOptions {
   // Called with the fraction of tiles done (about every 2%), from whichever render thread finished the
   // tile: it must be thread-safe. Never affects pixels.
   std::function<void(double)> progress;
+  // Measure the thread time spent marching primary rays (RenderStats::primary_march_seconds), for the
+  // benchmark: two clock reads per packet, about 3% of a scalar frame, so off unless asked for.
+  bool time_primary_march = false;
 };
 
 struct RenderStats {
@@ -30,7 +33,7 @@ struct RenderStats {
   uint64_t de_iterations = 0;          // fractal iterations inside those calls, per lane
   uint64_t primary_de_iterations = 0;  // of which spent marching primary rays
   uint64_t lane_slots = 0;  // lanes offered to SIMD DE calls (active or not): utilisation = evals / slots
-  double primary_march_seconds = 0;  // thread time spent marching primary rays, summed over threads
+  double primary_march_seconds = 0;  // thread time marching primary rays, summed (0 unless timed)
   double seconds = 0;
   std::string simd_target;  // what actually ran: "scalar", "AVX2", ...
   std::string precision;    // "float" or "double"
