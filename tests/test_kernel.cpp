@@ -191,6 +191,26 @@ TEST(DistanceEstimator, PolynomialMatchesTrigForOtherIntegerPowers) {
   }
 }
 
+// The generic loop normalises (x + iy)^n by its magnitude rho^n, whose square underflows float near the
+// axis (below rho ~ 0.008 at power 9): the azimuth must survive there too.
+TEST(DistanceEstimator, OtherIntegerPowersAreAccurateNearTheAxisInFloat) {
+  for (double power : {3.0, 5.0, 9.0, 12.0}) {
+    Mandelbulb poly = bulb(power), trig = bulb(power);
+    poly.form = BulbForm::kPolynomial;
+    trig.form = BulbForm::kTrig;
+    const KernelScene kp = build_kernel_scene(scene_of(poly)), kt = build_kernel_scene(scene_of(trig));
+    Points p;
+    for (double rho : {3e-3, 3e-4, 1e-5, 1e-8})
+      for (double z : {-0.7, 0.3, 0.9}) p.add(rho * 0.6, rho * 0.8, z);
+    const auto d32 = de_f32(kernel_entries().back(), kp, p);
+    for (size_t i = 0; i < p.x.size(); ++i) {
+      const double ref = de_at(kt, p.x[i], p.y[i], p.z[i]);
+      EXPECT_NEAR(d32[i], ref, 1e-7 + 1e-5 * std::fabs(ref))
+          << "power " << power << " at rho " << std::hypot(p.x[i], p.y[i]) << ", z " << p.z[i];
+    }
+  }
+}
+
 // Power 8's closed form divides by (x^2 + y^2)^4: near the z axis it must neither overflow nor lose the
 // azimuthal term, in float as in double (it rescales x, y by a power of two first).
 TEST(DistanceEstimator, PowerEightIsAccurateNearTheAxis) {

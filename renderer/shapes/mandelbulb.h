@@ -124,9 +124,15 @@ HWY_INLINE Vec3<F> bulb_step(const Mandelbulb& b, const Vec3<F>& z, F r, const V
     const int n = static_cast<int>(b.power);
     const F rho2 = z.x * z.x + z.y * z.y;
     const F rho = sqrt(rho2);
+    // (x + iy)^n is normalised by its magnitude rho^n, whose square underflows float near the axis (below
+    // rho ~ 0.008 at power 9). (x, y) are first scaled by 2^-ceil(e/2), e = rho^2's exponent, so that the
+    // scaled rho^2 lies in [0.5, 2) and |w|^2 in [2^-n, 2^n]: exact, so away from the axis no bit changes.
+    F e;
+    split_exponent(max(rho2, F(std::numeric_limits<T>::min())), &e);
+    const F s = pow2i(-floor((e + F(T(1))) * F(T(0.5))));
     F ar, ai, wr, wi;
     complex_powi(z.z, rho, n, &ar, &ai);
-    complex_powi(z.x, z.y, n, &wr, &wi);
+    complex_powi(z.x * s, z.y * s, n, &wr, &wi);
     const F wmag = sqrt(wr * wr + wi * wi);
     const auto on_axis = wmag == F(T(0));
     const F inv = F(T(1)) / select(on_axis, F(T(1)), wmag);
