@@ -49,19 +49,6 @@ void fsync_directory(const std::string& dir) {
 
 }  // namespace
 
-std::string temp_path_for(const std::string& path) {
-  const fs::path p(path);
-  const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-  std::string name = ".";  // appended, not "." + ...: GCC 12 gives a false -Wrestrict for the latter
-  name += p.filename().string();
-  name += ".tmp-" + std::to_string(::getpid());
-  return (dir / name).string();
-}
-
-bool is_temp_name(const std::string& name) {
-  return !name.empty() && name[0] == '.' && name.find(".tmp-") != std::string::npos;
-}
-
 void publish_file(const std::string& path, const std::string& contents) {
   const std::string temp = temp_path_for(path);
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "renderer/core/error.h"
+#include "renderer/core/temp_path.h"  // temp_path_for, is_temp_name: the farm publishes under the same names
 
 namespace bulbfarm::farm {
 
@@ -18,10 +19,6 @@ class OutputError : public Error {
   OutputError(std::string message, std::string hint)
       : Error(ExitCode::kFailure, std::move(message), std::move(hint)) {}
 };
-
-// "<dir>/.<name>.tmp-<pid>": the temporary name a file is written under before its rename.
-std::string temp_path_for(const std::string& path);
-bool is_temp_name(const std::string& file_name);
 
 // Writes `contents` to a temporary file in the same directory, fsyncs it, renames it onto `path` and
 // fsyncs the directory. Throws OutputError naming the path.

@@ -53,6 +53,7 @@
 
 #include "renderer/core/error.h"
 #include "renderer/core/sha1.h"
+#include "renderer/core/temp_path.h"
 
 namespace bulbfarm {
 
@@ -90,15 +91,6 @@ constexpr int kExrStripRows = 64;
 
 // ---------------------------------------------------------------------------------------------------------
 // Atomic publication.
-
-std::string temp_path_for(const std::string& path) {
-  const fs::path p(path);
-  const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-  std::string name = ".";  // appended, not "." + ...: GCC 12 gives a false -Wrestrict for the latter
-  name += p.filename().string();
-  name += ".tmp-" + std::to_string(::getpid());
-  return (dir / name).string();
-}
 
 // Runs write(temp) and renames the temp file onto `path`; on any failure the temp file is removed.
 void publish_atomically(const std::string& path, const std::function<void(const std::string&)>& write) {
