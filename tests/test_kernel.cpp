@@ -306,6 +306,7 @@ TEST(KernelPaths, DistanceEstimatesAreBitwiseIdentical) {
 
 TEST(KernelPaths, ScalarIsAlwaysAvailableAndLast) {
   EXPECT_EQ(kernel_entries().back().name, "scalar");
+  for (const auto& e : kernel_entries()) EXPECT_EQ(e.name.rfind(e.isa, 0), 0u) << e.name << " on " << e.isa;
   EXPECT_EQ(&find_kernel("scalar"), &kernel_entries().back());
   EXPECT_EQ(&find_kernel("auto"), &kernel_entries().front());
   EXPECT_THROW(find_kernel("NEON9000"), Error);

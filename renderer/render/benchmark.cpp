@@ -173,8 +173,7 @@ Json run_benchmark(const BenchOptions& opt) {
   const std::string best = best_simd_target();
   const KernelEntry& best_kernel = find_kernel(best);
   // The ceiling runs on the same instruction set ("AVX3x2" is two AVX3 vectors in lockstep).
-  const std::string isa =
-      best.size() > 2 && best.compare(best.size() - 2, 2, "x2") == 0 ? best.substr(0, best.size() - 2) : best;
+  const std::string& isa = best_kernel.isa;
 
   // FMA rounds: calibrated on one thread so a ceiling run lasts about 0.1 s (quick: 5 ms).
   uint64_t rounds = 1u << 18;

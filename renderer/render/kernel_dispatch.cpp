@@ -44,6 +44,7 @@ template <template <class> class W>
 KernelEntry entry_for(const std::string& name) {
   KernelEntry e;
   e.name = name;
+  e.isa = hwy::TargetName(HWY_TARGET);
   e.lanes_f32 = LaneTraits<W<float>>::kLanes;
   e.lanes_f64 = LaneTraits<W<double>>::kLanes;
   e.trace_f32 = &trace_with<W<float>, float>;
@@ -72,6 +73,7 @@ std::vector<KernelEntry> simd_entries() {
 KernelEntry scalar_entry() {
   KernelEntry e;
   e.name = "scalar";
+  e.isa = "scalar";
   e.trace_f32 = &trace_with<float, float>;
   e.trace_f64 = &trace_with<double, double>;
   e.de_f32 = &de_with<float, float>;

@@ -12,7 +12,8 @@
 namespace bulbfarm {
 
 struct KernelEntry {
-  std::string name;  // "AVX3", "AVX2", "SSE4", ... or "scalar"
+  std::string name;  // "AVX3x2", "AVX3", "AVX2x2", "AVX2", "SSE4", ... or "scalar"
+  std::string isa;   // the Highway target it runs on ("AVX3" for "AVX3x2"); "scalar" for scalar
   size_t lanes_f32 = 1, lanes_f64 = 1;
   void (*trace_f32)(const KernelScene&, const RayBatch<float>&, GBuffer<float>&, KernelCounters&) = nullptr;
   void (*trace_f64)(const KernelScene&, const RayBatch<double>&, GBuffer<double>&, KernelCounters&) = nullptr;
