@@ -159,46 +159,39 @@ TEST(DistanceEstimator, IsPositiveOnEveryBoundingSphere) {
   }
 }
 
-TEST(DistanceEstimator, TrigAndPolynomialFormsAgree) {
-  Mandelbulb poly = bulb(8), trig = bulb(8);
-  poly.form = BulbForm::kPolynomial;
-  trig.form = BulbForm::kTrig;
-  const KernelScene kp = build_kernel_scene(scene_of(poly)), kt = build_kernel_scene(scene_of(trig));
-  std::mt19937 rng(11);
+// The Mandelbulb of `power` in one of its forms, as a kernel scene.
+KernelScene bulb_in_form(double power, BulbForm form) {
+  Mandelbulb b = bulb(power);
+  b.form = form;
+  return build_kernel_scene(scene_of(b));
+}
+
+// The polynomial form against the trig form (double, the scalar path) at `count` random points.
+void expect_polynomial_matches_trig(double power, int count, unsigned seed) {
+  const KernelScene kp = bulb_in_form(power, BulbForm::kPolynomial),
+                    kt = bulb_in_form(power, BulbForm::kTrig);
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.3, 1.3);
-  for (int i = 0; i < 2000; ++i) {
+  for (int i = 0; i < count; ++i) {
     const double x = u(rng), y = u(rng), z = u(rng);
     const double a = de_at(kp, x, y, z), b = de_at(kt, x, y, z);
-    EXPECT_NEAR(a, b, 1e-9 + 1e-6 * std::fabs(a)) << "at " << x << "," << y << "," << z;
+    EXPECT_NEAR(a, b, 1e-9 + 1e-6 * std::fabs(a)) << "power " << power << " at " << x << "," << y << "," << z;
   }
 }
 
+TEST(DistanceEstimator, TrigAndPolynomialFormsAgree) { expect_polynomial_matches_trig(8, 2000, 11); }
+
 // Other integer powers take the generic repeated-squaring loop instead of power 8's closed form.
 TEST(DistanceEstimator, PolynomialMatchesTrigForOtherIntegerPowers) {
-  for (double power : {2.0, 3.0, 5.0, 7.0, 9.0, 12.0}) {
-    Mandelbulb poly = bulb(power), trig = bulb(power);
-    poly.form = BulbForm::kPolynomial;
-    trig.form = BulbForm::kTrig;
-    const KernelScene kp = build_kernel_scene(scene_of(poly)), kt = build_kernel_scene(scene_of(trig));
-    std::mt19937 rng(12);
-    std::uniform_real_distribution<double> u(-1.3, 1.3);
-    for (int i = 0; i < 500; ++i) {
-      const double x = u(rng), y = u(rng), z = u(rng);
-      const double a = de_at(kp, x, y, z), b = de_at(kt, x, y, z);
-      EXPECT_NEAR(a, b, 1e-9 + 1e-6 * std::fabs(a))
-          << "power " << power << " at " << x << "," << y << "," << z;
-    }
-  }
+  for (double power : {2.0, 3.0, 5.0, 7.0, 9.0, 12.0}) expect_polynomial_matches_trig(power, 500, 12);
 }
 
 // The generic loop normalises (x + iy)^n by its magnitude rho^n, whose square underflows float near the
 // axis (below rho ~ 0.008 at power 9): the azimuth must survive there too.
 TEST(DistanceEstimator, OtherIntegerPowersAreAccurateNearTheAxisInFloat) {
   for (double power : {3.0, 5.0, 9.0, 12.0}) {
-    Mandelbulb poly = bulb(power), trig = bulb(power);
-    poly.form = BulbForm::kPolynomial;
-    trig.form = BulbForm::kTrig;
-    const KernelScene kp = build_kernel_scene(scene_of(poly)), kt = build_kernel_scene(scene_of(trig));
+    const KernelScene kp = bulb_in_form(power, BulbForm::kPolynomial),
+                      kt = bulb_in_form(power, BulbForm::kTrig);
     Points p;
     for (double rho : {3e-3, 3e-4, 1e-5, 1e-8})
       for (double z : {-0.7, 0.3, 0.9}) p.add(rho * 0.6, rho * 0.8, z);
@@ -214,10 +207,7 @@ TEST(DistanceEstimator, OtherIntegerPowersAreAccurateNearTheAxisInFloat) {
 // Power 8's closed form divides by (x^2 + y^2)^4: near the z axis it must neither overflow nor lose the
 // azimuthal term, in float as in double (it rescales x, y by a power of two first).
 TEST(DistanceEstimator, PowerEightIsAccurateNearTheAxis) {
-  Mandelbulb poly = bulb(8), trig = bulb(8);
-  poly.form = BulbForm::kPolynomial;
-  trig.form = BulbForm::kTrig;
-  const KernelScene kp = build_kernel_scene(scene_of(poly)), kt = build_kernel_scene(scene_of(trig));
+  const KernelScene kp = bulb_in_form(8, BulbForm::kPolynomial), kt = bulb_in_form(8, BulbForm::kTrig);
   Points p;
   for (double rho : {1e-3, 1e-6, 1e-12, 1e-20, 1e-30, 0.0})
     for (double z : {-1.15, -0.7, 0.3, 0.9, 1.2}) p.add(rho * 0.6, rho * 0.8, z);
