@@ -64,6 +64,17 @@ HWY_INLINE T pow2i(T n) {
   return std::bit_cast<T>(static_cast<U>(static_cast<S>(n) + kBias) << kMant);
 }
 
+// 2^-e where 2^e <= |x| < 2^(e+1): a power-of-two scale that brings |x| into [1, 2), straight from the
+// exponent bits (no conversions, so it is short on a dependency chain). For |x| below the normal range it
+// gives 2^(bias); 2^-e itself must be a normal number (|x| < 2^127 in float).
+template <class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
+HWY_INLINE T inverse_pow2_floor(T x) {
+  using U = std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t>;
+  constexpr U kExponent = sizeof(T) == 4 ? 0x7F800000u : 0x7FF0000000000000ull;
+  constexpr U kTwiceBias = sizeof(T) == 4 ? 0x7F000000u : 0x7FE0000000000000ull;  // (2 * bias) << mant
+  return std::bit_cast<T>(static_cast<U>(kTwiceBias - (std::bit_cast<U>(x) & kExponent)));
+}
+
 // ---- a vector of rays ---------------------------------------------------------------------------------
 template <class D>
 struct SimdMask {
@@ -165,6 +176,17 @@ HWY_INLINE Simd<D> pow2i(Simd<D> n) {
   return {hn::BitCast(D(), hn::ShiftLeft<kMant>(i))};
 }
 
+template <class D>
+HWY_INLINE Simd<D> inverse_pow2_floor(Simd<D> x) {
+  using T = hn::TFromD<D>;
+  const hn::RebindToUnsigned<D> du;
+  using U = hn::TFromD<decltype(du)>;
+  constexpr U kExponent = sizeof(T) == 4 ? 0x7F800000u : 0x7FF0000000000000ull;
+  constexpr U kTwiceBias = sizeof(T) == 4 ? 0x7F000000u : 0x7FE0000000000000ull;
+  const auto e = hn::And(hn::BitCast(du, x.v), hn::Set(du, kExponent));
+  return {hn::BitCast(D(), hn::Sub(hn::Set(du, kTwiceBias), e))};
+}
+
 // ---- two vectors of rays in lockstep -------------------------------------------------------------------
 // Every operation is issued for two independent vectors. One vector's DE is a long dependency chain
 // (square roots, a division, squarings) that leaves the FP pipes idle; a second chain in the same
@@ -263,6 +285,11 @@ HWY_INLINE Simd2<D> split_exponent(Simd2<D> x, Simd2<D>* exponent) {
 template <class D>
 HWY_INLINE Simd2<D> pow2i(Simd2<D> n) {
   return {pow2i(Simd<D>{n.a}).v, pow2i(Simd<D>{n.b}).v};
+}
+
+template <class D>
+HWY_INLINE Simd2<D> inverse_pow2_floor(Simd2<D> x) {
+  return {inverse_pow2_floor(Simd<D>{x.a}).v, inverse_pow2_floor(Simd<D>{x.b}).v};
 }
 
 // ---- traits -------------------------------------------------------------------------------------------

@@ -20,10 +20,11 @@ namespace bulbfarm {
 //   A2, B2, P = A*B, S = A2 + B2                        4
 //   re = S*(S - 28P) + 68*(P*P)                         6
 //   q = (8z) * ((A - B) * (S - 6P))                     6
-//   s2 = 2^(-2 floor(e/2)) (two muls; exponent bits are integer ops)        2
-//   u1 = (x2 - y2) s2, v1 = (x y)(2 s2)                 5
+//   s = 2^-e from the exponent bits of max(|x|, |y|)   0 (integer ops)
+//   xs = x s, ys = y s; xs2, ys2, xys = xs*ys           5
+//   u1 = xs2 - ys2, v1 = xys + xys                      2
 //   (u1 + i v1)^2, then ^2 again: 5 each                10
-//   bs = B s2, bs2 = bs*bs                              2
+//   bs = xs2 + ys2, bs2 = bs*bs                         2
 //   scale = (rho q) / (bs2 bs2)                         3 (1 div)
 //   z' = (scale u4 + cx, scale v4 + cy, re + cz)        5
 //   dr = 8 (r2 r2 r2 r) dr + 1                          6

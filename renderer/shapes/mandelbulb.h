@@ -157,16 +157,19 @@ HWY_INLINE Vec3<F> bulb_step(const Mandelbulb& b, const Vec3<F>& z, F r, const V
 // B = x^2 + y^2 = rho^2 (so r^2 = A + B), S = A^2 + B^2 and P = AB:
 //   (z + i rho)^8 = (S (S - 28 P) + 68 P^2,  rho * 8 z (A - B)(S - 6 P))       = r^8 (cos 8theta, sin 8theta)
 //   (cos 8phi, sin 8phi) = (x + i y)^8 / B^4,
-// the latter on (x, y) scaled by 2^-h with 2^2h ~ B, so neither (x + iy)^8 nor B^4 leaves the normal range
-// near the axis (the scaling is exact and cancels). rho multiplies in last: the square root's latency
-// overlaps the polynomial work. On the axis (B not a normal number) the azimuthal term is taken as 0,
-// which is its limit. Bounds and semantics are those of bulb_de below; the flop count is in benchmark.h.
+// the latter on (x, y) scaled by 2^-e, 2^e <= max(|x|, |y|) < 2^(e+1), so neither (x + iy)^8 nor B^4
+// leaves the normal range near the axis (the scaling is exact and cancels). The iteration is a dependency
+// chain, so its length is what one vector's speed depends on: the scale comes straight from the exponent
+// bits (two integer ops; deriving it from B through a float exponent cost a third of the iteration), the
+// division runs alongside the square root, and doublings are additions (the multiply pipes are the busy
+// ones). On the axis (B not a normal number) the azimuthal term is taken as 0, which is its limit.
+// Bounds and semantics are those of bulb_de below; the flop count is in benchmark.h.
 template <class F>
 HWY_INLINE DeSample<F> bulb8_de(const Mandelbulb& b, const Vec3<F>& p, const Vec3<F>& c) {
   using T = Elem<F>;
   const F bail2(static_cast<T>(b.bailout * b.bailout));
   const F tiny(T(1e-30)), min_normal(std::numeric_limits<T>::min());
-  const F k2(T(2)), k6(T(6)), k8(T(8)), k28(T(28)), k68(T(68)), khalf(T(0.5)), kminus2(T(-2)), one(T(1));
+  const F k6(T(6)), k8(T(8)), k28(T(28)), k68(T(68)), khalf(T(0.5)), one(T(1));
   Vec3<F> z = p;
   F dr(T(1));
   F x2 = z.x * z.x, y2 = z.y * z.y, z2 = z.z * z.z;
@@ -183,15 +186,16 @@ HWY_INLINE DeSample<F> bulb8_de(const Mandelbulb& b, const Vec3<F>& p, const Vec
     const F S = A2 + B2;
     const F re = S * (S - k28 * P) + k68 * (P * P);
     const F q = (k8 * z.z) * ((A - B) * (S - k6 * P));
-    // Azimuthal part: (x + iy)^2 on the scaled (x, y) is ((x2 - y2) s2, 2 x y s2), s2 = 2^-2h.
-    F e;
-    split_exponent(max(B, min_normal), &e);
-    const F s2 = pow2i(floor(e * khalf) * kminus2);
-    const F u1 = (x2 - y2) * s2, v1 = (z.x * z.y) * (k2 * s2);
-    const F u2 = u1 * u1 - v1 * v1, v2 = k2 * (u1 * v1);
-    const F u4 = u2 * u2 - v2 * v2, v4 = k2 * (u2 * v2);
-    const F bs = B * s2, bs2 = bs * bs;
-    // q / bs^4 first: the division then runs alongside the square root instead of after it.
+    // Azimuthal part: (x + iy)^8 on the scaled (xs, ys), by three squarings.
+    const F s = inverse_pow2_floor(max(abs(z.x), abs(z.y)));
+    const F xs = z.x * s, ys = z.y * s;
+    const F xs2 = xs * xs, ys2 = ys * ys, xys = xs * ys;
+    const F u1 = xs2 - ys2, v1 = xys + xys;
+    const F u1v1 = u1 * v1;
+    const F u2 = u1 * u1 - v1 * v1, v2 = u1v1 + u1v1;
+    const F u2v2 = u2 * v2;
+    const F u4 = u2 * u2 - v2 * v2, v4 = u2v2 + u2v2;
+    const F bs = xs2 + ys2, bs2 = bs * bs;
     const F scale = select(B >= min_normal, rho * (q / (bs2 * bs2)), F(T(0)));
     const Vec3<F> zn(scale * u4 + c.x, scale * v4 + c.y, re + c.z);
     const F r6 = (r2 * r2) * r2;
