@@ -114,7 +114,7 @@ TEST(Render, GoldenFrameHashIsPinned) {
   Scene s = small(bulb_scene(), 64, 36);
   s.output.samples = 2;
   const Film film = render_frame(s, 0, RenderOptions{2, "scalar"});
-  EXPECT_EQ(film_pixel_hash(film), "5102E65289077D6D82B88AD6C267AEC7F89F1AE0");
+  EXPECT_EQ(film_pixel_hash(film), "91E51616960A829A442521391E8197ACA240CBDB");
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // Transcendental functions written once for every lane type, so that the scalar reference and every SIMD
 // width share one implementation (libm and Highway's contrib math would each round differently). Range
-// reduction plus truncated series evaluated by Horner's rule; term counts are chosen per precision so the
-// truncation error is below the type's rounding (a few ulp overall). Inputs are finite.
+// reduction plus truncated series, evaluated by Horner's rule (Estrin's scheme in log); term counts are
+// chosen per precision so the truncation error is below the type's rounding (a few ulp overall, checked
+// against libm by test_lane_math). Inputs are finite.
 #if defined(BULBFARM_KERNEL_LANE_MATH_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef BULBFARM_KERNEL_LANE_MATH_H_
 #undef BULBFARM_KERNEL_LANE_MATH_H_
@@ -23,6 +24,22 @@ HWY_INLINE F c(double v) {
 }
 }  // namespace detail
 
+// sum c[k] x^k by Estrin's scheme: pairs (c[2j] + c[2j+1] x) combined with x^2, then x^4, ... The
+// dependency chain is log2(N) multiply-adds deep instead of Horner's N - 1, which matters where a series
+// sits on a march step's critical path (the DE's log).
+template <class F, int N>
+HWY_INLINE F estrin(F x, const double (&c)[N]) {
+  F t[N];
+  for (int k = 0; k < N; ++k) t[k] = F(static_cast<Elem<F>>(c[k]));
+  int n = N;
+  for (F p = x;; p = p * p) {
+    const int half = (n + 1) / 2;
+    for (int j = 0; j < half; ++j) t[j] = 2 * j + 1 < n ? t[2 * j] + t[2 * j + 1] * p : t[2 * j];
+    n = half;
+    if (n == 1) return t[0];
+  }
+}
+
 // Natural log for x > 0 (normal numbers). log x = e ln2 + 2 atanh(s), s = (m-1)/(m+1), m in [sqrt.5, sqrt2).
 template <class F>
 HWY_INLINE F log(F x) {
@@ -34,9 +51,15 @@ HWY_INLINE F log(F x) {
   e = select(big, e + c<F>(1), e);
   const F s = (m - c<F>(1)) / (m + c<F>(1));
   const F s2 = s * s;
-  constexpr int kTerms = detail::kIsDouble<F> ? 11 : 6;  // |s| <= 0.1716
-  F p = c<F>(1.0 / (2 * kTerms - 1));
-  for (int k = kTerms - 2; k >= 0; --k) p = p * s2 + c<F>(1.0 / (2 * k + 1));
+  // atanh(s) / s = sum s^2k / (2k + 1); |s| <= 0.1716
+  static constexpr double kFloatTerms[] = {1, 1.0 / 3, 1.0 / 5, 1.0 / 7, 1.0 / 9, 1.0 / 11};
+  static constexpr double kDoubleTerms[] = {1,        1.0 / 3,  1.0 / 5,  1.0 / 7,  1.0 / 9, 1.0 / 11,
+                                            1.0 / 13, 1.0 / 15, 1.0 / 17, 1.0 / 19, 1.0 / 21};
+  F p;
+  if constexpr (detail::kIsDouble<F>)
+    p = estrin(s2, kDoubleTerms);
+  else
+    p = estrin(s2, kFloatTerms);
   // ln2 split in two so e*ln2 stays exact for the exponents we meet.
   return e * c<F>(0.693145751953125) + (e * c<F>(1.428606820309417232e-06) + c<F>(2) * s * p);
 }

@@ -87,6 +87,17 @@ namespace bulbfarm::HWY_NAMESPACE {
 
 namespace bulb_detail {
 
+// The distance bound 0.5 |z| ln|z| / |dz| from |z|^2 and |dz|, as ln(|z|^2) |z| / (4 |dz|): a march step
+// waits for this value, and in this form neither the square root nor the division is on its critical
+// path (the log starts from |z|^2 at once).
+template <class F>
+HWY_INLINE F bulb_distance(F r2, F dr) {
+  using T = Elem<F>;
+  // (At |z| = 0, the origin, the floors keep the bound negative: a point inside.)
+  const F r = max(sqrt(r2), F(T(1e-30)));
+  return log(max(r2, F(std::numeric_limits<T>::min()))) * (r / (F(T(4)) * dr));
+}
+
 // (a + ib)^n by repeated squaring; n >= 1 is uniform across lanes. The result starts at the lowest set bit's
 // power instead of multiplying 1 + 0i by it: the same values, six flops fewer.
 template <class F>
@@ -169,7 +180,7 @@ HWY_INLINE DeSample<F> bulb8_de(const Mandelbulb& b, const Vec3<F>& p, const Vec
   using T = Elem<F>;
   const F bail2(static_cast<T>(b.bailout * b.bailout));
   const F tiny(T(1e-30)), min_normal(std::numeric_limits<T>::min());
-  const F k6(T(6)), k8(T(8)), k28(T(28)), k68(T(68)), khalf(T(0.5)), one(T(1));
+  const F k6(T(6)), k8(T(8)), k28(T(28)), k68(T(68)), one(T(1));
   Vec3<F> z = p;
   F dr(T(1));
   F x2 = z.x * z.x, y2 = z.y * z.y, z2 = z.z * z.z;
@@ -207,9 +218,7 @@ HWY_INLINE DeSample<F> bulb8_de(const Mandelbulb& b, const Vec3<F>& p, const Vec
     iterations = iterations + ones_where<F>(alive);
     alive = alive & (r2 <= bail2);
   }
-  const F r = max(sqrt(r2), tiny);
-  const F d = khalf * log(r) * r / dr;
-  return {d, sqrt(trap), iterations, F(T(0))};
+  return {bulb_distance(r2, dr), sqrt(trap), iterations, F(T(0))};
 }
 
 template <class F>
@@ -236,9 +245,7 @@ HWY_INLINE DeSample<F> bulb_de(const Mandelbulb& b, const Vec3<F>& p, const Vec3
     iterations = iterations + ones_where<F>(alive);
     alive = alive & (r2 <= bail2);
   }
-  const F r = max(sqrt(r2), tiny);
-  const F d = F(T(0.5)) * log(r) * r / dr;
-  return {d, sqrt(trap), iterations, F(T(0))};
+  return {bulb_distance(r2, dr), sqrt(trap), iterations, F(T(0))};
 }
 
 }  // namespace bulb_detail
