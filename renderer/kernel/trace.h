@@ -88,49 +88,96 @@ struct Tracer {
     DeSample<F> last;
   };
 
-  // Sphere tracing from t_enter while t < t_exit. Over-relaxed (Keinert et al. 2014) when relaxation > 1:
-  // a step of omega*d is taken and, if the unbounding spheres of two steps do not overlap, taken back and
-  // replaced by a plain step. fixed_eps > 0 uses that epsilon everywhere (shadow rays).
-  HWY_NOINLINE March march(const Vec3<F>& o, const Vec3<F>& d, F t_enter, F t_exit, M active, int max_steps,
-                           F fixed_eps) {
-    March r{t_enter, k(0) > k(0), k(0), k(0), {}};  // hit starts all-false
-    M done = !active | (t_enter >= t_exit);
-    const F omega0 = k(scene.settings.relaxation);
-    const bool relaxed = scene.settings.relaxation > 1;
-    F omega = omega0, prev_radius = k(0), step = k(0);
-    for (int i = 0; i < max_steps && !all(done); ++i) {
-      const M live = !done;
-      const DeSample<F> s = de(along(o, d, r.t), live);
-      r.steps = r.steps + ones_where<F>(live);
-      r.iterations = r.iterations + last_iterations;
-      const F eps = select(fixed_eps > k(0), fixed_eps, epsilon(r.t));
-      if (relaxed) {
-        const F radius = abs(s.d);
-        const M fail = live & (omega > k(1)) & (radius + prev_radius < step);
-        // On failure go back to where the last step started and continue unrelaxed.
-        step = select(fail, step - omega * step, s.d * omega);
-        omega = select(fail, k(1), omega);
-        prev_radius = select(fail, prev_radius, radius);
-        const M now_hit = live & !fail & (s.d < eps);
-        r.hit = r.hit | now_hit;
-        r.last = select(now_hit, s, r.last);
-        done = done | now_hit;
-        r.t = select(done, r.t, r.t + step);
-        done = done | (!fail & (r.t > t_exit));
-      } else {
-        const M now_hit = live & (s.d < eps);
-        r.hit = r.hit | now_hit;
-        r.last = select(now_hit, s, r.last);
-        done = done | now_hit;
-        r.t = select(done, r.t, r.t + s.d);
-        done = done | (r.t > t_exit);
-      }
+  // One packet's sphere trace in progress (see march). Stepping several of them in turn keeps independent
+  // DE calls in flight: a step cannot start before the previous DE's value is known, and one call's
+  // dependency chain leaves most of the machine idle.
+  struct Marcher {
+    Vec3<F> o, d;
+    F t_exit, fixed_eps;
+    March r;
+    M done;
+    F omega, prev_radius, step;
+
+    // Declared (not compiler-generated) so that the Vec3 constructors run inside this target's attributes.
+    HWY_INLINE Marcher() : Marcher(Vec3<F>(), Vec3<F>(), k(0), k(0), k(0) > k(0), k(0), 1) {}
+    HWY_INLINE Marcher(const Vec3<F>& o_, const Vec3<F>& d_, F t_enter, F t_exit_, M active, F fixed,
+                       double relaxation)
+        : o(o_),
+          d(d_),
+          t_exit(t_exit_),
+          fixed_eps(fixed),
+          r{t_enter, k(0) > k(0), k(0), k(0), {}},  // hit starts all-false
+          done(!active | (t_enter >= t_exit_)),
+          omega(k(relaxation)),
+          prev_radius(k(0)),
+          step(k(0)) {}
+  };
+
+  // One DE step of every lane of m that is still marching.
+  HWY_INLINE void march_step(Marcher& m) {
+    March& r = m.r;
+    const M live = !m.done;
+    const DeSample<F> s = de(along(m.o, m.d, r.t), live);
+    r.steps = r.steps + ones_where<F>(live);
+    r.iterations = r.iterations + last_iterations;
+    const F eps = select(m.fixed_eps > k(0), m.fixed_eps, epsilon(r.t));
+    if (scene.settings.relaxation > 1) {
+      const F radius = abs(s.d);
+      const M fail = live & (m.omega > k(1)) & (radius + m.prev_radius < m.step);
+      // On failure go back to where the last step started and continue unrelaxed.
+      m.step = select(fail, m.step - m.omega * m.step, s.d * m.omega);
+      m.omega = select(fail, k(1), m.omega);
+      m.prev_radius = select(fail, m.prev_radius, radius);
+      const M now_hit = live & !fail & (s.d < eps);
+      r.hit = r.hit | now_hit;
+      r.last = select(now_hit, s, r.last);
+      m.done = m.done | now_hit;
+      r.t = select(m.done, r.t, r.t + m.step);
+      m.done = m.done | (!fail & (r.t > m.t_exit));
+    } else {
+      const M now_hit = live & (s.d < eps);
+      r.hit = r.hit | now_hit;
+      r.last = select(now_hit, s, r.last);
+      m.done = m.done | now_hit;
+      r.t = select(m.done, r.t, r.t + s.d);
+      m.done = m.done | (r.t > m.t_exit);
     }
-    return r;
   }
 
-  // Trace `count` rays starting at `first` (count <= kLanes; missing lanes repeat the last ray, inactive).
-  HWY_NOINLINE void trace_packet(const RayBatch<T>& rays, size_t first, GBuffer<T>& g) {
+  // Sphere tracing from t_enter while t < t_exit, at most max_steps DE steps per lane. Over-relaxed
+  // (Keinert et al. 2014) when relaxation > 1: a step of omega*d is taken and, if the unbounding spheres of
+  // two steps do not overlap, taken back and replaced by a plain step. fixed_eps > 0 uses that epsilon
+  // everywhere (shadow rays).
+  HWY_NOINLINE March march(const Vec3<F>& o, const Vec3<F>& d, F t_enter, F t_exit, M active, int max_steps,
+                           F fixed_eps) {
+    Marcher m(o, d, t_enter, t_exit, active, fixed_eps, scene.settings.relaxation);
+    for (int i = 0; i < max_steps && !all(m.done); ++i) march_step(m);
+    return m.r;
+  }
+  // march() for n packets at once, stepped in turn; each gets exactly what march() alone would give.
+  HWY_NOINLINE void march_together(Marcher* m, int n, int max_steps) {
+    for (int i = 0; i < max_steps; ++i) {
+      bool stepped = false;
+      for (int j = 0; j < n; ++j) {
+        if (all(m[j].done)) continue;
+        march_step(m[j]);
+        stepped = true;
+      }
+      if (!stepped) break;
+    }
+  }
+
+  // A packet's rays: `count` rays starting at `first` (count <= kLanes; missing lanes repeat the last ray
+  // and are inactive), with their interval against the scene's bounds.
+  struct Packet {
+    size_t first;
+    Vec3<F> o, d;
+    M in_use;
+    F t_enter, t_exit;
+    // Declared, so that no compiler-generated constructor (outside this target's attributes) builds a Vec3.
+    HWY_INLINE Packet() : first(0), in_use(k(0) > k(0)), t_enter(k(0)), t_exit(k(0)) {}
+  };
+  HWY_INLINE Packet load_packet(const RayBatch<T>& rays, size_t first) const {
     T buf[6][kLanes];
     T active_f[kLanes];
     for (size_t i = 0; i < kLanes; ++i) {
@@ -143,25 +190,54 @@ struct Tracer {
       buf[5][i] = rays.dz[j];
       active_f[i] = first + i < rays.count ? T(1) : T(0);
     }
-    const Vec3<F> o(LaneTraits<F>::load(buf[0]), LaneTraits<F>::load(buf[1]), LaneTraits<F>::load(buf[2]));
-    const Vec3<F> d(LaneTraits<F>::load(buf[3]), LaneTraits<F>::load(buf[4]), LaneTraits<F>::load(buf[5]));
-    const M lanes_in_use = LaneTraits<F>::load(active_f) > k(0);
-    const KernelSettings& set = scene.settings;
+    Packet p;
+    p.first = first;
+    p.o = Vec3<F>(LaneTraits<F>::load(buf[0]), LaneTraits<F>::load(buf[1]), LaneTraits<F>::load(buf[2]));
+    p.d = Vec3<F>(LaneTraits<F>::load(buf[3]), LaneTraits<F>::load(buf[4]), LaneTraits<F>::load(buf[5]));
+    p.in_use = LaneTraits<F>::load(active_f) > k(0);
+    interval(p.o, p.d, &p.t_enter, &p.t_exit);
+    return p;
+  }
 
-    F t_enter, t_exit;
-    interval(o, d, &t_enter, &t_exit);
+  // How many packets march together (see Marcher). On the AVX-512 machine, primary march of the still,
+  // one thread: 1 packet 24.8 ms, 2 packets 21.8 ms, 4 packets 20.6 ms (AVX3x2).
+  static constexpr int kInFlight = 4;
+
+  // Primary rays of up to kInFlight packets from `first`: the marches together, then each packet's shading.
+  HWY_NOINLINE void trace_packets(const RayBatch<T>& rays, size_t first, GBuffer<T>& g) {
+    const KernelSettings& set = scene.settings;
+    Packet pk[kInFlight];
+    Marcher m[kInFlight];
+    int n = 0;
+    for (; n < kInFlight && first + n * kLanes < rays.count; ++n) {
+      pk[n] = load_packet(rays, first + n * kLanes);
+      m[n] = Marcher(pk[n].o, pk[n].d, pk[n].t_enter, pk[n].t_exit, pk[n].in_use, k(-1), set.relaxation);
+    }
     flush_iterations();
     const uint64_t iterations_before = counters.de_iterations;
     // Timed on its own when asked: the benchmark's "iterations/s while marching primary rays".
     const auto march_start =
         set.time_primary_march ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-    March m = march(o, d, t_enter, t_exit, lanes_in_use, set.max_steps, k(-1));
+    march_together(m, n, set.max_steps);
     if (set.time_primary_march)
       counters.primary_march_ns += static_cast<uint64_t>(
           std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - march_start)
               .count());
     flush_iterations();
     counters.primary_de_iterations += counters.de_iterations - iterations_before;
+    for (int i = 0; i < n; ++i) shade_packet(rays, pk[i], m[i].r, g);
+  }
+
+  // Everything after the primary march for one packet, and its G-buffer rows. The march result comes by
+  // reference: by value, GCC's IPA-SRA clone took it in vector registers and returned without vzeroupper,
+  // and the scalar compose code after the kernel then ran 4x slower on the dirty upper register state.
+  HWY_NOINLINE void shade_packet(const RayBatch<T>& rays, const Packet& pk, const March& march_result,
+                                 GBuffer<T>& g) {
+    March m = march_result;
+    const KernelSettings& set = scene.settings;
+    const size_t first = pk.first;
+    const Vec3<F>& o = pk.o;
+    const Vec3<F>& d = pk.d;
     const M hit = m.hit;
 
     // Refinement: a few steps onto the epsilon surface, so hits do not band at step boundaries.
@@ -291,7 +367,7 @@ struct Tracer {
   }
 
   void trace_batch(const RayBatch<T>& rays, GBuffer<T>& g) {
-    for (size_t first = 0; first < rays.count; first += kLanes) trace_packet(rays, first, g);
+    for (size_t first = 0; first < rays.count; first += kInFlight * kLanes) trace_packets(rays, first, g);
   }
 };
 

@@ -12,9 +12,18 @@
 HWY_BEFORE_NAMESPACE();
 namespace bulbfarm::HWY_NAMESPACE {
 
+// Leaves the AVX upper register state clean for the scalar code the kernels return to, whatever the
+// compiler concluded about the calls inside (see Tracer::shade_packet for how that once failed).
+HWY_INLINE void clean_upper_state() {
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2
+  _mm256_zeroupper();
+#endif
+}
+
 template <class F, class T>
 void trace_with(const KernelScene& s, const RayBatch<T>& r, GBuffer<T>& g, KernelCounters& c) {
   Tracer<F>(s, c).trace_batch(r, g);
+  clean_upper_state();
 }
 
 template <class F, class T>
@@ -32,6 +41,7 @@ void de_with(const KernelScene& s, const T* x, const T* y, const T* z, size_t n,
     LaneTraits<F>::store(scene_de(s, p).d, out);
     for (size_t j = 0; j < kLanes && i + j < n; ++j) d[i + j] = out[j];
   }
+  clean_upper_state();
 }
 
 #if HWY_TARGET != HWY_SCALAR && HWY_TARGET != HWY_EMU128  // one-lane Highway adds nothing to "scalar"
