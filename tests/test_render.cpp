@@ -89,15 +89,42 @@ TEST(Render, PixelsDoNotDependOnThreadCount) {
 }
 
 TEST(Render, EverySimdPathGivesTheScalarPixels) {
-  std::vector<Scene> scenes = {small(bulb_scene(), 48, 32), sphere_scene()};
+  // 37x23: tiles, packets and groups of packets marching together all end part-full.
+  std::vector<Scene> scenes = {small(bulb_scene(), 48, 32), sphere_scene(), small(bulb_scene(), 37, 23)};
   Scene dbl = small(bulb_scene(), 40, 24);
   dbl.render.precision = Precision::kDouble;
   scenes.push_back(dbl);
+  Scene relaxed = small(bulb_scene(), 48, 32);  // the over-relaxed march's take-back path
+  relaxed.render.relaxation = 1.3;
+  scenes.push_back(relaxed);
   for (const Scene& s : scenes) {
     const std::string ref = film_pixel_hash(render_frame(s, 0, RenderOptions{2, "scalar"}));
     for (const std::string& target : available_simd_targets())
       EXPECT_EQ(film_pixel_hash(render_frame(s, 0, RenderOptions{2, target})), ref) << target;
   }
+}
+
+// Over-relaxation (Keinert et al.) takes longer steps and takes them back where the unbounding spheres do not
+// overlap: fewer DE calls, the same silhouette up to pixels that graze the surface.
+TEST(Render, OverRelaxationSavesStepsAndKeepsTheHits) {
+  Scene plain = small(bulb_scene(), 128, 72);
+  plain.output.samples = 1;
+  Scene relaxed = plain;
+  relaxed.render.relaxation = 1.3;
+  RenderStats ps, rs;
+  const Film a = render_frame(plain, 0, RenderOptions{2, "auto"}, &ps);
+  const Film b = render_frame(relaxed, 0, RenderOptions{2, "auto"}, &rs);
+  int hits = 0, changed = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      const bool ha = std::isfinite(a.at(Film::kZ, x, y)), hb = std::isfinite(b.at(Film::kZ, x, y));
+      hits += ha;
+      changed += ha != hb;
+    }
+  EXPECT_GT(hits, a.width * a.height / 10);
+  EXPECT_LE(changed, hits / 200) << "relaxation changed whether " << changed << " of " << hits
+                                 << " pixels hit";
+  EXPECT_LT(rs.de_evaluations, ps.de_evaluations) << "relaxed steps should need fewer DE calls";
 }
 
 TEST(Render, SamplesDependOnTheFrameNumberOnly) {
