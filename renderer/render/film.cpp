@@ -3,7 +3,10 @@
 #include <sys/mman.h>
 
 #include <cstdlib>
+#include <mutex>
 #include <new>
+#include <utility>
+#include <vector>
 
 namespace bulbfarm {
 namespace {
@@ -12,6 +15,37 @@ constexpr size_t kHugePage = size_t{2} << 20;
 constexpr size_t kHugeThreshold = kHugePage / 2;
 
 size_t rounded(size_t bytes) { return (bytes + kHugePage - 1) / kHugePage * kHugePage; }
+
+// Planes of the last films freed, kept mapped for the next frame of the same size: a worker renders frame
+// after frame, and each new mapping's first touch costs a page fault and the kernel's zeroing (about 5%
+// of a 720p frame here). Bounded, so at most about one film's worth of memory stays resident unused.
+struct PlaneCache {
+  static constexpr size_t kMaxPlanes = 16;
+  std::mutex mutex;
+  std::vector<std::pair<void*, size_t>> planes;  // (memory, rounded size)
+
+  void* take(size_t size) {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (auto it = planes.begin(); it != planes.end(); ++it)
+      if (it->second == size) {
+        void* p = it->first;
+        planes.erase(it);
+        return p;
+      }
+    return nullptr;
+  }
+  bool keep(void* p, size_t size) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (planes.size() >= kMaxPlanes) return false;
+    planes.emplace_back(p, size);
+    return true;
+  }
+};
+// Never destroyed: film memory may be freed during static destruction.
+PlaneCache& plane_cache() {
+  static PlaneCache* cache = new PlaneCache;
+  return *cache;
+}
 }  // namespace
 
 void* allocate_film_memory(size_t bytes) {
@@ -19,6 +53,7 @@ void* allocate_film_memory(size_t bytes) {
     if (void* p = std::malloc(bytes ? bytes : 1)) return p;
     throw std::bad_alloc();
   }
+  if (void* p = plane_cache().take(rounded(bytes))) return p;
   // Aligned to and a multiple of the huge page size, so the whole range can be backed by huge pages.
   void* p = std::aligned_alloc(kHugePage, rounded(bytes));
   if (!p) throw std::bad_alloc();
@@ -26,6 +61,9 @@ void* allocate_film_memory(size_t bytes) {
   return p;
 }
 
-void free_film_memory(void* p, size_t) noexcept { std::free(p); }
+void free_film_memory(void* p, size_t bytes) noexcept {
+  if (p && bytes >= kHugeThreshold && plane_cache().keep(p, rounded(bytes))) return;
+  std::free(p);
+}
 
 }  // namespace bulbfarm
