@@ -77,8 +77,12 @@ void check_report(const json& j) {
     expect_positive(t, "lanes_f32");
     EXPECT_TRUE(t["identical_pixels"].get<bool>()) << t["target"];  // the bitwise-identity promise
   }
-  for (const char* key : {"seconds_1_thread", "seconds_2_threads", "ratio", "fma_ratio"})
+  for (const char* key :
+       {"seconds_1_thread", "seconds_2_threads", "ratio", "ratio_min", "ratio_max", "rounds", "fma_ratio"})
     expect_positive(j["thread_scaling"], key);
+  const json& ts = j["thread_scaling"];
+  EXPECT_LE(ts["ratio_min"].get<double>(), ts["ratio"].get<double>());
+  EXPECT_GE(ts["ratio_max"].get<double>(), ts["ratio"].get<double>());
 
   ASSERT_TRUE(j["targets"].is_array());
   for (const json& t : j["targets"]) {

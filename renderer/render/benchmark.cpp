@@ -367,9 +367,11 @@ Json run_benchmark(const BenchOptions& opt) {
                        {"de_iterations_per_s_all_threads", ceiling_all}};
   report["simd_vs_scalar"] = {
       {"threads", 1}, {"scalar_seconds", median(target_s[scalar_index])}, {"targets", simd}};
-  report["thread_scaling"] = {{"seconds_1_thread", median(one_s)},
-                              {"seconds_2_threads", median(two_s)},
-                              {"ratio", median(thread_ratio)},
+  // The spread of the rounds, because this figure moves with whether the shared machine gives a second core.
+  const auto [ratio_min, ratio_max] = std::minmax_element(thread_ratio.begin(), thread_ratio.end());
+  report["thread_scaling"] = {{"seconds_1_thread", median(one_s)}, {"seconds_2_threads", median(two_s)},
+                              {"ratio", median(thread_ratio)},     {"ratio_min", *ratio_min},
+                              {"ratio_max", *ratio_max},           {"rounds", thread_rounds},
                               {"fma_ratio", fma_scaling}};
   report["de_kernel"] = de_kernel;
   report["peak_rss"] = rss;
@@ -443,8 +445,10 @@ std::string format_benchmark(const Json& j) {
       dk["ns_per_point"].get<double>(), dk["iterations_per_s_1_thread"].get<double>(),
       100 * dk["share_of_ceiling"].get<double>());
   const Json& ts = j["thread_scaling"];
-  add("Threads: 1 thread %.3f s, 2 threads %.3f s: %.2fx (FMA kernel, same run: %.2fx on %d threads)\n",
+  add("Threads: 1 thread %.3f s, 2 threads %.3f s: %.2fx (median of rounds: %d, %.2fx-%.2fx; FMA kernel, "
+      "same run: %.2fx on %d threads)\n",
       ts["seconds_1_thread"].get<double>(), ts["seconds_2_threads"].get<double>(), ts["ratio"].get<double>(),
+      ts["rounds"].get<int>(), ts["ratio_min"].get<double>(), ts["ratio_max"].get<double>(),
       ts["fma_ratio"].get<double>(), j["threads"].get<int>());
   if (j["peak_rss"].is_null()) {
     add("Peak RSS: skipped (no bulbfarm binary to run as a child)\n");
