@@ -43,25 +43,31 @@ HWY_INLINE bool all(bool m) { return m; }
 HWY_INLINE size_t count_true(bool m) { return m ? 1 : 0; }
 // clang-format on
 
+// The IEEE-754 layout the bit-level helpers below work on, for T = float or double.
+template <class T>
+struct FloatBits {
+  using U = std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t>;
+  using S = std::make_signed_t<U>;
+  static constexpr int kMant = sizeof(T) == 4 ? 23 : 52;
+  static constexpr S kBias = sizeof(T) == 4 ? 127 : 1023;
+  static constexpr U kMantMask = (U{1} << kMant) - 1;
+  static constexpr U kExponentMask = static_cast<U>(2 * kBias + 1) << kMant;
+  static constexpr U kTwiceBias = static_cast<U>(2 * kBias) << kMant;
+};
+
 // x = m * 2^e with m in [1, 2), for finite x > 0 (normal numbers); e is returned as an integer-valued T.
 template <class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
 HWY_INLINE T split_exponent(T x, T* exponent) {
-  using U = std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t>;
-  constexpr int kMant = sizeof(T) == 4 ? 23 : 52;
-  constexpr U kBias = sizeof(T) == 4 ? 127 : 1023;
-  const U bits = std::bit_cast<U>(x);
-  *exponent = static_cast<T>(static_cast<std::make_signed_t<U>>(bits >> kMant) -
-                             static_cast<std::make_signed_t<U>>(kBias));
-  return std::bit_cast<T>((bits & ((U{1} << kMant) - 1)) | (kBias << kMant));
+  using B = FloatBits<T>;
+  const typename B::U bits = std::bit_cast<typename B::U>(x);
+  *exponent = static_cast<T>(static_cast<typename B::S>(bits >> B::kMant) - B::kBias);
+  return std::bit_cast<T>((bits & B::kMantMask) | (static_cast<typename B::U>(B::kBias) << B::kMant));
 }
 // 2^n for an integer-valued n inside the normal exponent range.
 template <class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
 HWY_INLINE T pow2i(T n) {
-  using U = std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t>;
-  using S = std::make_signed_t<U>;
-  constexpr int kMant = sizeof(T) == 4 ? 23 : 52;
-  constexpr S kBias = sizeof(T) == 4 ? 127 : 1023;
-  return std::bit_cast<T>(static_cast<U>(static_cast<S>(n) + kBias) << kMant);
+  using B = FloatBits<T>;
+  return std::bit_cast<T>(static_cast<typename B::U>(static_cast<typename B::S>(n) + B::kBias) << B::kMant);
 }
 
 // 2^-e where 2^e <= |x| < 2^(e+1): a power-of-two scale that brings |x| into [1, 2), straight from the
@@ -69,10 +75,9 @@ HWY_INLINE T pow2i(T n) {
 // gives 2^(bias); 2^-e itself must be a normal number (|x| < 2^127 in float).
 template <class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
 HWY_INLINE T inverse_pow2_floor(T x) {
-  using U = std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t>;
-  constexpr U kExponent = sizeof(T) == 4 ? 0x7F800000u : 0x7FF0000000000000ull;
-  constexpr U kTwiceBias = sizeof(T) == 4 ? 0x7F000000u : 0x7FE0000000000000ull;  // (2 * bias) << mant
-  return std::bit_cast<T>(static_cast<U>(kTwiceBias - (std::bit_cast<U>(x) & kExponent)));
+  using B = FloatBits<T>;
+  return std::bit_cast<T>(
+      static_cast<typename B::U>(B::kTwiceBias - (std::bit_cast<typename B::U>(x) & B::kExponentMask)));
 }
 
 // ---- a vector of rays ---------------------------------------------------------------------------------
@@ -154,37 +159,27 @@ HWY_INLINE size_t count_true(SimdMask<D> m) {
 
 template <class D>
 HWY_INLINE Simd<D> split_exponent(Simd<D> x, Simd<D>* exponent) {
-  using T = hn::TFromD<D>;
+  using B = FloatBits<hn::TFromD<D>>;
   const hn::RebindToSigned<D> di;
-  constexpr int kMant = sizeof(T) == 4 ? 23 : 52;
-  using S = hn::TFromD<decltype(di)>;
-  constexpr S kBias = sizeof(T) == 4 ? 127 : 1023;
   const auto bits = hn::BitCast(di, x.v);
-  const auto e = hn::Sub(hn::ShiftRight<kMant>(bits), hn::Set(di, kBias));
+  const auto e = hn::Sub(hn::ShiftRight<B::kMant>(bits), hn::Set(di, B::kBias));
   *exponent = Simd<D>{hn::ConvertTo(D(), e)};
-  const auto mant = hn::And(bits, hn::Set(di, (S{1} << kMant) - 1));
-  return {hn::BitCast(D(), hn::Or(mant, hn::Set(di, kBias << kMant)))};
+  const auto mant = hn::And(bits, hn::Set(di, static_cast<typename B::S>(B::kMantMask)));
+  return {hn::BitCast(D(), hn::Or(mant, hn::Set(di, B::kBias << B::kMant)))};
 }
 template <class D>
 HWY_INLINE Simd<D> pow2i(Simd<D> n) {
-  using T = hn::TFromD<D>;
+  using B = FloatBits<hn::TFromD<D>>;
   const hn::RebindToSigned<D> di;
-  constexpr int kMant = sizeof(T) == 4 ? 23 : 52;
-  using S = hn::TFromD<decltype(di)>;
-  constexpr S kBias = sizeof(T) == 4 ? 127 : 1023;
-  const auto i = hn::Add(hn::ConvertTo(di, n.v), hn::Set(di, kBias));
-  return {hn::BitCast(D(), hn::ShiftLeft<kMant>(i))};
+  const auto i = hn::Add(hn::ConvertTo(di, n.v), hn::Set(di, B::kBias));
+  return {hn::BitCast(D(), hn::ShiftLeft<B::kMant>(i))};
 }
-
 template <class D>
 HWY_INLINE Simd<D> inverse_pow2_floor(Simd<D> x) {
-  using T = hn::TFromD<D>;
+  using B = FloatBits<hn::TFromD<D>>;
   const hn::RebindToUnsigned<D> du;
-  using U = hn::TFromD<decltype(du)>;
-  constexpr U kExponent = sizeof(T) == 4 ? 0x7F800000u : 0x7FF0000000000000ull;
-  constexpr U kTwiceBias = sizeof(T) == 4 ? 0x7F000000u : 0x7FE0000000000000ull;
-  const auto e = hn::And(hn::BitCast(du, x.v), hn::Set(du, kExponent));
-  return {hn::BitCast(D(), hn::Sub(hn::Set(du, kTwiceBias), e))};
+  const auto e = hn::And(hn::BitCast(du, x.v), hn::Set(du, B::kExponentMask));
+  return {hn::BitCast(D(), hn::Sub(hn::Set(du, B::kTwiceBias), e))};
 }
 
 // ---- two vectors of rays in lockstep -------------------------------------------------------------------
