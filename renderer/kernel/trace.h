@@ -167,17 +167,9 @@ struct Tracer {
     }
   }
 
-  // A packet's rays: `count` rays starting at `first` (count <= kLanes; missing lanes repeat the last ray
-  // and are inactive), with their interval against the scene's bounds.
-  struct Packet {
-    size_t first;
-    Vec3<F> o, d;
-    M in_use;
-    F t_enter, t_exit;
-    // Declared, so that no compiler-generated constructor (outside this target's attributes) builds a Vec3.
-    HWY_INLINE Packet() : first(0), in_use(k(0) > k(0)), t_enter(k(0)), t_exit(k(0)) {}
-  };
-  HWY_INLINE Packet load_packet(const RayBatch<T>& rays, size_t first) const {
+  // The primary march of the packet of rays from `first` (at most kLanes; missing lanes repeat the last ray
+  // and are inactive), not yet stepped: its rays and their interval against the scene's bounds.
+  HWY_INLINE Marcher load_packet(const RayBatch<T>& rays, size_t first) const {
     T buf[6][kLanes];
     T active_f[kLanes];
     for (size_t i = 0; i < kLanes; ++i) {
@@ -190,13 +182,12 @@ struct Tracer {
       buf[5][i] = rays.dz[j];
       active_f[i] = first + i < rays.count ? T(1) : T(0);
     }
-    Packet p;
-    p.first = first;
-    p.o = Vec3<F>(LaneTraits<F>::load(buf[0]), LaneTraits<F>::load(buf[1]), LaneTraits<F>::load(buf[2]));
-    p.d = Vec3<F>(LaneTraits<F>::load(buf[3]), LaneTraits<F>::load(buf[4]), LaneTraits<F>::load(buf[5]));
-    p.in_use = LaneTraits<F>::load(active_f) > k(0);
-    interval(p.o, p.d, &p.t_enter, &p.t_exit);
-    return p;
+    const Vec3<F> o(LaneTraits<F>::load(buf[0]), LaneTraits<F>::load(buf[1]), LaneTraits<F>::load(buf[2]));
+    const Vec3<F> d(LaneTraits<F>::load(buf[3]), LaneTraits<F>::load(buf[4]), LaneTraits<F>::load(buf[5]));
+    F t_enter, t_exit;
+    interval(o, d, &t_enter, &t_exit);
+    return Marcher(o, d, t_enter, t_exit, LaneTraits<F>::load(active_f) > k(0), k(-1),
+                   scene.settings.relaxation);
   }
 
   // How many packets march together (see Marcher). On the AVX-512 machine, primary march of the still,
@@ -206,13 +197,10 @@ struct Tracer {
   // Primary rays of up to kInFlight packets from `first`: the marches together, then each packet's shading.
   HWY_NOINLINE void trace_packets(const RayBatch<T>& rays, size_t first, GBuffer<T>& g) {
     const KernelSettings& set = scene.settings;
-    Packet pk[kInFlight];
     Marcher m[kInFlight];
     int n = 0;
-    for (; n < kInFlight && first + n * kLanes < rays.count; ++n) {
-      pk[n] = load_packet(rays, first + n * kLanes);
-      m[n] = Marcher(pk[n].o, pk[n].d, pk[n].t_enter, pk[n].t_exit, pk[n].in_use, k(-1), set.relaxation);
-    }
+    for (; n < kInFlight && first + n * kLanes < rays.count; ++n)
+      m[n] = load_packet(rays, first + n * kLanes);
     flush_iterations();
     const uint64_t iterations_before = counters.de_iterations;
     // Timed on its own when asked: the benchmark's "iterations/s while marching primary rays".
@@ -225,19 +213,18 @@ struct Tracer {
               .count());
     flush_iterations();
     counters.primary_de_iterations += counters.de_iterations - iterations_before;
-    for (int i = 0; i < n; ++i) shade_packet(rays, pk[i], m[i].r, g);
+    for (int i = 0; i < n; ++i) shade_packet(rays, first + i * kLanes, m[i], g);
   }
 
-  // Everything after the primary march for one packet, and its G-buffer rows. The march result comes by
-  // reference: by value, GCC's IPA-SRA clone took it in vector registers and returned without vzeroupper,
-  // and the scalar compose code after the kernel then ran 4x slower on the dirty upper register state.
-  HWY_NOINLINE void shade_packet(const RayBatch<T>& rays, const Packet& pk, const March& march_result,
+  // Everything after the primary march for the packet from `first`, and its G-buffer rows. The march comes
+  // by reference: by value, GCC's IPA-SRA clone took it in vector registers and returned without
+  // vzeroupper, and the scalar compose code after the kernel then ran 4x slower on the dirty upper state.
+  HWY_NOINLINE void shade_packet(const RayBatch<T>& rays, size_t first, const Marcher& primary,
                                  GBuffer<T>& g) {
-    March m = march_result;
+    March m = primary.r;
     const KernelSettings& set = scene.settings;
-    const size_t first = pk.first;
-    const Vec3<F>& o = pk.o;
-    const Vec3<F>& d = pk.d;
+    const Vec3<F>& o = primary.o;
+    const Vec3<F>& d = primary.d;
     const M hit = m.hit;
 
     // Refinement: a few steps onto the epsilon surface, so hits do not band at step boundaries.
