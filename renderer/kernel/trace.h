@@ -37,9 +37,11 @@ struct Tracer {
 
   HWY_INLINE F epsilon(F t) const { return max(eps_per_t * t, eps_floor); }
 
-  // Not inlined: every call site would otherwise carry a copy of every formula (compile time, code size);
-  // a call costs nothing next to a DE evaluation.
-  HWY_NOINLINE DeSample<F> de(const Vec3<F>& p, M active) {
+  // The scene DE at p, counted for the active lanes. Sphere tracing inlines it (march_step): a call passes
+  // p and the sample through memory and spills the marcher's live vectors around it, and inlined the
+  // still's primary march is 4-8% faster (whole frame 3-5%, AVX3x2, one thread). Shading's one-off
+  // evaluations call the out-of-line copy (de), so that not every call site carries every formula.
+  HWY_INLINE DeSample<F> de_inline(const Vec3<F>& p, M active) {
     const DeSample<F> s = scene_de(scene, p);
     counters.de_evaluations += count_true(active);
     counters.lane_slots += kLanes;
@@ -47,6 +49,7 @@ struct Tracer {
     iterations_pending = iterations_pending + last_iterations;
     return s;
   }
+  HWY_NOINLINE DeSample<F> de(const Vec3<F>& p, M active) { return de_inline(p, active); }
   // Iterations are summed per lane in a vector (exact: far below 2^24 per packet) and moved into the
   // integer counters once per phase, not once per DE call.
   HWY_INLINE void flush_iterations() {
@@ -117,7 +120,7 @@ struct Tracer {
   HWY_INLINE void march_step(Marcher& m) {
     March& r = m.r;
     const M live = !m.done;
-    const DeSample<F> s = de(along(m.o, m.d, r.t), live);
+    const DeSample<F> s = de_inline(along(m.o, m.d, r.t), live);
     r.steps = r.steps + ones_where<F>(live);
     r.iterations = r.iterations + last_iterations;
     const F eps = select(m.fixed_eps > k(0), m.fixed_eps, epsilon(r.t));
