@@ -103,6 +103,7 @@ TEST(Bench, CliQuickJsonHasEveryField) {
   const json& rss = j["peak_rss"];
   ASSERT_TRUE(rss.is_object()) << j.dump();
   expect_positive(rss, "megabytes");
+  expect_positive(rss, "parent_peak_megabytes");
   EXPECT_EQ(rss["width"].get<int>(), 64);
   EXPECT_EQ(j["targets"].size(), 4u);
 }

@@ -170,6 +170,48 @@ Json run_benchmark(const BenchOptions& opt) {
   primary_only.render.ao_samples = 0;
   for (Light& l : primary_only.lights) l.shadows = false;
 
+  // 0. Peak RSS of a big render with passes to EXR, in a child process, before this process grows: Linux
+  // carries the parent's peak RSS into a posix_spawn (vfork + exec) child's ru_maxrss, so the figure is
+  // max(child, parent so far). Measured first, the parent is small; its own peak is reported beside it.
+  Json rss = nullptr;
+  if (!opt.render_exe.empty()) {
+    const int w = opt.quick ? scene.output.width : opt.rss_width;
+    const int h = opt.quick ? scene.output.height : opt.rss_height;
+    say("peak RSS: child render " + std::to_string(w) + "x" + std::to_string(h) + " to EXR");
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::temp_directory_path() / ("bulbfarm-bench-" + std::to_string(getpid()));
+    fs::create_directories(dir);
+    const std::string out = (dir / "peak_rss.exr").string();
+    const std::vector<std::string> args{
+        "render",          scene_path,  "--width", std::to_string(w), "--height",
+        std::to_string(h), "--samples", "1",       "--out",           out};
+    ChildResult child;
+    try {
+      child = run_child(opt.render_exe, args, (dir / "stderr.txt").string());
+    } catch (...) {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+      throw;
+    }
+    const bool wrote = fs::exists(out) && fs::file_size(out) > 0;
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    if (child.exit_code != 0 || !wrote)
+      throw failure(
+          "the peak-RSS render failed (exit " + std::to_string(child.exit_code) + "): " + child.error_output,
+          "command: " + opt.render_exe + " render " + scene_path + " ...");
+    std::string command = opt.render_exe;
+    for (const auto& a : args) command += " " + a;
+    struct rusage self {};
+    getrusage(RUSAGE_SELF, &self);
+    rss = {{"width", w},
+           {"height", h},
+           {"megabytes", child.max_rss_mb},
+           {"parent_peak_megabytes", self.ru_maxrss / 1024.0},
+           {"seconds", child.seconds},
+           {"command", command}};
+  }
+
   const std::string best = best_simd_target();
   const KernelEntry& best_kernel = find_kernel(best);
   // The ceiling runs on the same instruction set ("AVX3x2" is two AVX3 vectors in lockstep).
@@ -301,43 +343,6 @@ Json run_benchmark(const BenchOptions& opt) {
     thread_ratio.push_back(a / b);
   }
 
-  // 4. Peak RSS of a big render with passes to EXR, in a child process.
-  Json rss = nullptr;
-  if (!opt.render_exe.empty()) {
-    const int w = opt.quick ? scene.output.width : opt.rss_width;
-    const int h = opt.quick ? scene.output.height : opt.rss_height;
-    say("peak RSS: child render " + std::to_string(w) + "x" + std::to_string(h) + " to EXR");
-    namespace fs = std::filesystem;
-    const fs::path dir = fs::temp_directory_path() / ("bulbfarm-bench-" + std::to_string(getpid()));
-    fs::create_directories(dir);
-    const std::string out = (dir / "peak_rss.exr").string();
-    const std::vector<std::string> args{
-        "render",          scene_path,  "--width", std::to_string(w), "--height",
-        std::to_string(h), "--samples", "1",       "--out",           out};
-    ChildResult child;
-    try {
-      child = run_child(opt.render_exe, args, (dir / "stderr.txt").string());
-    } catch (...) {
-      std::error_code ec;
-      fs::remove_all(dir, ec);
-      throw;
-    }
-    const bool wrote = fs::exists(out) && fs::file_size(out) > 0;
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-    if (child.exit_code != 0 || !wrote)
-      throw failure(
-          "the peak-RSS render failed (exit " + std::to_string(child.exit_code) + "): " + child.error_output,
-          "command: " + opt.render_exe + " render " + scene_path + " ...");
-    std::string command = opt.render_exe;
-    for (const auto& a : args) command += " " + a;
-    rss = {{"width", w},
-           {"height", h},
-           {"megabytes", child.max_rss_mb},
-           {"seconds", child.seconds},
-           {"command", command}};
-  }
-
   Json report;
   report["version"] = version();
   report["build"] = build_fingerprint(best, full_stats.precision);
@@ -454,8 +459,10 @@ std::string format_benchmark(const Json& j) {
     add("Peak RSS: skipped (no bulbfarm binary to run as a child)\n");
   } else {
     const Json& r = j["peak_rss"];
-    add("Peak RSS of a %dx%d render with passes to EXR (child process): %.1f MB\n", r["width"].get<int>(),
-        r["height"].get<int>(), r["megabytes"].get<double>());
+    add("Peak RSS of a %dx%d render with passes to EXR (child process): %.1f MB (this process at the "
+        "time: %.1f MB)\n",
+        r["width"].get<int>(), r["height"].get<int>(), r["megabytes"].get<double>(),
+        r["parent_peak_megabytes"].get<double>());
   }
   add("Targets:\n");
   for (const Json& t : j["targets"]) {
