@@ -67,6 +67,18 @@ void check_report(const json& j) {
   EXPECT_NEAR(dk["iterations_per_s_1_thread"].get<double>() * dk["ns_per_point"].get<double>() * 1e-9,
               dk["iterations"].get<double>(), 1e-6 * dk["iterations"].get<double>());
 
+  // The march's own points: as many iterations as the primary march counted, in the same DE.
+  const json& mb = j["march_bound"];
+  ASSERT_TRUE(mb.is_object()) << j.dump();
+  for (const char* key : {"points", "iterations", "iterations_per_point", "ns_per_point",
+                          "iterations_per_s_1_thread", "share_of_ceiling", "replays"})
+    expect_positive(mb, key);
+  EXPECT_EQ(mb["iterations"], j["primary_only"]["primary_de_iterations"]);
+  EXPECT_LE(mb["points"].get<double>(), j["primary_only"]["de_evaluations"].get<double>());
+  EXPECT_NEAR(mb["iterations_per_s_1_thread"].get<double>() * mb["ns_per_point"].get<double>() * 1e-9 *
+                  mb["points"].get<double>(),
+              mb["iterations"].get<double>(), 1e-6 * mb["iterations"].get<double>());
+
   const json& sv = j["simd_vs_scalar"];
   expect_positive(sv, "scalar_seconds");
   ASSERT_TRUE(sv["targets"].is_array());
@@ -111,8 +123,8 @@ TEST(Bench, CliQuickJsonHasEveryField) {
 TEST(Bench, CliTextReportShowsTargets) {
   const test::CommandResult r = test::bulbfarm("bench --quick --width 64 --height 36");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* text : {"Mpix/s", "FMA ceiling", "DE kernel alone", "while marching", "SIMD vs scalar",
-                           "Peak RSS", "Targets:"})
+  for (const char* text : {"Mpix/s", "FMA ceiling", "DE kernel alone", "primary march's own points",
+                           "while marching", "SIMD vs scalar", "Peak RSS", "Targets:"})
     EXPECT_NE(r.out.find(text), std::string::npos) << text << " not in:\n" << r.out;
   EXPECT_TRUE(r.out.find("PASS") != std::string::npos || r.out.find("MISS") != std::string::npos);
 }

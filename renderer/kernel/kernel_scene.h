@@ -69,6 +69,8 @@ struct KernelSettings {
   double ao_strength = 1;
   int shadow_steps = 160;
   bool time_primary_march = false;  // KernelCounters::primary_march_ns (see RenderOptions)
+  // The benchmark's record of the primary march (see RenderOptions); written by one thread only.
+  std::vector<float>* record_primary_march = nullptr;
 };
 
 struct KernelScene {

@@ -10,6 +10,7 @@
 #endif
 
 #include <chrono>
+#include <vector>
 
 #include "renderer/kernel/kernel_scene.h"
 #include "renderer/kernel/scene_de.h"
@@ -163,11 +164,26 @@ struct Tracer {
       bool stepped = false;
       for (int j = 0; j < n; ++j) {
         if (all(m[j].done)) continue;
+        if (scene.settings.record_primary_march) record_points(m[j]);
         march_step(m[j]);
         stepped = true;
       }
       if (!stepped) break;
     }
+  }
+
+  // Appends (x, y, z) of every lane of m that is about to take a DE step (the benchmark's replay).
+  HWY_NOINLINE void record_points(const Marcher& m) const {
+    const Vec3<F> p = along(m.o, m.d, m.r.t);
+    T x[kLanes], y[kLanes], z[kLanes], live[kLanes];
+    LaneTraits<F>::store(p.x, x);
+    LaneTraits<F>::store(p.y, y);
+    LaneTraits<F>::store(p.z, z);
+    LaneTraits<F>::store(ones_where<F>(!m.done), live);
+    std::vector<float>& out = *scene.settings.record_primary_march;
+    for (size_t i = 0; i < kLanes; ++i)
+      if (live[i] > T(0))
+        out.insert(out.end(), {static_cast<float>(x[i]), static_cast<float>(y[i]), static_cast<float>(z[i])});
   }
 
   // The primary march of the packet of rays from `first` (at most kLanes; missing lanes repeat the last ray

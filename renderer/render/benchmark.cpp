@@ -234,11 +234,41 @@ Json run_benchmark(const BenchOptions& opt) {
     if (!opt.quick) render_once(scene, best, all_threads);
   }
 
-  // 1. Full shading and primary-only at all threads, with both ceilings, alternated.
+  // The points the primary march evaluates (active lanes of every primary-march DE call, in march order),
+  // recorded from a one-thread primary-only render. Replayed through the same DE in whole vectors of
+  // independent calls with no steps between them, in the loop below: a march of those points does that DE
+  // work plus the steps, and must wait for each distance before its next call, so it cannot be faster. That
+  // replay's share of the ceiling bounds the target figure on this scene. (Float frames only.)
+  std::vector<float> march_x, march_y, march_z, march_d;
+  uint64_t march_iterations = 0;
+  {
+    std::vector<float> points;
+    RenderOptions record{1, best};
+    record.record_primary_march = &points;
+    RenderStats recorded;
+    render_frame(primary_only, 0, record, &recorded);
+    const size_t n = recorded.precision == "float" ? points.size() / 3 : 0;
+    march_x.resize(n), march_y.resize(n), march_z.resize(n), march_d.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      march_x[i] = points[3 * i];
+      march_y[i] = points[3 * i + 1];
+      march_z[i] = points[3 * i + 2];
+    }
+    march_iterations = recorded.primary_de_iterations;
+  }
+  const KernelScene primary_kernel_scene = build_kernel_scene(primary_only);
+  auto replay_march = [&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    best_kernel.de_f32(primary_kernel_scene, march_x.data(), march_y.data(), march_z.data(), march_x.size(),
+                       march_d.data());
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+
+  // 1. Full shading and primary-only at all threads, with both ceilings and the march replay, alternated.
   say("render " + std::to_string(scene.output.width) + "x" + std::to_string(scene.output.height) + " on " +
       best + ", " + std::to_string(all_threads) +
-      " threads, full shading and primary-only, + FMA ceiling, x" + std::to_string(reps));
-  std::vector<double> full_s, primary_s, full_march_s, primary_march_s, fma_all, fma_one;
+      " threads, full shading and primary-only, + FMA ceiling and march replay, x" + std::to_string(reps));
+  std::vector<double> full_s, primary_s, full_march_s, primary_march_s, fma_all, fma_one, replay_s;
   RenderStats full_stats, primary_stats;
   std::string fma_target;
   size_t fma_lanes = 0;
@@ -247,6 +277,7 @@ Json run_benchmark(const BenchOptions& opt) {
     const Run prim = render_once(primary_only, best, all_threads, false, true);
     const FmaMeasurement all = measure_fma(isa, all_threads, rounds);
     const FmaMeasurement one = measure_fma(isa, 1, rounds);
+    for (int i = 0; i < 3 && !march_x.empty(); ++i) replay_s.push_back(replay_march());
     full_stats = full.stats;
     primary_stats = prim.stats;
     full_s.push_back(full.stats.seconds);
@@ -266,6 +297,22 @@ Json run_benchmark(const BenchOptions& opt) {
   const double fma_scaling = median(fma_ratios);
   const double ceiling_all = flops_all / kFlopsPerBulbIteration;
   const double ceiling_one = flops_one / kFlopsPerBulbIteration;
+
+  Json march_bound = nullptr;
+  if (!replay_s.empty()) {
+    // The fastest replay, not the median: this is a bound, so its best case is the one that counts.
+    const double fastest = *std::min_element(replay_s.begin(), replay_s.end());
+    const double per_s = march_iterations / fastest;
+    const double points = static_cast<double>(march_x.size());
+    march_bound = {{"points", march_x.size()},
+                   {"iterations", march_iterations},
+                   {"iterations_per_point", march_iterations / points},
+                   {"ns_per_point", fastest / points * 1e9},
+                   {"replays", replay_s.size()},
+                   {"iterations_per_s_1_thread", per_s},
+                   {"share_of_ceiling", ceiling_one > 0 ? per_s / ceiling_one : 0.0}};
+  }
+  march_x = march_y = march_z = march_d = {};
 
   // 2. Every SIMD target against scalar, one thread, same scene; rounds alternate scalar and the targets.
   say("SIMD vs scalar, 1 thread, x" + std::to_string(reps));
@@ -379,6 +426,7 @@ Json run_benchmark(const BenchOptions& opt) {
                               {"ratio_max", *ratio_max},           {"rounds", thread_rounds},
                               {"fma_ratio", fma_scaling}};
   report["de_kernel"] = de_kernel;
+  report["march_bound"] = march_bound;
   report["peak_rss"] = rss;
 
   Json targets = Json::array();
@@ -449,6 +497,14 @@ std::string format_benchmark(const Json& j) {
       j["simd_target"].get<std::string>().c_str(), dk["iterations"].get<int>(),
       dk["ns_per_point"].get<double>(), dk["iterations_per_s_1_thread"].get<double>(),
       100 * dk["share_of_ceiling"].get<double>());
+  const Json& mb = j["march_bound"];
+  if (!mb.is_null())
+    add("DE alone on the primary march's own points (%.3g points, %.2f iterations each, dense vectors, "
+        "independent calls, 1 thread): %.2f ns per point, %.3g iterations/s = %.1f%% of ceiling, the most "
+        "marching this scene can reach\n",
+        mb["points"].get<double>(), mb["iterations_per_point"].get<double>(),
+        mb["ns_per_point"].get<double>(), mb["iterations_per_s_1_thread"].get<double>(),
+        100 * mb["share_of_ceiling"].get<double>());
   const Json& ts = j["thread_scaling"];
   add("Threads: 1 thread %.3f s, 2 threads %.3f s: %.2fx (median of rounds: %d, %.2fx-%.2fx; FMA kernel, "
       "same run: %.2fx on %d threads)\n",

@@ -29,7 +29,12 @@ void trace_with(const KernelScene& s, const RayBatch<T>& r, GBuffer<T>& g, Kerne
 template <class F, class T>
 void de_with(const KernelScene& s, const T* x, const T* y, const T* z, size_t n, T* d) {
   constexpr size_t kLanes = LaneTraits<F>::kLanes;
-  for (size_t i = 0; i < n; i += kLanes) {
+  size_t i = 0;
+  for (; i + kLanes <= n; i += kLanes) {  // whole vectors straight from the arrays
+    const Vec3<F> p(LaneTraits<F>::load(x + i), LaneTraits<F>::load(y + i), LaneTraits<F>::load(z + i));
+    LaneTraits<F>::store(scene_de(s, p).d, d + i);
+  }
+  for (; i < n; i += kLanes) {  // the rest, padded with the last point
     T px[kLanes], py[kLanes], pz[kLanes], out[kLanes];
     for (size_t j = 0; j < kLanes; ++j) {
       const size_t k = i + j < n ? i + j : n - 1;

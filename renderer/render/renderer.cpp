@@ -422,6 +422,7 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
   const KernelEntry& kernel = find_kernel(options.simd);
   Frame f = build_frame(scene);
   f.kernel.settings.time_primary_march = options.time_primary_march;
+  f.kernel.settings.record_primary_march = options.record_primary_march;
   const int w = scene.output.width, h = scene.output.height;
   Film film = Film::uninitialized(w, h);  // every tile writes all of its pixels
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
@@ -431,6 +432,9 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
   const int report_every = std::max(1, tile_count / 50);
   std::atomic<int> tiles_done{0};
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  if (options.record_primary_march && threads != 1)
+    throw failure("recording the primary march needs one render thread (asked for " +
+                  std::to_string(threads) + ")");
   tbb::task_arena arena(threads);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const tbb::blocked_range<int>& range) {

@@ -25,6 +25,9 @@ struct RenderOptions {
   // Measure the thread time spent marching primary rays (RenderStats::primary_march_seconds), for the
   // benchmark: two clock reads per packet, about 3% of a scalar frame, so off unless asked for.
   bool time_primary_march = false;
+  // If set, receives (x, y, z) of every active lane of every primary-march DE call, in march order: the
+  // benchmark replays them through the DE alone. Needs threads == 1.
+  std::vector<float>* record_primary_march = nullptr;
 };
 
 struct RenderStats {
