@@ -15,6 +15,7 @@ struct BenchArgs {
   bool json = false;
   bool quick = false;
   std::string scene;
+  int frame = -1;
   int width = 0, height = 0;
   int repetitions = 3;
 };
@@ -22,6 +23,7 @@ struct BenchArgs {
 void run_bench(const BenchArgs& a) {
   BenchOptions options;
   options.scene_path = a.scene;
+  options.frame = a.frame;
   options.width = a.width;
   options.height = a.height;
   options.quick = a.quick;
@@ -43,6 +45,8 @@ void add_bench_commands(CLI::App& app) {
       "bench", "Measure Mpix/s, DE throughput against the FMA ceiling, SIMD and thread scaling, peak RSS");
   bench->add_flag("--json", args->json, "Print the report as JSON (fields: bench/README.md)");
   bench->add_option("--scene", args->scene, "Scene or timeline JSON (default: timelines/still.json)");
+  bench->add_option("--frame", args->frame, "Timeline frame to measure (default: the first frame)")
+      ->check(CLI::NonNegativeNumber);
   bench->add_option("--width", args->width, "Override the bench width")->check(CLI::Range(1, 16384));
   bench->add_option("--height", args->height, "Override the bench height")->check(CLI::Range(1, 16384));
   bench->add_option("--repetitions", args->repetitions, "Runs per configuration (median)")

@@ -13,14 +13,17 @@
 namespace {
 
 const char* kUsage =
-    "usage: bulbfarm_bench [--json] [--quick] [--scene FILE] [--width W --height H] [--repetitions N]\n"
+    "usage: bulbfarm_bench [--json] [--quick] [--scene FILE] [--frame N] [--width W --height H]\n"
+    "                      [--repetitions N]\n"
     "                      [--bulbfarm PATH] [--no-rss]\n";
 
-int to_int(const std::string& flag, const char* value) {
+int to_int(const std::string& flag, const char* value, long lowest = 1, long highest = 16384) {
   char* end = nullptr;
   const long v = value ? std::strtol(value, &end, 10) : 0;
-  if (!value || *end != '\0' || v < 1 || v > 16384)
-    throw bulbfarm::bad_input(flag + " needs a whole number from 1 to 16384", kUsage);
+  if (!value || *end != '\0' || v < lowest || v > highest)
+    throw bulbfarm::bad_input(
+        flag + " needs a whole number from " + std::to_string(lowest) + " to " + std::to_string(highest),
+        kUsage);
   return static_cast<int>(v);
 }
 
@@ -43,6 +46,8 @@ int main(int argc, char** argv) {
         options.scene_path = argv[++i];
       else if (a == "--bulbfarm" && next)
         options.render_exe = argv[++i];
+      else if (a == "--frame")
+        options.frame = to_int(a, next, 0, 1000000000), ++i;
       else if (a == "--width")
         options.width = to_int(a, next), ++i;
       else if (a == "--height")

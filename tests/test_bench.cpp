@@ -36,7 +36,8 @@ void check_render_block(const json& r) {
   EXPECT_GE(r["lane_slots"].get<double>(), r["de_evaluations"].get<double>());
 }
 
-void check_report(const json& j) {
+void check_report(const json& j, int frame = 0) {
+  EXPECT_EQ(j["frame"].get<int>(), frame);
   EXPECT_EQ(j["width"].get<int>(), 64);
   EXPECT_EQ(j["height"].get<int>(), 36);
   EXPECT_EQ(j["samples"].get<int>(), 1);
@@ -45,6 +46,7 @@ void check_report(const json& j) {
   EXPECT_EQ(j["flops_per_de_iteration"].get<int>(), kFlopsPerBulbIteration);
   expect_positive(j, "threads");
   expect_positive(j, "lanes_f32");
+  expect_positive(j, "lanes_f64");
   ASSERT_TRUE(j["build"].is_string());
 
   check_render_block(j["render"]);
@@ -54,7 +56,8 @@ void check_report(const json& j) {
   EXPECT_EQ(j["primary_only"]["primary_de_iterations"], j["render"]["primary_de_iterations"]);
 
   const json& c = j["ceiling"];
-  for (const char* key : {"lanes_f32", "rounds", "threads", "flops_per_s_1_thread", "flops_per_s_all_threads",
+  EXPECT_EQ(c["precision"], j["precision"]);  // the ceiling of the frame's own precision
+  for (const char* key : {"lanes", "rounds", "threads", "flops_per_s_1_thread", "flops_per_s_all_threads",
                           "de_iterations_per_s_1_thread", "de_iterations_per_s_all_threads"})
     expect_positive(c, key);
   EXPECT_NEAR(c["de_iterations_per_s_all_threads"].get<double>() * kFlopsPerBulbIteration,
@@ -73,7 +76,11 @@ void check_report(const json& j) {
   for (const char* key : {"points", "iterations", "iterations_per_point", "ns_per_point",
                           "iterations_per_s_1_thread", "share_of_ceiling", "replays"})
     expect_positive(mb, key);
-  EXPECT_EQ(mb["iterations"], j["primary_only"]["primary_de_iterations"]);
+  // A whole march recorded has exactly the iterations the primary march counted.
+  if (mb["all_points"].get<bool>())
+    EXPECT_EQ(mb["iterations"], j["primary_only"]["primary_de_iterations"]);
+  else
+    EXPECT_LT(mb["iterations"].get<double>(), j["primary_only"]["primary_de_iterations"].get<double>());
   EXPECT_LE(mb["points"].get<double>(), j["primary_only"]["de_evaluations"].get<double>());
   EXPECT_NEAR(mb["iterations_per_s_1_thread"].get<double>() * mb["ns_per_point"].get<double>() * 1e-9 *
                   mb["points"].get<double>(),
@@ -140,6 +147,25 @@ TEST(Bench, LibraryWithoutChildSkipsRss) {
   EXPECT_EQ(j["targets"].size(), 3u);
 }
 
+// A deep frame of the zoom renders in double: the ceiling, the DE kernel and the march replay follow it.
+TEST(Bench, DeepZoomFrameIsMeasuredInDouble) {
+  const test::CommandResult r =
+      test::bulbfarm("bench --json --quick --width 64 --height 36 --scene " +
+                     std::string(BULBFARM_SOURCE_DIR) + "/timelines/zoom-in.json" + " --frame 299");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  check_report(j, 299);
+  EXPECT_EQ(j["precision"], "double");
+  EXPECT_EQ(j["ceiling"]["lanes"].get<size_t>(), fma_targets().front().lanes_f64);
+  EXPECT_NE(j["peak_rss"]["command"].get<std::string>().find("--frame 299"), std::string::npos);
+}
+
+TEST(Bench, BadFrameIsBadInput) {
+  const test::CommandResult r = test::bulbfarm("bench --quick --frame -3");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--frame"), std::string::npos) << r.err;
+}
+
 TEST(Bench, BadSceneIsBadInput) {
   const test::CommandResult r = test::bulbfarm("bench --quick --scene /nonexistent/scene.json");
   EXPECT_EQ(r.exit_code, 2) << r.err;
@@ -148,10 +174,16 @@ TEST(Bench, BadSceneIsBadInput) {
 TEST(Bench, FmaCeilingCountsFlops) {
   const FmaMeasurement one = measure_fma("auto", 1, 4096);
   EXPECT_EQ(one.target, fma_targets().front().name);
-  EXPECT_DOUBLE_EQ(one.flops, 2.0 * 12 * one.lanes_f32 * 4096);
+  EXPECT_EQ(one.precision, "float");
+  EXPECT_EQ(one.lanes, fma_targets().front().lanes_f32);
+  EXPECT_DOUBLE_EQ(one.flops, 2.0 * 12 * one.lanes * 4096);
   EXPECT_GT(one.flops_per_second, 0);
   const FmaMeasurement two = measure_fma("auto", 2, 4096);
   EXPECT_DOUBLE_EQ(two.flops, 2 * one.flops);
+  const FmaMeasurement dbl = measure_fma("auto", 1, 4096, true);
+  EXPECT_EQ(dbl.precision, "double");
+  EXPECT_EQ(dbl.lanes, fma_targets().front().lanes_f64);
+  EXPECT_DOUBLE_EQ(dbl.flops, 2.0 * 12 * dbl.lanes * 4096);
   EXPECT_THROW(measure_fma("NOT_A_TARGET", 1, 16), Error);
 }
 

@@ -53,12 +53,15 @@ struct Tracer {
   HWY_NOINLINE DeSample<F> de(const Vec3<F>& p, M active) { return de_inline(p, active); }
   // Iterations are summed per lane in a vector (exact: far below 2^24 per packet) and moved into the
   // integer counters once per phase, not once per DE call.
-  HWY_INLINE void flush_iterations() {
+  static HWY_INLINE uint64_t lane_sum(F v) {  // of integer-valued lanes
     T lanes[kLanes];
-    LaneTraits<F>::store(iterations_pending, lanes);
+    LaneTraits<F>::store(v, lanes);
     uint64_t sum = 0;
     for (size_t i = 0; i < kLanes; ++i) sum += static_cast<uint64_t>(lanes[i]);
-    counters.de_iterations += sum;
+    return sum;
+  }
+  HWY_INLINE void flush_iterations() {
+    counters.de_iterations += lane_sum(iterations_pending);
     iterations_pending = k(0);
   }
   F iterations_pending = k(0);
@@ -164,26 +167,31 @@ struct Tracer {
       bool stepped = false;
       for (int j = 0; j < n; ++j) {
         if (all(m[j].done)) continue;
-        if (scene.settings.record_primary_march) record_points(m[j]);
+        MarchRecord* record = scene.settings.record_primary_march;
+        const bool recorded = record && !record->full();
+        if (recorded) record_points(m[j], *record);
         march_step(m[j]);
+        if (recorded) record->iterations += lane_sum(last_iterations);
         stepped = true;
       }
       if (!stepped) break;
     }
   }
 
-  // Appends (x, y, z) of every lane of m that is about to take a DE step (the benchmark's replay).
-  HWY_NOINLINE void record_points(const Marcher& m) const {
+  // Appends the point of every lane of m that is about to take a DE step (the benchmark's replay).
+  HWY_NOINLINE void record_points(const Marcher& m, MarchRecord& out) const {
     const Vec3<F> p = along(m.o, m.d, m.r.t);
     T x[kLanes], y[kLanes], z[kLanes], live[kLanes];
     LaneTraits<F>::store(p.x, x);
     LaneTraits<F>::store(p.y, y);
     LaneTraits<F>::store(p.z, z);
     LaneTraits<F>::store(ones_where<F>(!m.done), live);
-    std::vector<float>& out = *scene.settings.record_primary_march;
     for (size_t i = 0; i < kLanes; ++i)
-      if (live[i] > T(0))
-        out.insert(out.end(), {static_cast<float>(x[i]), static_cast<float>(y[i]), static_cast<float>(z[i])});
+      if (live[i] > T(0)) {
+        out.x.push_back(x[i]);
+        out.y.push_back(y[i]);
+        out.z.push_back(z[i]);
+      }
   }
 
   // The primary march of the packet of rays from `first` (at most kLanes; missing lanes repeat the last ray

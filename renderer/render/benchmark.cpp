@@ -48,12 +48,12 @@ struct Run {
   std::string pixel_hash;
 };
 
-Run render_once(const Scene& scene, const std::string& simd, int threads, bool hash = false,
+Run render_once(const Scene& scene, int frame, const std::string& simd, int threads, bool hash = false,
                 bool time_march = false) {
   Run r;
   RenderOptions options{threads, simd};
   options.time_primary_march = time_march;
-  const Film film = render_frame(scene, 0, options, &r.stats);
+  const Film film = render_frame(scene, frame, options, &r.stats);
   if (hash) r.pixel_hash = film_pixel_hash(film);
   return r;
 }
@@ -142,6 +142,43 @@ std::string shown(double v, const std::string& unit) {
   return buf;
 }
 
+// Points for timing the DE alone, in the precision of the frame being measured.
+class DePoints {
+ public:
+  DePoints(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
+           bool double_precision)
+      : double_(double_precision) {
+    if (double_) {
+      x64_ = x, y64_ = y, z64_ = z;
+      d64_.resize(x.size());
+    } else {
+      x32_.assign(x.begin(), x.end()), y32_.assign(y.begin(), y.end()), z32_.assign(z.begin(), z.end());
+      d32_.resize(x.size());
+    }
+  }
+  size_t size() const { return double_ ? x64_.size() : x32_.size(); }
+  // Seconds for one evaluation of every point by the kernel's DE.
+  double time(const KernelEntry& k, const KernelScene& ks) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (double_)
+      k.de_f64(ks, x64_.data(), y64_.data(), z64_.data(), size(), d64_.data());
+    else
+      k.de_f32(ks, x32_.data(), y32_.data(), z32_.data(), size(), d32_.data());
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+ private:
+  bool double_;
+  std::vector<float> x32_, y32_, z32_;
+  std::vector<double> x64_, y64_, z64_;
+  mutable std::vector<float> d32_;
+  mutable std::vector<double> d64_;
+};
+
+// The march replay keeps at most this many points (3 doubles each while recorded), so that deep frames,
+// whose march takes ten times the still's steps, stay within a few hundred MB.
+constexpr size_t kMaxMarchPoints = size_t{8} << 20;
+
 Json target_entry(const std::string& name, double value, const std::string& op, double target,
                   const std::string& unit) {
   const bool pass = op == ">=" ? value >= target : value <= target;
@@ -157,10 +194,13 @@ Json run_benchmark(const BenchOptions& opt) {
   const std::string scene_path =
       opt.scene_path.empty() ? std::string(BULBFARM_SOURCE_DIR) + "/timelines/still.json" : opt.scene_path;
   const Timeline timeline = Timeline::load(scene_path);
-  Scene scene = timeline.evaluate(timeline.first_frame());
+  const int frame = opt.frame >= 0 ? opt.frame : timeline.first_frame();
+  Scene scene = timeline.evaluate(frame);
   if (opt.width > 0) scene.output.width = opt.width;
   if (opt.height > 0) scene.output.height = opt.height;
   scene.output.samples = 1;  // the figures are per primary ray
+  // Deep zoom frames trace in double: the ceiling, the DE kernel and the march replay follow the frame.
+  const bool double_frame = renders_in_double(scene);
   const int reps = opt.quick ? 1 : std::max(1, opt.repetitions);
   const int all_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const double pixels = static_cast<double>(scene.output.width) * scene.output.height;
@@ -183,8 +223,9 @@ Json run_benchmark(const BenchOptions& opt) {
     fs::create_directories(dir);
     const std::string out = (dir / "peak_rss.exr").string();
     const std::vector<std::string> args{
-        "render",          scene_path,  "--width", std::to_string(w), "--height",
-        std::to_string(h), "--samples", "1",       "--out",           out};
+        "render",          scene_path, "--frame",         std::to_string(frame), "--width",
+        std::to_string(w), "--height", std::to_string(h), "--samples",           "1",
+        "--out",           out};
     ChildResult child;
     try {
       child = run_child(opt.render_exe, args, (dir / "stderr.txt").string());
@@ -220,7 +261,7 @@ Json run_benchmark(const BenchOptions& opt) {
   // FMA rounds: calibrated on one thread so a ceiling run lasts about 0.1 s (quick: 5 ms).
   uint64_t rounds = 1u << 18;
   {
-    const FmaMeasurement probe = measure_fma(isa, 1, rounds);
+    const FmaMeasurement probe = measure_fma(isa, 1, rounds, double_frame);
     const double want = opt.quick ? 0.005 : 0.1;
     rounds = std::max<uint64_t>(1024, static_cast<uint64_t>(rounds * want / std::max(probe.seconds, 1e-6)));
   }
@@ -230,39 +271,26 @@ Json run_benchmark(const BenchOptions& opt) {
     Scene tiny = scene;
     tiny.output.width = std::min(tiny.output.width, 64);
     tiny.output.height = std::min(tiny.output.height, 36);
-    for (const KernelEntry& e : kernel_entries()) render_once(tiny, e.name, 1);
-    if (!opt.quick) render_once(scene, best, all_threads);
+    for (const KernelEntry& e : kernel_entries()) render_once(tiny, frame, e.name, 1);
+    if (!opt.quick) render_once(scene, frame, best, all_threads);
   }
 
-  // The points the primary march evaluates (active lanes of every primary-march DE call, in march order),
-  // recorded from a one-thread primary-only render. Replayed through the same DE in whole vectors of
-  // independent calls with no steps between them, in the loop below: a march of those points does that DE
-  // work plus the steps, and must wait for each distance before its next call, so it cannot be faster. That
-  // replay's share of the ceiling bounds the target figure on this scene. (Float frames only.)
-  std::vector<float> march_x, march_y, march_z, march_d;
-  uint64_t march_iterations = 0;
+  // The points the primary march evaluates (active lanes of every primary-march DE call, in march order, up
+  // to kMaxMarchPoints), recorded from a one-thread primary-only render. Replayed through the same DE in
+  // whole vectors of independent calls with no steps between them, in the loop below: a march of those
+  // points does that DE work plus the steps, and must wait for each distance before its next call, so it
+  // cannot be faster. That replay's share of the ceiling bounds the target figure on this frame.
+  MarchRecord march;
+  march.capacity = opt.quick ? 100000 : kMaxMarchPoints;
   {
-    std::vector<float> points;
     RenderOptions record{1, best};
-    record.record_primary_march = &points;
-    RenderStats recorded;
-    render_frame(primary_only, 0, record, &recorded);
-    const size_t n = recorded.precision == "float" ? points.size() / 3 : 0;
-    march_x.resize(n), march_y.resize(n), march_z.resize(n), march_d.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-      march_x[i] = points[3 * i];
-      march_y[i] = points[3 * i + 1];
-      march_z[i] = points[3 * i + 2];
-    }
-    march_iterations = recorded.primary_de_iterations;
+    record.record_primary_march = &march;
+    render_frame(primary_only, frame, record);
   }
   const KernelScene primary_kernel_scene = build_kernel_scene(primary_only);
-  auto replay_march = [&] {
-    const auto t0 = std::chrono::steady_clock::now();
-    best_kernel.de_f32(primary_kernel_scene, march_x.data(), march_y.data(), march_z.data(), march_x.size(),
-                       march_d.data());
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
+  const DePoints march_points(march.x, march.y, march.z, double_frame);
+  march.x = march.y = march.z = {};
+  auto replay_march = [&] { return march_points.time(best_kernel, primary_kernel_scene); };
 
   // 1. Full shading and primary-only at all threads, with both ceilings and the march replay, alternated.
   say("render " + std::to_string(scene.output.width) + "x" + std::to_string(scene.output.height) + " on " +
@@ -273,11 +301,11 @@ Json run_benchmark(const BenchOptions& opt) {
   std::string fma_target;
   size_t fma_lanes = 0;
   for (int r = 0; r < reps; ++r) {
-    const Run full = render_once(scene, best, all_threads, false, true);
-    const Run prim = render_once(primary_only, best, all_threads, false, true);
-    const FmaMeasurement all = measure_fma(isa, all_threads, rounds);
-    const FmaMeasurement one = measure_fma(isa, 1, rounds);
-    for (int i = 0; i < 3 && !march_x.empty(); ++i) replay_s.push_back(replay_march());
+    const Run full = render_once(scene, frame, best, all_threads, false, true);
+    const Run prim = render_once(primary_only, frame, best, all_threads, false, true);
+    const FmaMeasurement all = measure_fma(isa, all_threads, rounds, double_frame);
+    const FmaMeasurement one = measure_fma(isa, 1, rounds, double_frame);
+    for (int i = 0; i < 3 && march_points.size() > 0; ++i) replay_s.push_back(replay_march());
     full_stats = full.stats;
     primary_stats = prim.stats;
     full_s.push_back(full.stats.seconds);
@@ -287,7 +315,7 @@ Json run_benchmark(const BenchOptions& opt) {
     fma_all.push_back(all.flops_per_second);
     fma_one.push_back(one.flops_per_second);
     fma_target = all.target;
-    fma_lanes = all.lanes_f32;
+    fma_lanes = all.lanes;
   }
   const double flops_all = median(fma_all), flops_one = median(fma_one);
   // How much of a second core the machine actually gave us meanwhile (shared machine): the FMA kernel's own
@@ -302,17 +330,17 @@ Json run_benchmark(const BenchOptions& opt) {
   if (!replay_s.empty()) {
     // The fastest replay, not the median: this is a bound, so its best case is the one that counts.
     const double fastest = *std::min_element(replay_s.begin(), replay_s.end());
-    const double per_s = march_iterations / fastest;
-    const double points = static_cast<double>(march_x.size());
-    march_bound = {{"points", march_x.size()},
-                   {"iterations", march_iterations},
-                   {"iterations_per_point", march_iterations / points},
+    const double per_s = march.iterations / fastest;
+    const double points = static_cast<double>(march_points.size());
+    march_bound = {{"points", march_points.size()},
+                   {"all_points", !march.full()},
+                   {"iterations", march.iterations},
+                   {"iterations_per_point", march.iterations / points},
                    {"ns_per_point", fastest / points * 1e9},
                    {"replays", replay_s.size()},
                    {"iterations_per_s_1_thread", per_s},
                    {"share_of_ceiling", ceiling_one > 0 ? per_s / ceiling_one : 0.0}};
   }
-  march_x = march_y = march_z = march_d = {};
 
   // 2. Every SIMD target against scalar, one thread, same scene; rounds alternate scalar and the targets.
   say("SIMD vs scalar, 1 thread, x" + std::to_string(reps));
@@ -324,7 +352,7 @@ Json run_benchmark(const BenchOptions& opt) {
   for (int r = 0; r < reps; ++r) {
     std::vector<double> seconds(entries.size());
     for (size_t i = entries.size(); i-- > 0;) {  // scalar first, then narrow to wide
-      const Run run = render_once(scene, entries[i].name, 1, r == 0);
+      const Run run = render_once(scene, frame, entries[i].name, 1, r == 0);
       seconds[i] = run.stats.seconds;
       target_s[i].push_back(run.stats.seconds);
       if (r == 0) hashes[i] = run.pixel_hash;
@@ -354,20 +382,17 @@ Json run_benchmark(const BenchOptions& opt) {
     bulb_only.objects.push_back(o);
     const KernelScene ks = build_kernel_scene(bulb_only);
     const size_t n = opt.quick ? 4096 : 1u << 16;
-    std::vector<float> x(n), y(n), z(n), d(n);
+    std::vector<double> x(n), y(n), z(n);
     for (size_t i = 0; i < n; ++i) {  // a spiral over the sphere of radius 0.5: inside, never escaping
       const double u = (i + 0.5) / n, phi = 2.399963229728653 * i;
       const double zz = 1 - 2 * u, rho = std::sqrt(1 - zz * zz);
-      x[i] = static_cast<float>(0.5 * rho * std::cos(phi));
-      y[i] = static_cast<float>(0.5 * rho * std::sin(phi));
-      z[i] = static_cast<float>(0.5 * zz);
+      x[i] = 0.5 * rho * std::cos(phi);
+      y[i] = 0.5 * rho * std::sin(phi);
+      z[i] = 0.5 * zz;
     }
+    const DePoints points(x, y, z, double_frame);
     std::vector<double> seconds;
-    for (int r = 0; r < std::max(3, reps); ++r) {
-      const auto t0 = std::chrono::steady_clock::now();
-      best_kernel.de_f32(ks, x.data(), y.data(), z.data(), n, d.data());
-      seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
+    for (int r = 0; r < std::max(3, reps); ++r) seconds.push_back(points.time(best_kernel, ks));
     const double per_s = n * kIterations / median(seconds);
     de_kernel = {{"iterations", kIterations},
                  {"points", n},
@@ -383,8 +408,8 @@ Json run_benchmark(const BenchOptions& opt) {
   say("1 vs 2 threads on " + best + ", x" + std::to_string(thread_rounds));
   std::vector<double> one_s, two_s, thread_ratio;
   for (int r = 0; r < thread_rounds; ++r) {
-    const double a = render_once(scene, best, 1).stats.seconds;
-    const double b = render_once(scene, best, 2).stats.seconds;
+    const double a = render_once(scene, frame, best, 1).stats.seconds;
+    const double b = render_once(scene, frame, best, 2).stats.seconds;
     one_s.push_back(a);
     two_s.push_back(b);
     thread_ratio.push_back(a / b);
@@ -394,11 +419,13 @@ Json run_benchmark(const BenchOptions& opt) {
   report["version"] = version();
   report["build"] = build_fingerprint(best, full_stats.precision);
   report["scene"] = scene_path;
+  report["frame"] = frame;
   report["width"] = scene.output.width;
   report["height"] = scene.output.height;
   report["samples"] = 1;
   report["simd_target"] = best;
   report["lanes_f32"] = best_kernel.lanes_f32;
+  report["lanes_f64"] = best_kernel.lanes_f64;
   report["precision"] = full_stats.precision;
   report["threads"] = all_threads;
   report["repetitions"] = reps;
@@ -409,7 +436,8 @@ Json run_benchmark(const BenchOptions& opt) {
   report["primary_only"] = render_figures(primary_stats, median(primary_s), median(primary_march_s), pixels,
                                           ceiling_all, ceiling_one);
   report["ceiling"] = {{"target", fma_target},
-                       {"lanes_f32", fma_lanes},
+                       {"precision", double_frame ? "double" : "float"},
+                       {"lanes", fma_lanes},
                        {"rounds", rounds},
                        {"chains", 12},
                        {"threads", all_threads},
@@ -453,12 +481,13 @@ std::string format_benchmark(const Json& j) {
     std::snprintf(line, sizeof line, fmt, args...);
     out += line;
   };
-  add("bulbfarm bench %s: %s\n", j["version"].get<std::string>().c_str(),
-      j["scene"].get<std::string>().c_str());
-  add("  %dx%d, 1 spp, %s (%d float lanes), %s, %d threads; times are the median of %d\n",
-      j["width"].get<int>(), j["height"].get<int>(), j["simd_target"].get<std::string>().c_str(),
-      j["lanes_f32"].get<int>(), j["precision"].get<std::string>().c_str(), j["threads"].get<int>(),
-      j["repetitions"].get<int>());
+  add("bulbfarm bench %s: %s, frame %d\n", j["version"].get<std::string>().c_str(),
+      j["scene"].get<std::string>().c_str(), j["frame"].get<int>());
+  const std::string precision = j["precision"].get<std::string>();
+  add("  %dx%d, 1 spp, %s (%d %s lanes), %d threads; times are the median of %d\n", j["width"].get<int>(),
+      j["height"].get<int>(), j["simd_target"].get<std::string>().c_str(),
+      j[precision == "double" ? "lanes_f64" : "lanes_f32"].get<int>(), precision.c_str(),
+      j["threads"].get<int>(), j["repetitions"].get<int>());
   const Json& c = j["ceiling"];
   for (const char* which : {"render", "primary_only"}) {
     const Json& r = j[which];
@@ -478,10 +507,10 @@ std::string format_benchmark(const Json& j) {
     add("  %-44s %.1f%%\n", "SIMD lane utilisation (evaluations/slots)",
         100 * r["lane_utilisation"].get<double>());
   }
-  add("FMA ceiling (%s, %d float lanes, 12 chains): %.1f GFLOP/s on 1 thread, %.1f GFLOP/s on %d threads\n",
-      c["target"].get<std::string>().c_str(), c["lanes_f32"].get<int>(),
-      c["flops_per_s_1_thread"].get<double>() / 1e9, c["flops_per_s_all_threads"].get<double>() / 1e9,
-      c["threads"].get<int>());
+  add("FMA ceiling (%s, %d %s lanes, 12 chains): %.1f GFLOP/s on 1 thread, %.1f GFLOP/s on %d threads\n",
+      c["target"].get<std::string>().c_str(), c["lanes"].get<int>(),
+      c["precision"].get<std::string>().c_str(), c["flops_per_s_1_thread"].get<double>() / 1e9,
+      c["flops_per_s_all_threads"].get<double>() / 1e9, c["threads"].get<int>());
   add("  = %.3g / %.3g DE iterations/s (%d flops per power-8 iteration, FMA = 2 flops)\n",
       c["de_iterations_per_s_1_thread"].get<double>(), c["de_iterations_per_s_all_threads"].get<double>(),
       j["flops_per_de_iteration"].get<int>());
@@ -492,19 +521,19 @@ std::string format_benchmark(const Json& j) {
         t["lanes_f32"].get<int>(), t["seconds"].get<double>(), t["ratio"].get<double>(),
         t["identical_pixels"].get<bool>() ? "identical to scalar" : "DIFFER from scalar");
   const Json& dk = j["de_kernel"];
-  add("DE kernel alone (%s, 1 thread, every lane iterating %d times): %.2f ns per point, %.3g iterations/s "
-      "= %.1f%% of ceiling\n",
-      j["simd_target"].get<std::string>().c_str(), dk["iterations"].get<int>(),
-      dk["ns_per_point"].get<double>(), dk["iterations_per_s_1_thread"].get<double>(),
-      100 * dk["share_of_ceiling"].get<double>());
+  add("DE kernel alone (%s, %s, 1 thread, every lane iterating %d times): %.2f ns per point, %.3g "
+      "iterations/s = %.1f%% of ceiling\n",
+      j["simd_target"].get<std::string>().c_str(), j["precision"].get<std::string>().c_str(),
+      dk["iterations"].get<int>(), dk["ns_per_point"].get<double>(),
+      dk["iterations_per_s_1_thread"].get<double>(), 100 * dk["share_of_ceiling"].get<double>());
   const Json& mb = j["march_bound"];
   if (!mb.is_null())
-    add("DE alone on the primary march's own points (%.3g points, %.2f iterations each, dense vectors, "
+    add("DE alone on the primary march's own points (%.3g points%s, %.2f iterations each, dense vectors, "
         "independent calls, 1 thread): %.2f ns per point, %.3g iterations/s = %.1f%% of ceiling, the most "
-        "marching this scene can reach\n",
-        mb["points"].get<double>(), mb["iterations_per_point"].get<double>(),
-        mb["ns_per_point"].get<double>(), mb["iterations_per_s_1_thread"].get<double>(),
-        100 * mb["share_of_ceiling"].get<double>());
+        "marching this frame can reach\n",
+        mb["points"].get<double>(), mb["all_points"].get<bool>() ? "" : " (the march's first)",
+        mb["iterations_per_point"].get<double>(), mb["ns_per_point"].get<double>(),
+        mb["iterations_per_s_1_thread"].get<double>(), 100 * mb["share_of_ceiling"].get<double>());
   const Json& ts = j["thread_scaling"];
   add("Threads: 1 thread %.3f s, 2 threads %.3f s: %.2fx (median of rounds: %d, %.2fx-%.2fx; FMA kernel, "
       "same run: %.2fx on %d threads)\n",

@@ -39,26 +39,29 @@ constexpr int kFlopsPerBulbIteration = 58;
 // ---- FMA throughput ceiling (fma_ceiling.cpp) ----
 struct FmaTarget {
   std::string name;  // Highway target name, as kernel_entries() names its single-vector entries
-  size_t lanes_f32 = 0;
+  size_t lanes_f32 = 0, lanes_f64 = 0;
 };
 // SIMD targets the ceiling kernel was compiled for and this CPU runs, best first (no scalar entry).
 std::vector<FmaTarget> fma_targets();
 
 struct FmaMeasurement {
   std::string target;
-  size_t lanes_f32 = 0;
+  std::string precision;  // "float" or "double"
+  size_t lanes = 0;       // of that precision
   int threads = 1;
   double seconds = 0;
   double flops = 0;  // flops executed (an FMA = 2)
   double flops_per_second = 0;
 };
-// Runs `rounds` rounds of 12 independent float MulAdd chains on each of `threads` std::threads, on `target`
-// ("auto": the best). Throws Error(kBadInput) for a target this CPU cannot run.
-FmaMeasurement measure_fma(const std::string& target, int threads, uint64_t rounds);
+// Runs `rounds` rounds of 12 independent float (or double) MulAdd chains on each of `threads` std::threads,
+// on `target` ("auto": the best). Throws Error(kBadInput) for a target this CPU cannot run.
+FmaMeasurement measure_fma(const std::string& target, int threads, uint64_t rounds,
+                           bool double_precision = false);
 
 // ---- the benchmark ----
 struct BenchOptions {
   std::string scene_path;     // empty: timelines/still.json of the source tree
+  int frame = -1;             // the timeline frame to measure; -1: its first
   int width = 0, height = 0;  // 0: the scene's own size (1280x720 for still.json)
   bool quick = false;         // one repetition, tiny ceiling runs, RSS render at the bench size: a smoke test
   int repetitions = 3;        // per configuration (median); quick forces 1

@@ -1,4 +1,4 @@
-// The FMA throughput ceiling: independent float MulAdd chains compiled for every Highway target
+// The FMA throughput ceiling: independent float (or double) MulAdd chains compiled for every Highway target
 // (foreach_target, as kernel_dispatch.cpp does), run on 1 or N std::threads. The benchmark divides its flop/s
 // by the flops of one DE iteration to get the iterations/s the multiply/FMA pipes would allow.
 #undef HWY_TARGET_INCLUDE
@@ -14,17 +14,18 @@ namespace fma_hn = hwy::HWY_NAMESPACE;
 // Twelve chains: an FMA has 4-5 cycles of latency and two pipes, so at least ten must be in flight; twelve
 // accumulators plus two constants still fit in the sixteen registers of AVX2. acc = acc * m + a converges to
 // a / (1 - m) and never overflows or goes subnormal.
-HWY_NOINLINE float fma_chains(uint64_t rounds, float seed) {
-  const fma_hn::ScalableTag<float> d;
-  const auto m = fma_hn::Set(d, 0.999999f);
-  const auto a = fma_hn::Set(d, 1e-6f);
-  auto v0 = fma_hn::Set(d, seed), v1 = fma_hn::Set(d, seed + 0.01f), v2 = fma_hn::Set(d, seed + 0.02f);
-  auto v3 = fma_hn::Set(d, seed + 0.03f), v4 = fma_hn::Set(d, seed + 0.04f),
-       v5 = fma_hn::Set(d, seed + 0.05f);
-  auto v6 = fma_hn::Set(d, seed + 0.06f), v7 = fma_hn::Set(d, seed + 0.07f),
-       v8 = fma_hn::Set(d, seed + 0.08f);
-  auto v9 = fma_hn::Set(d, seed + 0.09f), v10 = fma_hn::Set(d, seed + 0.10f),
-       v11 = fma_hn::Set(d, seed + 0.11f);
+template <class T>
+HWY_INLINE T fma_chains(uint64_t rounds, T seed) {
+  const fma_hn::ScalableTag<T> d;
+  const auto m = fma_hn::Set(d, T(0.999999));
+  const auto a = fma_hn::Set(d, T(1e-6));
+  auto v0 = fma_hn::Set(d, seed), v1 = fma_hn::Set(d, seed + T(0.01)), v2 = fma_hn::Set(d, seed + T(0.02));
+  auto v3 = fma_hn::Set(d, seed + T(0.03)), v4 = fma_hn::Set(d, seed + T(0.04)),
+       v5 = fma_hn::Set(d, seed + T(0.05));
+  auto v6 = fma_hn::Set(d, seed + T(0.06)), v7 = fma_hn::Set(d, seed + T(0.07)),
+       v8 = fma_hn::Set(d, seed + T(0.08));
+  auto v9 = fma_hn::Set(d, seed + T(0.09)), v10 = fma_hn::Set(d, seed + T(0.10)),
+       v11 = fma_hn::Set(d, seed + T(0.11));
   for (uint64_t i = 0; i < rounds; ++i) {
     v0 = fma_hn::MulAdd(v0, m, a);
     v1 = fma_hn::MulAdd(v1, m, a);
@@ -42,8 +43,14 @@ HWY_NOINLINE float fma_chains(uint64_t rounds, float seed) {
   const auto sum = ((v0 + v1) + (v2 + v3)) + ((v4 + v5) + (v6 + v7)) + ((v8 + v9) + (v10 + v11));
   return fma_hn::GetLane(fma_hn::SumOfLanes(d, sum));  // the result is used, so the loop cannot go away
 }
+// Out of line, one per precision: the ceiling of a float frame and of a double one.
+HWY_NOINLINE double fma_chains_f32(uint64_t rounds, double seed) {
+  return fma_chains<float>(rounds, static_cast<float>(seed));
+}
+HWY_NOINLINE double fma_chains_f64(uint64_t rounds, double seed) { return fma_chains<double>(rounds, seed); }
 
-size_t fma_lanes() { return fma_hn::Lanes(fma_hn::ScalableTag<float>()); }
+size_t fma_lanes_f32() { return fma_hn::Lanes(fma_hn::ScalableTag<float>()); }
+size_t fma_lanes_f64() { return fma_hn::Lanes(fma_hn::ScalableTag<double>()); }
 
 }  // namespace bulbfarm::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
@@ -63,7 +70,8 @@ constexpr int kChains = 12;
 
 struct FmaEntry {
   FmaTarget target;
-  float (*run)(uint64_t, float) = nullptr;
+  double (*run_f32)(uint64_t, double) = nullptr;
+  double (*run_f64)(uint64_t, double) = nullptr;
 };
 
 const std::vector<FmaEntry>& fma_entries() {
@@ -72,8 +80,11 @@ const std::vector<FmaEntry>& fma_entries() {
     const int64_t supported = hwy::SupportedTargets();
     // Best (lowest bit) first, named like kernel_entries()' single-vector entries (an "x2" entry runs on
     // its base target's ceiling).
-#define BULBFARM_ADD_FMA_TARGET(TARGET, NS) \
-  if (supported & TARGET) list.push_back({{hwy::TargetName(TARGET), NS::fma_lanes()}, &NS::fma_chains});
+#define BULBFARM_ADD_FMA_TARGET(TARGET, NS)                                              \
+  if (supported & TARGET)                                                                \
+    list.push_back({{hwy::TargetName(TARGET), NS::fma_lanes_f32(), NS::fma_lanes_f64()}, \
+                    &NS::fma_chains_f32,                                                 \
+                    &NS::fma_chains_f64});
 #if HWY_TARGETS & HWY_AVX3_DL
     BULBFARM_ADD_FMA_TARGET(HWY_AVX3_DL, N_AVX3_DL)
 #endif
@@ -88,8 +99,10 @@ const std::vector<FmaEntry>& fma_entries() {
 #endif
 #undef BULBFARM_ADD_FMA_TARGET
     if (list.empty())  // a CPU below the x86-64-v2 baseline never gets here; keep a defined answer anyway
-      list.push_back({{hwy::TargetName(HWY_STATIC_TARGET), HWY_STATIC_DISPATCH(fma_lanes)()},
-                      &HWY_STATIC_DISPATCH(fma_chains)});
+      list.push_back({{hwy::TargetName(HWY_STATIC_TARGET), HWY_STATIC_DISPATCH(fma_lanes_f32)(),
+                       HWY_STATIC_DISPATCH(fma_lanes_f64)()},
+                      &HWY_STATIC_DISPATCH(fma_chains_f32),
+                      &HWY_STATIC_DISPATCH(fma_chains_f64)});
     return list;
   }();
   return entries;
@@ -103,7 +116,7 @@ std::vector<FmaTarget> fma_targets() {
   return out;
 }
 
-FmaMeasurement measure_fma(const std::string& target, int threads, uint64_t rounds) {
+FmaMeasurement measure_fma(const std::string& target, int threads, uint64_t rounds, bool double_precision) {
   const FmaEntry* entry = nullptr;
   std::string names;
   for (const auto& e : fma_entries()) {
@@ -117,24 +130,25 @@ FmaMeasurement measure_fma(const std::string& target, int threads, uint64_t roun
     throw bad_input("no FMA ceiling kernel for SIMD target '" + target + "'", "available: " + names);
   if (threads < 1) threads = 1;
 
-  std::vector<float> results(threads, 0.0f);
+  std::vector<double> results(threads, 0.0);
+  const auto run = double_precision ? entry->run_f64 : entry->run_f32;
+  const size_t lanes = double_precision ? entry->target.lanes_f64 : entry->target.lanes_f32;
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t)
-    pool.emplace_back([&, t] { results[t] = entry->run(rounds, 0.5f + 0.001f * static_cast<float>(t)); });
+  for (int t = 0; t < threads; ++t) pool.emplace_back([&, t] { results[t] = run(rounds, 0.5 + 0.001 * t); });
   for (auto& th : pool) th.join();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  volatile float sink = 0;  // keep the chains' results observable
-  for (float r : results) sink = sink + r;
+  volatile double sink = 0;  // keep the chains' results observable
+  for (double r : results) sink = sink + r;
 
   FmaMeasurement m;
   m.target = entry->target.name;
-  m.lanes_f32 = entry->target.lanes_f32;
+  m.precision = double_precision ? "double" : "float";
+  m.lanes = lanes;
   m.threads = threads;
   m.seconds = seconds;
-  m.flops =
-      2.0 * kChains * static_cast<double>(entry->target.lanes_f32) * static_cast<double>(rounds) * threads;
+  m.flops = 2.0 * kChains * static_cast<double>(lanes) * static_cast<double>(rounds) * threads;
   m.flops_per_second = seconds > 0 ? m.flops / seconds : 0;
   return m;
 }

@@ -417,6 +417,8 @@ std::vector<std::string> available_simd_targets() {
 
 std::string best_simd_target() { return kernel_entries().front().name; }
 
+bool renders_in_double(const Scene& scene) { return build_frame(scene).use_double; }
+
 Film render_frame(const Scene& scene, int frame, const RenderOptions& options, RenderStats* stats) {
   const auto start = std::chrono::steady_clock::now();
   const KernelEntry& kernel = find_kernel(options.simd);

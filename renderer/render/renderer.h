@@ -13,6 +13,8 @@
 
 namespace bulbfarm {
 
+struct MarchRecord;  // renderer/kernel/kernel_scene.h
+
 struct RenderOptions {
   RenderOptions() = default;
   RenderOptions(int threads_, std::string simd_ = "auto") : threads(threads_), simd(std::move(simd_)) {}
@@ -25,9 +27,9 @@ struct RenderOptions {
   // Measure the thread time spent marching primary rays (RenderStats::primary_march_seconds), for the
   // benchmark: two clock reads per packet, about 3% of a scalar frame, so off unless asked for.
   bool time_primary_march = false;
-  // If set, receives (x, y, z) of every active lane of every primary-march DE call, in march order: the
-  // benchmark replays them through the DE alone. Needs threads == 1.
-  std::vector<float>* record_primary_march = nullptr;
+  // If set, receives the points of the primary march's DE calls (see MarchRecord), for the benchmark's
+  // replay of them through the DE alone. Needs threads == 1.
+  MarchRecord* record_primary_march = nullptr;
 };
 
 struct RenderStats {
@@ -44,6 +46,9 @@ struct RenderStats {
 
 // Throws Error(kBadInput) for an unknown --simd name or one this CPU cannot run.
 Film render_frame(const Scene& scene, int frame, const RenderOptions& options, RenderStats* stats = nullptr);
+
+// Whether render_frame traces this scene in double precision (render.precision, or auto's deep-zoom rule).
+bool renders_in_double(const Scene& scene);
 
 // SIMD paths available on this CPU, best first, plus "scalar".
 std::vector<std::string> available_simd_targets();
