@@ -7,8 +7,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "renderer/image/image_io.h"
+#include "renderer/kernel/kernel_scene.h"
 #include "renderer/render/benchmark.h"
 #include "renderer/render/renderer.h"
+#include "renderer/scene/timeline.h"
 #include "support/test_support.h"
 
 namespace bulbfarm {
@@ -169,6 +172,39 @@ TEST(Bench, BadFrameIsBadInput) {
 TEST(Bench, BadSceneIsBadInput) {
   const test::CommandResult r = test::bulbfarm("bench --quick --scene /nonexistent/scene.json");
   EXPECT_EQ(r.exit_code, 2) << r.err;
+}
+
+// The march replay's record: every point of the primary march with its iterations, or a prefix of it when
+// capped; recording never changes a pixel, and needs one thread.
+TEST(Bench, MarchRecordKeepsPixelsAndCountsIterations) {
+  Scene s = Timeline::load(std::string(BULBFARM_SOURCE_DIR) + "/timelines/still.json").evaluate(0);
+  s.output.width = 64;
+  s.output.height = 36;
+  s.output.samples = 1;
+  RenderStats plain_stats;
+  const std::string plain = film_pixel_hash(render_frame(s, 0, RenderOptions{1}, &plain_stats));
+
+  MarchRecord all;
+  all.capacity = size_t{1} << 30;
+  RenderOptions record{1};
+  record.record_primary_march = &all;
+  EXPECT_EQ(film_pixel_hash(render_frame(s, 0, record)), plain);
+  EXPECT_EQ(all.iterations, plain_stats.primary_de_iterations);
+  ASSERT_GT(all.x.size(), 64u * 36u);  // a march takes several steps per ray that enters the bound
+  EXPECT_EQ(all.y.size(), all.x.size());
+  EXPECT_EQ(all.z.size(), all.x.size());
+
+  MarchRecord prefix;
+  prefix.capacity = 1000;
+  record.record_primary_march = &prefix;
+  EXPECT_EQ(film_pixel_hash(render_frame(s, 0, record)), plain);
+  EXPECT_GE(prefix.x.size(), 1000u);
+  EXPECT_LT(prefix.x.size(), 1000u + 64u);  // stops after the packet step that fills it
+  EXPECT_LT(prefix.iterations, all.iterations);
+  for (size_t i = 0; i < prefix.x.size(); ++i) ASSERT_EQ(prefix.x[i], all.x[i]) << i;  // the same march order
+
+  record.threads = 2;
+  EXPECT_THROW(render_frame(s, 0, record), Error);
 }
 
 TEST(Bench, FmaCeilingCountsFlops) {

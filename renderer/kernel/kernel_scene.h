@@ -56,6 +56,15 @@ struct KernelLight {
   double softness = 0;
 };
 
+// The points the primary march evaluated, for the benchmark's replay of them through the DE alone: every
+// active lane of every primary-march DE call, in march order, until `capacity` points (whole packet steps).
+struct MarchRecord {
+  size_t capacity = 0;
+  std::vector<double> x, y, z;  // exact for float and double frames
+  uint64_t iterations = 0;      // the DE iterations of the recorded points
+  bool full() const { return x.size() >= capacity; }
+};
+
 struct KernelSettings {
   double eps_per_t = 1e-3;  // epsilon = max(eps_per_t * t, eps_floor): detail x pixel angle
   double eps_floor = 1e-12;
@@ -70,16 +79,7 @@ struct KernelSettings {
   int shadow_steps = 160;
   bool time_primary_march = false;  // KernelCounters::primary_march_ns (see RenderOptions)
   // The benchmark's record of the primary march (see RenderOptions); written by one thread only.
-  struct MarchRecord* record_primary_march = nullptr;
-};
-
-// The points the primary march evaluated, for the benchmark's replay of them through the DE alone: every
-// active lane of every primary-march DE call, in march order, until `capacity` points (whole packet steps).
-struct MarchRecord {
-  size_t capacity = 0;
-  std::vector<double> x, y, z;  // exact for float and double frames
-  uint64_t iterations = 0;      // the DE iterations of the recorded points
-  bool full() const { return x.size() >= capacity; }
+  MarchRecord* record_primary_march = nullptr;
 };
 
 struct KernelScene {
