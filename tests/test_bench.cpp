@@ -148,6 +148,22 @@ TEST(Bench, LibraryWithoutChildSkipsRss) {
   check_report(j);
   EXPECT_TRUE(j["peak_rss"].is_null());
   EXPECT_EQ(j["targets"].size(), 3u);
+  EXPECT_TRUE(j["march_bound"]["all_points"].get<bool>());
+}
+
+// A march longer than the replay may keep: the replay says it holds only the march's first points.
+TEST(Bench, CappedMarchReplaySaysSo) {
+  BenchOptions o;
+  o.quick = true;
+  o.width = 64;
+  o.height = 36;
+  o.max_march_points = 500;
+  const json j = json::parse(run_benchmark(o).dump());
+  check_report(j);
+  const json& mb = j["march_bound"];
+  EXPECT_FALSE(mb["all_points"].get<bool>());
+  EXPECT_GE(mb["points"].get<double>(), 500);
+  EXPECT_LT(mb["points"].get<double>(), 500 + 64);
 }
 
 // A deep frame of the zoom renders in double: the ceiling, the DE kernel and the march replay follow it.

@@ -175,10 +175,6 @@ class DePoints {
   mutable std::vector<double> d64_;
 };
 
-// The march replay keeps at most this many points (3 doubles each while recorded), so that deep frames,
-// whose march takes ten times the still's steps, stay within a few hundred MB.
-constexpr size_t kMaxMarchPoints = size_t{8} << 20;
-
 Json target_entry(const std::string& name, double value, const std::string& op, double target,
                   const std::string& unit) {
   const bool pass = op == ">=" ? value >= target : value <= target;
@@ -276,12 +272,12 @@ Json run_benchmark(const BenchOptions& opt) {
   }
 
   // The points the primary march evaluates (active lanes of every primary-march DE call, in march order, up
-  // to kMaxMarchPoints), recorded from a one-thread primary-only render. Replayed through the same DE in
+  // to max_march_points), recorded from a one-thread primary-only render. Replayed through the same DE in
   // whole vectors of independent calls with no steps between them, in the loop below: a march of those
   // points does that DE work plus the steps, and must wait for each distance before its next call, so it
   // cannot be faster. That replay's share of the ceiling bounds the target figure on this frame.
   MarchRecord march;
-  march.capacity = opt.quick ? 100000 : kMaxMarchPoints;
+  march.capacity = opt.max_march_points;
   {
     RenderOptions record{1, best};
     record.record_primary_march = &march;
@@ -289,6 +285,7 @@ Json run_benchmark(const BenchOptions& opt) {
   }
   const KernelScene primary_kernel_scene = build_kernel_scene(primary_only);
   const DePoints march_points(march.x, march.y, march.z, double_frame);
+  const bool whole_march = !march.full();
   march.x = march.y = march.z = {};
   auto replay_march = [&] { return march_points.time(best_kernel, primary_kernel_scene); };
 
@@ -333,7 +330,7 @@ Json run_benchmark(const BenchOptions& opt) {
     const double per_s = march.iterations / fastest;
     const double points = static_cast<double>(march_points.size());
     march_bound = {{"points", march_points.size()},
-                   {"all_points", !march.full()},
+                   {"all_points", whole_march},
                    {"iterations", march.iterations},
                    {"iterations_per_point", march.iterations / points},
                    {"ns_per_point", fastest / points * 1e9},
