@@ -6,7 +6,18 @@ file(GLOB BULBFARM_RENDERER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp)
 
-add_library(bulbfarm_renderer STATIC ${BULBFARM_RENDERER_SOURCES})
+# The commit goes into every frame's build fingerprint. A generated source, refreshed at every build and
+# rewritten only when the commit changes (see cmake/GitCommit.cmake).
+set(BULBFARM_GIT_COMMIT_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/git_commit.cpp)
+add_custom_target(bulbfarm_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${BULBFARM_GIT_COMMIT_SOURCE}
+          -P ${PROJECT_SOURCE_DIR}/cmake/GitCommit.cmake
+  BYPRODUCTS ${BULBFARM_GIT_COMMIT_SOURCE}
+  COMMENT "Reading the git commit for the build fingerprint"
+  VERBATIM)
+
+add_library(bulbfarm_renderer STATIC ${BULBFARM_RENDERER_SOURCES} ${BULBFARM_GIT_COMMIT_SOURCE})
+add_dependencies(bulbfarm_renderer bulbfarm_git_commit)
 target_include_directories(bulbfarm_renderer PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bulbfarm_renderer
   PUBLIC nlohmann_json::nlohmann_json hwy::hwy
@@ -14,14 +25,6 @@ target_link_libraries(bulbfarm_renderer
 target_compile_definitions(bulbfarm_renderer PUBLIC
   BULBFARM_VERSION="${PROJECT_VERSION}"
   BULBFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# The commit goes into every frame's build fingerprint (taken at configure time; "unknown" outside git).
-execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD
-  OUTPUT_VARIABLE BULBFARM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_result)
-if(NOT git_result EQUAL 0 OR NOT BULBFARM_GIT_COMMIT)
-  set(BULBFARM_GIT_COMMIT unknown)
-endif()
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/core/build_info.cpp
-  PROPERTIES COMPILE_DEFINITIONS "BULBFARM_GIT_COMMIT=\"${BULBFARM_GIT_COMMIT}\"")
 # The kernels must never compute a float expression in double behind our back (scalar vs SIMD identity).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/render/kernel_dispatch.cpp
   PROPERTIES COMPILE_OPTIONS "-Werror=double-promotion")

@@ -2,6 +2,8 @@
 
 namespace bulbfarm {
 
+extern const char* const kGitCommit;  // git_commit.cpp, generated in the build directory
+
 std::string version() { return BULBFARM_VERSION; }
 
 std::string build_fingerprint(const std::string& simd_target, const std::string& precision) {
@@ -11,7 +13,7 @@ std::string build_fingerprint(const std::string& simd_target, const std::string&
 #elif defined(__GNUC__)
   compiler = "gcc-" + std::to_string(__GNUC__) + "." + std::to_string(__GNUC_MINOR__);
 #endif
-  return "bulbfarm-" + version() + " commit=" BULBFARM_GIT_COMMIT " " + compiler +
+  return "bulbfarm-" + version() + " commit=" + kGitCommit + " " + compiler +
          " fp-contract=off simd=" + simd_target + " precision=" + precision;
 }
 
