@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "renderer/image/image_io.h"
-#include "renderer/kernel/kernel_scene.h"
+#include "renderer/kernel/march_record.h"
 #include "renderer/render/benchmark.h"
 #include "renderer/render/renderer.h"
 #include "renderer/scene/timeline.h"
@@ -79,7 +79,7 @@ void check_report(const json& j, int frame = 0) {
   for (const char* key : {"points", "iterations", "iterations_per_point", "ns_per_point",
                           "iterations_per_s_1_thread", "share_of_ceiling", "replays"})
     expect_positive(mb, key);
-  // A whole march recorded has exactly the iterations the primary march counted.
+  // A whole march recorded has exactly the iterations the primary march counted; a sample, fewer.
   if (mb["all_points"].get<bool>())
     EXPECT_EQ(mb["iterations"], j["primary_only"]["primary_de_iterations"]);
   else
@@ -151,7 +151,7 @@ TEST(Bench, LibraryWithoutChildSkipsRss) {
   EXPECT_TRUE(j["march_bound"]["all_points"].get<bool>());
 }
 
-// A march longer than the replay may keep: the replay says it holds only the march's first points.
+// A march longer than the replay may keep: the replay says it holds a sample of the march.
 TEST(Bench, CappedMarchReplaySaysSo) {
   BenchOptions o;
   o.quick = true;
@@ -162,7 +162,7 @@ TEST(Bench, CappedMarchReplaySaysSo) {
   check_report(j);
   const json& mb = j["march_bound"];
   EXPECT_FALSE(mb["all_points"].get<bool>());
-  EXPECT_GE(mb["points"].get<double>(), 500);
+  EXPECT_GE(mb["points"].get<double>(), 200);
   EXPECT_LT(mb["points"].get<double>(), 500 + 64);
 }
 
@@ -190,8 +190,8 @@ TEST(Bench, BadSceneIsBadInput) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
 }
 
-// The march replay's record: every point of the primary march with its iterations, or a prefix of it when
-// capped; recording never changes a pixel, and needs one thread.
+// The march replay's record: every point of the primary march with its iterations, or an even sample of
+// whole steps when capped; recording never changes a pixel, and needs one thread.
 TEST(Bench, MarchRecordKeepsPixelsAndCountsIterations) {
   Scene s = Timeline::load(std::string(BULBFARM_SOURCE_DIR) + "/timelines/still.json").evaluate(0);
   s.output.width = 64;
@@ -205,19 +205,29 @@ TEST(Bench, MarchRecordKeepsPixelsAndCountsIterations) {
   RenderOptions record{1};
   record.record_primary_march = &all;
   EXPECT_EQ(film_pixel_hash(render_frame(s, 0, record)), plain);
-  EXPECT_EQ(all.iterations, plain_stats.primary_de_iterations);
-  ASSERT_GT(all.x.size(), 64u * 36u);  // a march takes several steps per ray that enters the bound
+  EXPECT_EQ(all.stride, 1u);
+  EXPECT_EQ(all.iterations(), plain_stats.primary_de_iterations);
+  ASSERT_GT(all.x.size(), 4000u);  // a march takes several steps per ray that enters the bound
   EXPECT_EQ(all.y.size(), all.x.size());
   EXPECT_EQ(all.z.size(), all.x.size());
 
-  MarchRecord prefix;
-  prefix.capacity = 1000;
-  record.record_primary_march = &prefix;
+  MarchRecord sample;
+  sample.capacity = 1000;
+  record.record_primary_march = &sample;
   EXPECT_EQ(film_pixel_hash(render_frame(s, 0, record)), plain);
-  EXPECT_GE(prefix.x.size(), 1000u);
-  EXPECT_LT(prefix.x.size(), 1000u + 64u);  // stops after the packet step that fills it
-  EXPECT_LT(prefix.iterations, all.iterations);
-  for (size_t i = 0; i < prefix.x.size(); ++i) ASSERT_EQ(prefix.x[i], all.x[i]) << i;  // the same march order
+  EXPECT_GT(sample.stride, 1u);
+  EXPECT_GE(sample.x.size(), 400u);  // about half to all of the capacity, plus at most one step
+  EXPECT_LT(sample.x.size(), 1000u + 64u);
+  EXPECT_LT(sample.iterations(), all.iterations());
+  // The same march order, and spread over all of it: the first point is the march's first, the last one
+  // comes from its last stride of steps.
+  EXPECT_EQ(sample.x.front(), all.x.front());
+  size_t last = all.x.size();
+  while (last-- > 0)
+    if (all.x[last] == sample.x.back() && all.y[last] == sample.y.back() && all.z[last] == sample.z.back())
+      break;
+  ASSERT_LT(last, all.x.size());
+  EXPECT_GT(last, all.x.size() * 3 / 4);
 
   record.threads = 2;
   EXPECT_THROW(render_frame(s, 0, record), Error);

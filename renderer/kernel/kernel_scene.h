@@ -56,14 +56,7 @@ struct KernelLight {
   double softness = 0;
 };
 
-// The points the primary march evaluated, for the benchmark's replay of them through the DE alone: every
-// active lane of every primary-march DE call, in march order, until `capacity` points (whole packet steps).
-struct MarchRecord {
-  size_t capacity = 0;
-  std::vector<double> x, y, z;  // exact for float and double frames
-  uint64_t iterations = 0;      // the DE iterations of the recorded points
-  bool full() const { return x.size() >= capacity; }
-};
+struct MarchRecord;  // renderer/kernel/march_record.h
 
 struct KernelSettings {
   double eps_per_t = 1e-3;  // epsilon = max(eps_per_t * t, eps_floor): detail x pixel angle

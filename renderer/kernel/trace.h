@@ -10,9 +10,9 @@
 #endif
 
 #include <chrono>
-#include <vector>
 
 #include "renderer/kernel/kernel_scene.h"
+#include "renderer/kernel/march_record.h"
 #include "renderer/kernel/scene_de.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -168,10 +168,10 @@ struct Tracer {
       for (int j = 0; j < n; ++j) {
         if (all(m[j].done)) continue;
         MarchRecord* record = scene.settings.record_primary_march;
-        const bool recorded = record && !record->full();
+        const bool recorded = record && record->wants_step();
         if (recorded) record_points(m[j], *record);
         march_step(m[j]);
-        if (recorded) record->iterations += lane_sum(last_iterations);
+        if (recorded) record->end_step(lane_sum(last_iterations));
         stepped = true;
       }
       if (!stepped) break;

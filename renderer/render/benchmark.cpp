@@ -17,10 +17,12 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "renderer/core/build_info.h"
 #include "renderer/core/error.h"
 #include "renderer/image/image_io.h"
+#include "renderer/kernel/march_record.h"
 #include "renderer/render/kernels.h"
 #include "renderer/render/renderer.h"
 #include "renderer/scene/timeline.h"
@@ -145,15 +147,19 @@ std::string shown(double v, const std::string& unit) {
 // Points for timing the DE alone, in the precision of the frame being measured.
 class DePoints {
  public:
-  DePoints(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
-           bool double_precision)
+  // Takes the coordinates over: a double frame keeps them, a float frame converts them and lets them go.
+  DePoints(std::vector<double> x, std::vector<double> y, std::vector<double> z, bool double_precision)
       : double_(double_precision) {
     if (double_) {
-      x64_ = x, y64_ = y, z64_ = z;
       d64_.resize(x.size());
+      x64_ = std::move(x);
+      y64_ = std::move(y);
+      z64_ = std::move(z);
     } else {
-      x32_.assign(x.begin(), x.end()), y32_.assign(y.begin(), y.end()), z32_.assign(z.begin(), z.end());
       d32_.resize(x.size());
+      x32_.assign(x.begin(), x.end());
+      y32_.assign(y.begin(), y.end());
+      z32_.assign(z.begin(), z.end());
     }
   }
   size_t size() const { return double_ ? x64_.size() : x32_.size(); }
@@ -271,22 +277,24 @@ Json run_benchmark(const BenchOptions& opt) {
     if (!opt.quick) render_once(scene, frame, best, all_threads);
   }
 
-  // The points the primary march evaluates (active lanes of every primary-march DE call, in march order, up
-  // to max_march_points), recorded from a one-thread primary-only render. Replayed through the same DE in
-  // whole vectors of independent calls with no steps between them, in the loop below: a march of those
-  // points does that DE work plus the steps, and must wait for each distance before its next call, so it
-  // cannot be faster. That replay's share of the ceiling bounds the target figure on this frame.
+  // The points the primary march evaluates (active lanes of its DE calls in march order: all of them, or an
+  // even sample of whole calls when there are more than max_march_points), recorded from a one-thread
+  // primary-only render. Replayed through the same DE in whole vectors of independent calls with no steps
+  // between them, in the loop below. A march of those points does that DE work plus the steps, and must
+  // wait for each distance before its next call: in practice it cannot be faster, so that replay's share
+  // of the ceiling bounds what this march reaches on this frame.
   MarchRecord march;
   march.capacity = opt.max_march_points;
+  for (auto* v : {&march.x, &march.y, &march.z}) v->reserve(march.capacity + 64);  // + one packet step
   {
     RenderOptions record{1, best};
     record.record_primary_march = &march;
     render_frame(primary_only, frame, record);
   }
   const KernelScene primary_kernel_scene = build_kernel_scene(primary_only);
-  const DePoints march_points(march.x, march.y, march.z, double_frame);
-  const bool whole_march = !march.full();
-  march.x = march.y = march.z = {};
+  const bool whole_march = march.stride == 1;
+  const uint64_t march_iterations = march.iterations();
+  const DePoints march_points(std::move(march.x), std::move(march.y), std::move(march.z), double_frame);
   auto replay_march = [&] { return march_points.time(best_kernel, primary_kernel_scene); };
 
   // 1. Full shading and primary-only at all threads, with both ceilings and the march replay, alternated.
@@ -327,12 +335,12 @@ Json run_benchmark(const BenchOptions& opt) {
   if (!replay_s.empty()) {
     // The fastest replay, not the median: this is a bound, so its best case is the one that counts.
     const double fastest = *std::min_element(replay_s.begin(), replay_s.end());
-    const double per_s = march.iterations / fastest;
+    const double per_s = march_iterations / fastest;
     const double points = static_cast<double>(march_points.size());
     march_bound = {{"points", march_points.size()},
                    {"all_points", whole_march},
-                   {"iterations", march.iterations},
-                   {"iterations_per_point", march.iterations / points},
+                   {"iterations", march_iterations},
+                   {"iterations_per_point", march_iterations / points},
                    {"ns_per_point", fastest / points * 1e9},
                    {"replays", replay_s.size()},
                    {"iterations_per_s_1_thread", per_s},
@@ -526,9 +534,9 @@ std::string format_benchmark(const Json& j) {
   const Json& mb = j["march_bound"];
   if (!mb.is_null())
     add("DE alone on the primary march's own points (%.3g points%s, %.2f iterations each, dense vectors, "
-        "independent calls, 1 thread): %.2f ns per point, %.3g iterations/s = %.1f%% of ceiling, the most "
-        "marching this frame can reach\n",
-        mb["points"].get<double>(), mb["all_points"].get<bool>() ? "" : " (the march's first)",
+        "independent calls, 1 thread): %.2f ns per point, %.3g iterations/s = %.1f%% of ceiling: in "
+        "practice the most this march can reach on this frame\n",
+        mb["points"].get<double>(), mb["all_points"].get<bool>() ? "" : " sampled evenly from the march",
         mb["iterations_per_point"].get<double>(), mb["ns_per_point"].get<double>(),
         mb["iterations_per_s_1_thread"].get<double>(), 100 * mb["share_of_ceiling"].get<double>());
   const Json& ts = j["thread_scaling"];

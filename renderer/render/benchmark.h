@@ -67,8 +67,8 @@ struct BenchOptions {
   int repetitions = 3;        // per configuration (median); quick forces 1
   std::string render_exe;     // bulbfarm binary run as the peak-RSS child; empty: the figure is skipped
   int rss_width = 1920, rss_height = 1080;
-  // The march replay keeps at most this many points (3 doubles each while recorded), so that deep frames,
-  // whose march takes several times the still's 6.3 million points, stay within a few hundred MB.
+  // The march replay samples whole DE calls evenly once the march has more points than this (3 doubles
+  // each, plus one call's): a zoom frame's march is several times the still's 6.3 million points.
   size_t max_march_points = size_t{8} << 20;
   std::function<void(const std::string&)> progress;  // one line per step, for a terminal; may be empty
 };
