@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <regex>
 #include <string>
 
 #include "tests/support/test_support.h"
@@ -108,6 +109,13 @@ TEST(Cli, SimdChoiceIsValidatedAndRecorded) {
                quote(dir.file("s.png")));
   EXPECT_EQ(scalar.exit_code, 0) << scalar.err;
   EXPECT_NE(scalar.out.find("[scalar, float]"), std::string::npos) << scalar.out;
+}
+
+// The build fingerprint names the commit (generated at build time by cmake/GitCommit.cmake).
+TEST(Cli, VersionNamesTheCommit) {
+  const CommandResult version = bulbfarm("--version");
+  ASSERT_EQ(version.exit_code, 0);
+  EXPECT_TRUE(std::regex_search(version.out, std::regex("commit=([0-9a-f]{12}|unknown) "))) << version.out;
 }
 
 TEST(Cli, CheckSummarisesAValidScene) {

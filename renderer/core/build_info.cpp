@@ -2,8 +2,6 @@
 
 namespace bulbfarm {
 
-extern const char* const kGitCommit;  // git_commit.cpp, generated in the build directory
-
 std::string version() { return BULBFARM_VERSION; }
 
 std::string build_fingerprint(const std::string& simd_target, const std::string& precision) {
