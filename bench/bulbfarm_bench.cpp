@@ -14,8 +14,7 @@ namespace {
 
 const char* kUsage =
     "usage: bulbfarm_bench [--json] [--quick] [--scene FILE] [--frame N] [--width W --height H]\n"
-    "                      [--repetitions N]\n"
-    "                      [--bulbfarm PATH] [--no-rss]\n";
+    "                      [--repetitions N] [--bulbfarm PATH] [--no-rss]\n";
 
 int to_int(const std::string& flag, const char* value, long lowest = 1, long highest = 16384) {
   char* end = nullptr;
