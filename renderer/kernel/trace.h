@@ -51,8 +51,6 @@ struct Tracer {
     return s;
   }
   HWY_NOINLINE DeSample<F> de(const Vec3<F>& p, M active) { return de_inline(p, active); }
-  // Iterations are summed per lane in a vector (exact: far below 2^24 per packet) and moved into the
-  // integer counters once per phase, not once per DE call.
   static HWY_INLINE uint64_t lane_sum(F v) {  // of integer-valued lanes
     T lanes[kLanes];
     LaneTraits<F>::store(v, lanes);
@@ -60,6 +58,8 @@ struct Tracer {
     for (size_t i = 0; i < kLanes; ++i) sum += static_cast<uint64_t>(lanes[i]);
     return sum;
   }
+  // Iterations are summed per lane in a vector (exact: far below 2^24 per packet) and moved into the
+  // integer counters once per phase, not once per DE call.
   HWY_INLINE void flush_iterations() {
     counters.de_iterations += lane_sum(iterations_pending);
     iterations_pending = k(0);
@@ -163,11 +163,11 @@ struct Tracer {
   }
   // march() for n packets at once, stepped in turn; each gets exactly what march() alone would give.
   HWY_NOINLINE void march_together(Marcher* m, int n, int max_steps) {
+    MarchRecord* const record = scene.settings.record_primary_march;
     for (int i = 0; i < max_steps; ++i) {
       bool stepped = false;
       for (int j = 0; j < n; ++j) {
         if (all(m[j].done)) continue;
-        MarchRecord* record = scene.settings.record_primary_march;
         const bool recorded = record && record->wants_step();
         if (recorded) record_points(m[j], *record);
         march_step(m[j]);

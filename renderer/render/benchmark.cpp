@@ -395,7 +395,7 @@ Json run_benchmark(const BenchOptions& opt) {
       y[i] = 0.5 * rho * std::sin(phi);
       z[i] = 0.5 * zz;
     }
-    const DePoints points(x, y, z, double_frame);
+    const DePoints points(std::move(x), std::move(y), std::move(z), double_frame);
     std::vector<double> seconds;
     for (int r = 0; r < std::max(3, reps); ++r) seconds.push_back(points.time(best_kernel, ks));
     const double per_s = n * kIterations / median(seconds);

@@ -13,7 +13,7 @@
 
 namespace bulbfarm {
 
-struct MarchRecord;  // renderer/kernel/kernel_scene.h
+struct MarchRecord;  // renderer/kernel/march_record.h
 
 struct RenderOptions {
   RenderOptions() = default;
