@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   bulbfarm::cli::add_render_commands(app);
   bulbfarm::cli::add_farm_commands(app);
   bulbfarm::cli::add_bench_commands(app);
+  bulbfarm::cli::add_zoom_commands(app);
 
   try {
     app.parse(argc, argv);

@@ -4,7 +4,8 @@ file(GLOB BULBFARM_RENDERER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/zoom/*.cpp)
 
 # The commit goes into every frame's build fingerprint. A generated source, refreshed at every build and
 # rewritten only when the commit changes (see cmake/GitCommit.cmake).

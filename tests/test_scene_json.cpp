@@ -83,10 +83,14 @@ TEST(SceneJson, MinimalSceneTakesEveryDefault) {
   EXPECT_EQ(o.transform.scale, 1);
   EXPECT_EQ(o.material.color, Material{}.color);
   EXPECT_TRUE(o.material.palette.empty());
-  // No "lights" key: one default key light.
-  ASSERT_EQ(s.lights.size(), 1u);
+  // No "lights" key: a key light that follows the camera, with shadows, and a sky fill.
+  ASSERT_EQ(s.lights.size(), 2u);
   EXPECT_EQ(s.lights[0].type, LightType::kDirectional);
-  EXPECT_EQ(s.lights[0].direction, Light{}.direction);
+  EXPECT_EQ(s.lights[0].space, LightSpace::kCamera);
+  EXPECT_TRUE(s.lights[0].shadows);
+  EXPECT_EQ(s.lights[1].type, LightType::kSky);
+  EXPECT_FALSE(s.render.shadow_reach);
+  EXPECT_EQ(s.camera.exposure, 0);
   EXPECT_EQ(s.fog.density, 0);
   EXPECT_EQ(s.render.max_steps, defaults.render.max_steps);
   EXPECT_EQ(s.render.precision, Precision::kAuto);
@@ -137,12 +141,12 @@ TEST(SceneJson, FullSceneReadsEveryField) {
   EXPECT_EQ(r.detail, 2);
   EXPECT_EQ(r.epsilon_floor, 1e-9);
   EXPECT_EQ(r.max_steps, 500);
-  EXPECT_EQ(r.max_distance, 50);
+  EXPECT_EQ(r.max_distance, Length::world(50));
   EXPECT_EQ(r.refine_steps, 8);
   EXPECT_EQ(r.relaxation, 1.3);
   EXPECT_EQ(r.normal_offset, 0.25);
   EXPECT_EQ(r.ao_samples, 0);
-  EXPECT_EQ(r.ao_radius, 0.05);
+  EXPECT_EQ(r.ao_radius, Length::hit(0.05));  // a bare number: a fraction of the hit distance
   EXPECT_EQ(r.ao_strength, 0.5);
   EXPECT_EQ(r.ambient, (Vec3d{0.2, 0.2, 0.2}));
   EXPECT_EQ(r.shadow_steps, 100);

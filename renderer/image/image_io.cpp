@@ -491,24 +491,59 @@ void write_exr(const Film& film, const FrameMetadata& meta, const std::string& p
   });
 }
 
-void write_png(const Film& film, const DisplayOptions& display, const std::string& path) {
-  check_film(film);
-  const std::string config_path = ocio_config_path();
-  const OCIO::ConstConfigRcPtr config = load_config(config_path);
-  const ResolvedDisplay target = resolve_display(*config, display, config_path);
+namespace {
 
+// scene_linear -> the display and view asked for, on the CPU.
+struct DisplayProcessor {
+  std::string config_path;
+  ResolvedDisplay target;
   OCIO::ConstCPUProcessorRcPtr cpu;
+};
+
+DisplayProcessor display_processor(const DisplayOptions& display) {
+  DisplayProcessor p;
+  p.config_path = ocio_config_path();
+  const OCIO::ConstConfigRcPtr config = load_config(p.config_path);
+  p.target = resolve_display(*config, display, p.config_path);
   try {
     auto transform = OCIO::DisplayViewTransform::Create();
     transform->setSrc(OCIO::ROLE_SCENE_LINEAR);
-    transform->setDisplay(target.display.c_str());
-    transform->setView(target.view.c_str());
-    cpu = config->getProcessor(transform)->getDefaultCPUProcessor();
+    transform->setDisplay(p.target.display.c_str());
+    transform->setView(p.target.view.c_str());
+    p.cpu = config->getProcessor(transform)->getDefaultCPUProcessor();
   } catch (const OCIO::Exception& e) {
-    throw failure("OCIO config " + config_path + " cannot convert scene_linear to display '" +
-                      target.display + "' view '" + target.view + "': " + e.what(),
-                  config_hint(config_path));
+    throw failure("OCIO config " + p.config_path + " cannot convert scene_linear to display '" +
+                      p.target.display + "' view '" + p.target.view + "': " + e.what(),
+                  config_hint(p.config_path));
   }
+  return p;
+}
+
+}  // namespace
+
+std::vector<float> display_rgb(const Film& film, const DisplayOptions& display) {
+  check_film(film);
+  const DisplayProcessor p = display_processor(display);
+  const size_t n = static_cast<size_t>(film.width) * film.height;
+  std::vector<float> rgb(n * 3);
+  for (size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) rgb[i * 3 + c] = film.planes[c][i];
+  OCIO::PackedImageDesc desc(rgb.data(), film.width, film.height, 3);
+  try {
+    p.cpu->apply(desc);
+  } catch (const OCIO::Exception& e) {
+    throw failure(std::string("OCIO could not convert the pixels: ") + e.what(), config_hint(p.config_path));
+  }
+  for (float& v : rgb) v = std::clamp(v, 0.0f, 1.0f);
+  return rgb;
+}
+
+void write_png(const Film& film, const DisplayOptions& display, const std::string& path) {
+  check_film(film);
+  const DisplayProcessor processor = display_processor(display);
+  const std::string& config_path = processor.config_path;
+  const ResolvedDisplay& target = processor.target;
+  const OCIO::ConstCPUProcessorRcPtr& cpu = processor.cpu;
 
   // libpng copies the text into its own structures; png_text's fields are not const-qualified.
   std::string keys[2] = {"bulbfarm:display", "bulbfarm:view"};

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "renderer/render/film.h"
 
@@ -33,6 +34,10 @@ void write_exr(const Film& film, const FrameMetadata& meta, const std::string& p
 // PNG, 8-bit sRGB-encoded RGBA via OCIO (scene-linear -> display/view), tagged sRGB. Unknown display or
 // view: Error(kBadInput) listing the available ones; missing or broken OCIO config: Error(kFailure).
 void write_png(const Film& film, const DisplayOptions& display, const std::string& path);
+
+// The film as write_png shows it (over black, opaque), before 8-bit rounding: display-encoded R, G, B in
+// [0, 1], interleaved, rows top to bottom. For measuring what a frame looks like (renderer/image/look.h).
+std::vector<float> display_rgb(const Film& film, const DisplayOptions& display = {});
 
 // Writes whichever the extension says (.exr or .png); anything else is bad input.
 void write_image(const Film& film, const FrameMetadata& meta, const DisplayOptions& display,

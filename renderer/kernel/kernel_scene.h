@@ -62,14 +62,17 @@ struct KernelSettings {
   double eps_per_t = 1e-3;  // epsilon = max(eps_per_t * t, eps_floor): detail x pixel angle
   double eps_floor = 1e-12;
   int max_steps = 300;
-  double max_distance = 100;
+  double max_distance = 100;  // world units (scene.h's Lengths are resolved by build_kernel_scene)
   int refine_steps = 4;
   double relaxation = 1;
   double normal_offset = 0.5;
   int ao_samples = 5;
-  double ao_radius = 0.02;
+  // AO reach and shadow reach at a hit t: world + per_t * t (a Length's units resolved for this frame).
+  double ao_world = 0, ao_per_t = 0.02;
   double ao_strength = 1;
   int shadow_steps = 160;
+  double shadow_world = 1e30, shadow_per_t = 0;  // unset: the scene's bounds end every shadow ray first
+  double view_distance = 1;  // the scene DE at the camera, what relative lengths are multiples of
   bool time_primary_march = false;  // KernelCounters::primary_march_ns (see RenderOptions)
   // The benchmark's record of the primary march (see RenderOptions); written by one thread only.
   MarchRecord* record_primary_march = nullptr;

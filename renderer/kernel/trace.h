@@ -288,7 +288,7 @@ struct Tracer {
       // [0, 1], so a DE that overestimates (the paper's white splotches) cannot brighten.
       if (set.ao_samples > 0) {
         F occlusion = k(0), weight_sum = k(0), w = k(1);
-        const F reach = m.t * k(set.ao_radius);
+        const F reach = m.t * k(set.ao_per_t) + k(set.ao_world);
         for (int i = 1; i <= set.ao_samples; ++i) {
           const F hi = reach * k(static_cast<double>(i) / set.ao_samples) + eps_hit;
           const F di = de(along(p, n, hi), hit).d;
@@ -301,6 +301,7 @@ struct Tracer {
 
       // Shadow rays: march from just above the surface toward each light.
       const Vec3<F> start = along(p, n, eps_hit * k(2));
+      const F shadow_reach = m.t * k(set.shadow_per_t) + k(set.shadow_world);
       for (size_t li = 0; li < scene.lights.size() && li < static_cast<size_t>(kMaxLights); ++li) {
         const KernelLight& light = scene.lights[li];
         if (!light.shadows) continue;
@@ -318,7 +319,7 @@ struct Tracer {
         }
         F s_enter, s_exit;
         interval(start, to, &s_enter, &s_exit);
-        s_exit = min(s_exit, t_light);
+        s_exit = min(min(s_exit, t_light), shadow_reach);
         F v;
         if (light.softness > 0) {
           v = soft_visibility(start, to, s_enter, s_exit, hit, light.softness, eps_hit);

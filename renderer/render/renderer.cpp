@@ -23,6 +23,9 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kTile = 16;  // tile edge in pixels; rays are batched per tile
 constexpr int kBlock = 4;  // 4x4 pixel blocks: one AVX-512 float vector, two AVX2, four SSE4
+// cast_ray's epsilon per unit of distance: near double precision's relative resolution, so that a zoom
+// down to 1e-12 of its start distance still aims at the surface.
+constexpr double kCastEpsilonPerT = 1e-13;
 
 // ---- small double vector helpers (scene side, not the kernel) ----
 Vec3d add(Vec3d a, Vec3d b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
@@ -172,6 +175,50 @@ struct SceneBuilder {
   }
 };
 
+// The camera's axes: forward into the view, right, and up (orthonormal).
+struct CameraBasis {
+  Vec3d forward, right, up;
+};
+CameraBasis camera_basis(const Camera& cam) {
+  CameraBasis b;
+  b.forward = normalize(sub(cam.target, cam.position));
+  b.right = normalize(cross(b.forward, cam.up));
+  b.up = cross(b.right, b.forward);
+  return b;
+}
+
+double pixel_angle_of(const Scene& scene) {
+  return 2 * std::tan(scene.camera.fov * kPi / 360) / scene.output.height;
+}
+
+// A Length of scene.h for this frame: world + per_t * (the shading point's hit distance).
+struct ResolvedLength {
+  double world = 0, per_t = 0;
+};
+ResolvedLength resolve(const Length& l, double view_distance, double pixel_angle) {
+  switch (l.unit) {
+    case Length::Unit::kWorld:
+      return {l.value, 0};
+    case Length::Unit::kRelative:
+      return {l.value * view_distance, 0};
+    case Length::Unit::kPixels:
+      return {0, l.value * pixel_angle};
+    case Length::Unit::kHit:
+      return {0, l.value};
+  }
+  return {l.value, 0};
+}
+// Per-frame fields take only world and relative lengths (scene_json.cpp refuses the others).
+double resolve_world(const Length& l, double view_distance) { return resolve(l, view_distance, 0).world; }
+
+// The view distance that relative lengths multiply (scene.h: Length): the scene DE at the camera, in
+// double on the scalar path, so that every SIMD path and thread count of the frame agrees on it.
+double measure_view_distance(const KernelScene& ks, const Vec3d& eye) {
+  double d = 0;
+  kernel_entries().back().de_f64(ks, &eye.x, &eye.y, &eye.z, 1, &d);
+  return std::max(std::abs(d), ks.settings.eps_floor);
+}
+
 }  // namespace
 
 KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>* materials) {
@@ -180,31 +227,45 @@ KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>*
   std::vector<const Material*> local;
   SceneBuilder builder{ks_out, materials ? *materials : local};
   for (const Object& obj : scene.objects) ks_out.bounds.push_back(builder.emit(obj, Similarity{}, 0));
-  const double pixel_angle = 2 * std::tan(scene.camera.fov * kPi / 360) / scene.output.height;
+  const double pixel_angle = pixel_angle_of(scene);
   const RenderSettings& rs = scene.render;
   KernelSettings& ks = ks_out.settings;
   ks.eps_per_t = rs.detail * pixel_angle;
   ks.eps_floor = rs.epsilon_floor;
+  const double view = measure_view_distance(ks_out, scene.camera.position);
+  ks.view_distance = view;
   ks.max_steps = rs.max_steps;
-  ks.max_distance = rs.max_distance;
+  ks.max_distance = resolve_world(rs.max_distance, view);
   ks.refine_steps = rs.refine_steps;
   ks.relaxation = rs.relaxation;
   ks.normal_offset = rs.normal_offset;
   ks.ao_samples = rs.ao_samples;
-  ks.ao_radius = rs.ao_radius;
+  const ResolvedLength ao = resolve(rs.ao_radius, view, pixel_angle);
+  ks.ao_world = ao.world;
+  ks.ao_per_t = ao.per_t;
   ks.ao_strength = rs.ao_strength;
   ks.shadow_steps = rs.shadow_steps;
+  if (rs.shadow_reach) {
+    const ResolvedLength reach = resolve(*rs.shadow_reach, view, pixel_angle);
+    ks.shadow_world = reach.world;
+    ks.shadow_per_t = reach.per_t;
+  }
+  const CameraBasis camera = camera_basis(scene.camera);
   for (const Light& l : scene.lights) {
     KernelLight kl;
     kl.directional = l.type == LightType::kDirectional;
-    const Vec3d to = normalize(mul(l.direction, -1));
+    const Vec3d travel = l.space == LightSpace::kCamera
+                             ? add(add(mul(camera.right, l.direction.x), mul(camera.up, l.direction.y)),
+                                   mul(camera.forward, l.direction.z))
+                             : l.direction;
+    const Vec3d to = normalize(mul(travel, -1));
     kl.to_light[0] = to.x;
     kl.to_light[1] = to.y;
     kl.to_light[2] = to.z;
     kl.position[0] = l.position.x;
     kl.position[1] = l.position.y;
     kl.position[2] = l.position.z;
-    kl.shadows = l.shadows;
+    kl.shadows = l.shadows && l.type != LightType::kSky;
     kl.softness = l.softness;
     ks_out.lights.push_back(kl);
   }
@@ -219,7 +280,10 @@ namespace {
 struct Frame {
   KernelScene kernel;
   std::vector<const Material*> materials;
-  std::vector<Vec3d> to_light;  // directional lights: unit vector toward the light
+  std::vector<Vec3d> to_light;       // directional lights: unit vector toward the light (world)
+  std::vector<double> falloff_r2;    // point lights: falloff_distance^2 (world)
+  double fog_density = 0;            // per world unit
+  double gain = 1;                   // 2^exposure
   Vec3d eye, forward, right, up;
   double tan_half_fov = 0, aspect = 1;
   bool use_double = false;
@@ -228,12 +292,21 @@ struct Frame {
 Frame build_frame(const Scene& scene) {
   Frame f;
   f.kernel = build_kernel_scene(scene, &f.materials);
-  for (const Light& l : scene.lights) f.to_light.push_back(normalize(mul(l.direction, -1)));
+  const double view = f.kernel.settings.view_distance;
+  for (const KernelLight& l : f.kernel.lights)
+    f.to_light.push_back({l.to_light[0], l.to_light[1], l.to_light[2]});
+  for (const Light& l : scene.lights) {
+    const double r0 = resolve_world(l.falloff_distance, view);
+    f.falloff_r2.push_back(r0 * r0);
+  }
+  f.fog_density = scene.fog.distance ? 1 / resolve_world(*scene.fog.distance, view) : scene.fog.density;
+  f.gain = std::exp2(scene.camera.exposure);
   const Camera& cam = scene.camera;
   f.eye = cam.position;
-  f.forward = normalize(sub(cam.target, cam.position));
-  f.right = normalize(cross(f.forward, cam.up));
-  f.up = cross(f.right, f.forward);
+  const CameraBasis basis = camera_basis(cam);
+  f.forward = basis.forward;
+  f.right = basis.right;
+  f.up = basis.up;
   f.tan_half_fov = std::tan(cam.fov * kPi / 360);
   f.aspect = static_cast<double>(scene.output.width) / scene.output.height;
 
@@ -247,6 +320,13 @@ Frame build_frame(const Scene& scene) {
   const bool float_ok = eps_at_focus > 64 * std::numeric_limits<float>::epsilon() * coord;
   f.use_double = rs.precision == Precision::kDouble || (rs.precision == Precision::kAuto && !float_ok);
   return f;
+}
+
+// The primary ray through the point (u, v) of the image, in [0, 1] from the top left corner.
+Vec3d ray_direction(const Frame& f, double u, double v) {
+  const double x = (2 * u - 1) * f.tan_half_fov * f.aspect;
+  const double y = (1 - 2 * v) * f.tan_half_fov;
+  return normalize(add(f.forward, add(mul(f.right, x), mul(f.up, y))));
 }
 
 // Deterministic per-sample random numbers: a hash of (frame, pixel, sample), never global state.
@@ -284,11 +364,15 @@ struct Sample {
   double alpha;
 };
 
-template <class T>
-Sample compose(const Scene& scene, const Frame& f, const GBuffer<T>& g, size_t i, Vec3d dir) {
+// The background gradient seen in direction dir (bottom to top along world y).
+Vec3d background(const Scene& scene, Vec3d dir) {
   const double v = 0.5 * (dir.y + 1);
-  const Vec3d sky = add(mul(scene.background.bottom, 1 - v), mul(scene.background.top, v));
-  if (g.hit[i] == T(0)) return {sky, 0};
+  return add(mul(scene.background.bottom, 1 - v), mul(scene.background.top, v));
+}
+
+template <class T>
+Sample compose_linear(const Scene& scene, const Frame& f, const GBuffer<T>& g, size_t i, Vec3d dir) {
+  if (g.hit[i] == T(0)) return {background(scene, dir), 0};
   const double t = g.t[i];
   const Vec3d p = add(f.eye, mul(dir, t));
   const Vec3d n{g.nx[i], g.ny[i], g.nz[i]};
@@ -298,6 +382,11 @@ Sample compose(const Scene& scene, const Frame& f, const GBuffer<T>& g, size_t i
   Vec3d c = mul(hadamard(scene.render.ambient, albedo), g.ao[i]);
   for (size_t li = 0; li < scene.lights.size(); ++li) {
     const Light& light = scene.lights[li];
+    if (light.type == LightType::kSky) {  // diffuse only, from the background the normal faces
+      const Vec3d sky = hadamard(mul(light.color, light.intensity * g.ao[i]), background(scene, n));
+      c = add(c, hadamard(sky, mul(albedo, m.diffuse)));
+      continue;
+    }
     Vec3d l;
     double falloff = 1;
     if (light.type == LightType::kDirectional) {
@@ -306,7 +395,7 @@ Sample compose(const Scene& scene, const Frame& f, const GBuffer<T>& g, size_t i
       const Vec3d delta = sub(light.position, p);
       const double dist2 = std::max(dot(delta, delta), 1e-30);
       l = mul(delta, 1 / std::sqrt(dist2));
-      falloff = 1 / dist2;
+      falloff = f.falloff_r2[li] / dist2;
     }
     const double ndotl = dot(n, l);
     if (ndotl <= 0) continue;
@@ -316,11 +405,17 @@ Sample compose(const Scene& scene, const Frame& f, const GBuffer<T>& g, size_t i
     const double spec = m.ks * std::pow(std::max(dot(n, h), 0.0), m.shininess);
     c = add(c, hadamard(radiance, add(mul(albedo, m.diffuse * ndotl), Vec3d{spec, spec, spec})));
   }
-  if (scene.fog.density > 0) {
-    const double keep = std::exp(-scene.fog.density * t);
+  if (f.fog_density > 0) {
+    const double keep = std::exp(-f.fog_density * t);
     c = add(mul(c, keep), mul(scene.fog.color, 1 - keep));
   }
   return {c, 1};
+}
+
+template <class T>
+Sample compose(const Scene& scene, const Frame& f, const GBuffer<T>& g, size_t i, Vec3d dir) {
+  const Sample s = compose_linear(scene, f, g, i, dir);
+  return {mul(s.rgb, f.gain), s.alpha};
 }
 
 // Per-thread buffers, reused from tile to tile (a tile's contents never depend on what was there before).
@@ -359,9 +454,7 @@ void render_tile(const Scene& scene, const Frame& f, const KernelEntry& k, int f
         jx = tent(unit(static_cast<uint32_t>(hsh)));
         jy = tent(unit(static_cast<uint32_t>(hsh >> 32)));
       }
-      const double u = (2 * (x + 0.5 + jx) / w - 1) * f.tan_half_fov * f.aspect;
-      const double v = (1 - 2 * (y + 0.5 + jy) / h) * f.tan_half_fov;
-      const Vec3d d = normalize(add(f.forward, add(mul(f.right, u), mul(f.up, v))));
+      const Vec3d d = ray_direction(f, (x + 0.5 + jx) / w, (y + 0.5 + jy) / h);
       const size_t j = s * np + i;
       dirs[j] = d;
       rays.ox[j] = static_cast<T>(f.eye.x);
@@ -419,6 +512,39 @@ std::string best_simd_target() { return kernel_entries().front().name; }
 
 bool renders_in_double(const Scene& scene) { return build_frame(scene).use_double; }
 
+double view_distance(const Scene& scene) { return build_kernel_scene(scene).settings.view_distance; }
+
+Vec3d pixel_direction(const Scene& scene, double x, double y) {
+  return ray_direction(build_frame(scene), x / scene.output.width, y / scene.output.height);
+}
+
+std::optional<double> cast_ray(const Scene& scene, const Vec3d& origin, const Vec3d& dir) {
+  KernelScene ks = build_kernel_scene(scene);
+  // Onto the surface itself, not the frame's epsilon surface a pixel footprint before it: a zoom aims at
+  // this point from distances far below the footprint of the frame it was picked in.
+  ks.settings.eps_per_t = kCastEpsilonPerT;
+  ks.settings.eps_floor = std::min(ks.settings.eps_floor, kCastEpsilonPerT);
+  ks.settings.max_steps = 100000;
+  ks.settings.relaxation = 1;
+  ks.settings.ao_samples = 0;
+  ks.lights.clear();
+  RayBatch<double> ray;
+  ray.resize(1);
+  ray.ox[0] = origin.x;
+  ray.oy[0] = origin.y;
+  ray.oz[0] = origin.z;
+  const Vec3d d = normalize(dir);
+  ray.dx[0] = d.x;
+  ray.dy[0] = d.y;
+  ray.dz[0] = d.z;
+  GBuffer<double> g;
+  g.resize(1, 0);
+  KernelCounters counters;
+  kernel_entries().back().trace_f64(ks, ray, g, counters);
+  if (g.hit[0] == 0) return std::nullopt;
+  return g.t[0];
+}
+
 Film render_frame(const Scene& scene, int frame, const RenderOptions& options, RenderStats* stats) {
   const auto start = std::chrono::steady_clock::now();
   const KernelEntry& kernel = find_kernel(options.simd);
@@ -464,6 +590,7 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
     stats->primary_march_seconds = static_cast<double>(total.primary_march_ns) * 1e-9;
     stats->simd_target = kernel.name;
     stats->precision = f.use_double ? "double" : "float";
+    stats->view_distance = f.kernel.settings.view_distance;
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return film;

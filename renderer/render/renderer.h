@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -42,6 +43,7 @@ struct RenderStats {
   double seconds = 0;
   std::string simd_target;  // what actually ran: "scalar", "AVX2", ...
   std::string precision;    // "float" or "double"
+  double view_distance = 0;  // what relative lengths multiplied (scene.h: Length)
 };
 
 // Throws Error(kBadInput) for an unknown --simd name or one this CPU cannot run.
@@ -49,6 +51,18 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
 
 // Whether render_frame traces this scene in double precision (render.precision, or auto's deep-zoom rule).
 bool renders_in_double(const Scene& scene);
+
+// The frame's view distance: the scene DE at the camera, what relative lengths multiply (scene.h: Length).
+double view_distance(const Scene& scene);
+
+// The unit direction of the primary ray through image point (x, y) in pixels from the top left corner
+// ((x + 0.5, y + 0.5) is the centre of pixel (x, y)), exactly as render_frame traces it.
+Vec3d pixel_direction(const Scene& scene, double x, double y);
+
+// The distance along the ray (origin, dir) at which the renderer's march first meets a surface (scalar,
+// double precision, an epsilon of 1e-13 x the distance: onto the surface, not a pixel footprint before
+// it), or nothing.
+std::optional<double> cast_ray(const Scene& scene, const Vec3d& origin, const Vec3d& dir);
 
 // SIMD paths available on this CPU, best first, plus "scalar".
 std::vector<std::string> available_simd_targets();

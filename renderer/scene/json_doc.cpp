@@ -689,6 +689,10 @@ const Json& JsonReader::value(const std::string& key) const {
   return node_->at(key);
 }
 
+bool JsonReader::is_object(const std::string& key) const {
+  return has(key) && value(key).is_object();
+}
+
 void JsonReader::accept(const std::string& key) {
   if (std::find(known_.begin(), known_.end(), key) == known_.end()) known_.push_back(key);
 }

@@ -70,6 +70,7 @@ class JsonReader {
   const std::string& pointer() const { return pointer_; }
   const JsonDoc& doc() const { return *doc_; }
   bool has(const std::string& key) const;
+  bool is_object(const std::string& key) const;  // present and a JSON object
 
   // Each returns `fallback` if the key is absent. Ranges are inclusive unless noted.
   double number(const std::string& key, double fallback, double min = -1e300, double max = 1e300);

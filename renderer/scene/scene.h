@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -27,19 +28,50 @@ struct Camera {
   Vec3d position{0, 0, -3};
   Vec3d target{0, 0, 0};
   Vec3d up{0, 1, 0};
-  double fov = 40;  // vertical, degrees
+  double fov = 40;      // vertical, degrees
+  double exposure = 0;  // stops: every scene-linear value is scaled by 2^exposure
 };
 
-enum class LightType { kDirectional, kPoint };
+// A length that shades, in one of four units. The renderer resolves every Length once per frame
+// (build_kernel_scene) from the frame's view distance: the scene DE at the camera position, which is
+// continuous along a camera path, so relative lengths never jump from one frame to the next.
+//   world:    world units
+//   relative: a multiple of the view distance (follows a zoom: scale the scene about the camera and
+//             the picture stays the same)
+//   pixels:   pixel footprints at the shading point's own hit distance (t x pixel angle)
+//   hit:      a fraction of the shading point's hit distance
+// pixels and hit vary per pixel; fields that need one length for the whole frame accept only world and
+// relative (scene_json.cpp says which).
+struct Length {
+  enum class Unit { kWorld, kRelative, kPixels, kHit };
+  Unit unit = Unit::kWorld;
+  double value = 0;
+  static Length world(double v) { return {Unit::kWorld, v}; }
+  static Length relative(double v) { return {Unit::kRelative, v}; }
+  static Length hit(double v) { return {Unit::kHit, v}; }
+  bool per_hit() const { return unit == Unit::kPixels || unit == Unit::kHit; }
+  friend bool operator==(const Length&, const Length&) = default;
+};
+
+// kSky is a hemisphere light: the background gradient seen in the direction of the normal, scaled by
+// ambient occlusion; it keeps the form of shadowed regions readable.
+enum class LightType { kDirectional, kPoint, kSky };
+
+// Where a directional light's direction is given: world axes, or camera axes (x right, y up, z into the
+// view), so that a key light follows the camera through a flight or a zoom.
+enum class LightSpace { kWorld, kCamera };
 
 struct Light {
   LightType type = LightType::kDirectional;
+  LightSpace space = LightSpace::kWorld;
   Vec3d direction{-0.5, -1, 0.5};  // directional: the direction the light travels
   Vec3d position{0, 3, 0};         // point
   Vec3d color{1, 1, 1};            // scene-linear Rec.709
   double intensity = 1;
   bool shadows = true;
-  double softness = 0;  // 0: hard shadows; > 0: penumbra width (larger is softer)
+  double softness = 0;  // 0: hard shadows; > 0: penumbra width (larger is softer); scale-free already
+  // Point lights: intensity is the irradiance at this distance (falloff (falloff_distance / d)^2).
+  Length falloff_distance = Length::world(1);
 };
 
 struct Transform {
@@ -81,7 +113,9 @@ struct Background {
 };
 
 struct Fog {
-  double density = 0;  // per world unit; 0 disables
+  double density = 0;  // per world unit; 0 disables (unless distance is set)
+  // Instead of density: transmittance exp(-t / distance), world or relative (follows a zoom).
+  std::optional<Length> distance;
   Vec3d color{0.30, 0.42, 0.62};
 };
 
@@ -91,15 +125,17 @@ struct RenderSettings {
   double detail = 1.0;           // epsilon = detail * t * pixel angle (in pixel footprints)
   double epsilon_floor = 1e-12;  // epsilon never goes below this
   int max_steps = 300;
-  double max_distance = 100;
+  Length max_distance = Length::world(100);  // world or relative
   int refine_steps = 4;        // steps toward the epsilon surface after a hit, against banding
   double relaxation = 1.0;     // over-relaxation factor for sphere tracing (1 = classic)
   double normal_offset = 0.5;  // central-difference offset, in units of epsilon at the hit
   int ao_samples = 5;          // 0 disables ambient occlusion
-  double ao_radius = 0.02;     // AO reach as a fraction of the hit distance (keeps its look in a zoom)
+  Length ao_radius = Length::hit(0.02);  // AO reach; a bare number in the file is a fraction of the hit
   double ao_strength = 1.0;
-  Vec3d ambient{0.12, 0.14, 0.18};  // sky light, scaled by AO
+  Vec3d ambient{0.12, 0.14, 0.18};  // constant ambient light, scaled by AO
   int shadow_steps = 160;
+  // How far shadow rays look for occluders; unset: to the edge of the scene's bounds.
+  std::optional<Length> shadow_reach;
   Precision precision = Precision::kAuto;
 };
 

@@ -92,6 +92,46 @@ std::string join(const std::vector<std::string>& items) {
   return out;
 }
 
+// ---- lengths (scene.h: Length)
+
+struct LengthUnitName {
+  const char* key;
+  Length::Unit unit;
+};
+constexpr LengthUnitName kLengthUnits[] = {{"world", Length::Unit::kWorld},
+                                           {"relative", Length::Unit::kRelative},
+                                           {"pixels", Length::Unit::kPixels},
+                                           {"hit", Length::Unit::kHit}};
+
+// Which units a field takes: a per-frame field (fog, falloff, max_distance) needs one length for the whole
+// frame, so the per-pixel units are refused there.
+enum class LengthKind { kPerFrame, kAny };
+
+// A bare positive number (in `bare` units) or {"UNIT": positive number} with exactly one unit.
+Length parse_length(JsonReader& r, const std::string& key, Length fallback, Length::Unit bare, LengthKind kind) {
+  const std::string units =
+      kind == LengthKind::kAny ? "\"world\", \"relative\", \"pixels\" or \"hit\"" : "\"world\" or \"relative\"";
+  if (!r.is_object(key)) return {bare, r.positive(key, fallback.value)};
+  auto obj = r.object(key, "a length");
+  std::optional<Length> out;
+  for (const LengthUnitName& u : kLengthUnits) {
+    obj->accept(u.key);  // every unit is a known key, for finish()'s did-you-mean
+    if (!obj->has(u.key)) continue;
+    const bool allowed = kind == LengthKind::kAny || u.unit == Length::Unit::kWorld || u.unit == Length::Unit::kRelative;
+    if (!allowed)
+      throw obj->error(u.key, "'" + key + "' needs one length for the whole frame; '" + u.key +
+                                  "' varies per pixel",
+                       "give it as " + units);
+    if (out)
+      throw obj->error(u.key, "a length has one unit; this one has two",
+                       "give it as {\"UNIT\": value}, UNIT one of " + units);
+    out = Length{u.unit, obj->positive(u.key, 1)};
+  }
+  obj->finish();
+  if (!out) throw r.error(key, "a length needs a unit", "give it as {\"UNIT\": value}, UNIT one of " + units);
+  return *out;
+}
+
 // ---- objects
 
 Transform parse_transform(JsonReader& parent) {
@@ -206,6 +246,7 @@ Camera parse_camera(JsonReader& top) {
   c.target = r->vec3("target", c.target);
   c.up = r->vec3("up", c.up);
   c.fov = r->positive("fov", c.fov);
+  c.exposure = r->number("exposure", c.exposure, -30, 30);
   if (c.fov >= 179)
     throw r->error("fov", "fov must be below 179 degrees, got " + num(c.fov), "fov is vertical");
   const Vec3d view = sub(c.target, c.position);
@@ -223,26 +264,59 @@ Camera parse_camera(JsonReader& top) {
 Light parse_light(const JsonDoc& doc, const std::string& pointer) {
   JsonReader r(doc, pointer, "a light");
   Light l;
-  const std::string type = r.choice("type", "directional", {"directional", "point"});
-  if (type == "point") {
+  const std::string type = r.choice("type", "directional", {"directional", "point", "sky"});
+  if (type != "directional" && r.has("space"))
+    throw r.error("space", "only a directional light has a space",
+                  "a point light's position is in world units; a sky light has no direction");
+  if (type == "sky") {
+    l.type = LightType::kSky;
+    for (const char* key : {"direction", "position", "shadows", "softness", "falloff_distance"})
+      if (r.has(key))
+        throw r.error(key, std::string("a sky light has no '") + key + "'",
+                      "it lights each point from the background in the direction of its normal, "
+                      "occluded by ambient occlusion");
+    l.shadows = false;
+  } else if (type == "point") {
     l.type = LightType::kPoint;
     if (r.has("direction"))
       throw r.error("direction", "a point light has no direction",
                     "use \"position\", or \"type\": \"directional\"");
     l.position = r.vec3("position", l.position);
+    l.falloff_distance =
+        parse_length(r, "falloff_distance", l.falloff_distance, Length::Unit::kWorld, LengthKind::kPerFrame);
   } else {
     if (r.has("position"))
       throw r.error("position", "a directional light has no position",
                     "use \"direction\" (the way the light travels), or \"type\": \"point\"");
+    if (r.has("falloff_distance"))
+      throw r.error("falloff_distance", "a directional light does not fall off", "use a point light");
+    l.space = r.choice("space", "world", {"world", "camera"}) == "camera" ? LightSpace::kCamera : LightSpace::kWorld;
     l.direction = r.vec3("direction", l.direction);
     if (length(l.direction) == 0) throw r.error("direction", "the light direction must not be zero");
   }
   l.color = r.color("color", l.color);
   l.intensity = r.number("intensity", l.intensity, 0);
-  l.shadows = r.boolean("shadows", l.shadows);
-  l.softness = r.number("softness", l.softness, 0);
+  if (l.type != LightType::kSky) {
+    l.shadows = r.boolean("shadows", l.shadows);
+    l.softness = r.number("softness", l.softness, 0);
+  }
   r.finish();
   return l;
+}
+
+// The lights of a scene without "lights": a key light from above the camera's left shoulder that follows
+// the camera, with shadows, and a sky fill, so that the unlit side keeps its form in any framing.
+std::vector<Light> default_lights() {
+  Light key;
+  key.space = LightSpace::kCamera;
+  key.direction = {0.45, -0.55, 0.7};  // travelling right, down and into the view
+  key.color = {1.0, 0.96, 0.9};
+  key.intensity = 2.2;
+  Light sky;
+  sky.type = LightType::kSky;
+  sky.shadows = false;
+  sky.intensity = 0.8;
+  return {key, sky};
 }
 
 RenderSettings parse_render(JsonReader& top) {
@@ -252,7 +326,8 @@ RenderSettings parse_render(JsonReader& top) {
   s.detail = r->positive("detail", s.detail);
   s.epsilon_floor = r->positive("epsilon_floor", s.epsilon_floor);
   s.max_steps = r->integer("max_steps", s.max_steps, 1, 100000);
-  s.max_distance = r->positive("max_distance", s.max_distance);
+  s.max_distance =
+      parse_length(*r, "max_distance", s.max_distance, Length::Unit::kWorld, LengthKind::kPerFrame);
   s.refine_steps = r->integer("refine_steps", s.refine_steps, 0, 64);
   s.relaxation = r->number("relaxation", s.relaxation, 1, 2);
   if (s.relaxation >= 2)
@@ -260,10 +335,13 @@ RenderSettings parse_render(JsonReader& top) {
                    "over-relaxation of 2 or more skips surfaces; 1.2 to 1.6 is typical");
   s.normal_offset = r->positive("normal_offset", s.normal_offset);
   s.ao_samples = r->integer("ao_samples", s.ao_samples, 0, 64);
-  s.ao_radius = r->positive("ao_radius", s.ao_radius);
+  s.ao_radius = parse_length(*r, "ao_radius", s.ao_radius, Length::Unit::kHit, LengthKind::kAny);
   s.ao_strength = r->number("ao_strength", s.ao_strength, 0);
   s.ambient = r->color("ambient", s.ambient);
   s.shadow_steps = r->integer("shadow_steps", s.shadow_steps, 1, 100000);
+  if (r->has("shadow_reach"))
+    s.shadow_reach = parse_length(*r, "shadow_reach", Length::world(1), Length::Unit::kWorld, LengthKind::kAny);
+  r->accept("shadow_reach");
   const std::string precision = r->choice("precision", "auto", {"auto", "float", "double"});
   s.precision = precision == "float"    ? Precision::kFloat
                 : precision == "double" ? Precision::kDouble
@@ -298,6 +376,20 @@ std::string shape_summary(const Mandelbox& m) {
 template <class T>
 std::string shape_summary(const T&) {
   return {};
+}
+
+std::string length_text(const Length& l) {
+  switch (l.unit) {
+    case Length::Unit::kWorld:
+      return num(l.value);
+    case Length::Unit::kRelative:
+      return num(l.value) + " x view distance";
+    case Length::Unit::kPixels:
+      return num(l.value) + " pixel footprints";
+    case Length::Unit::kHit:
+      return num(l.value) + " x hit distance";
+  }
+  return num(l.value);
 }
 
 void describe_object(std::ostringstream& out, const Object& o, int depth) {
@@ -358,7 +450,7 @@ Scene parse_scene(const JsonDoc& doc) {
     for (const std::string& p : top.array("lights")) scene.lights.push_back(parse_light(doc, p));
   } else {
     top.accept("lights");
-    scene.lights.push_back(Light{});
+    scene.lights = default_lights();
   }
 
   if (auto r = top.object("background", "the background")) {
@@ -368,6 +460,14 @@ Scene parse_scene(const JsonDoc& doc) {
   }
   if (auto r = top.object("fog", "the fog settings")) {
     scene.fog.density = r->number("density", scene.fog.density, 0);
+    if (r->has("distance")) {
+      if (r->has("density"))
+        throw r->error("distance", "the fog has both a density and a distance",
+                       "give one: distance is 1 / density, and can be {\"relative\": x}");
+      scene.fog.distance =
+          parse_length(*r, "distance", Length::world(1), Length::Unit::kWorld, LengthKind::kPerFrame);
+    }
+    r->accept("distance");
     scene.fog.color = r->color("color", scene.fog.color);
     r->finish();
   }
@@ -387,17 +487,24 @@ std::string describe_scene(const Scene& scene) {
       << " fps), name \"" << o.name << "\"\n";
   const Camera& c = scene.camera;
   out << "camera: position " << vec(c.position) << ", target " << vec(c.target) << ", up " << vec(c.up)
-      << ", fov " << num(c.fov) << "\n";
+      << ", fov " << num(c.fov);
+  if (c.exposure != 0) out << ", exposure " << num(c.exposure) << " stops";
+  out << "\n";
   out << "objects (" << scene.objects.size() << "):\n";
   for (const Object& object : scene.objects) describe_object(out, object, 0);
   out << "lights (" << scene.lights.size() << "):" << (scene.lights.empty() ? " none (ambient only)" : "")
       << "\n";
   for (const Light& l : scene.lights) {
     out << "  ";
+    if (l.type == LightType::kSky) {
+      out << "sky, color " << vec(l.color) << ", intensity " << num(l.intensity) << "\n";
+      continue;
+    }
     if (l.type == LightType::kDirectional)
-      out << "directional, direction " << vec(l.direction);
+      out << "directional, direction " << vec(l.direction)
+          << (l.space == LightSpace::kCamera ? " (camera space)" : "");
     else
-      out << "point, position " << vec(l.position);
+      out << "point, position " << vec(l.position) << ", falloff distance " << length_text(l.falloff_distance);
     out << ", color " << vec(l.color) << ", intensity " << num(l.intensity) << ", shadows ";
     if (!l.shadows)
       out << "off";
@@ -409,7 +516,9 @@ std::string describe_scene(const Scene& scene) {
   }
   out << "background: top " << vec(scene.background.top) << ", bottom " << vec(scene.background.bottom)
       << "\n";
-  if (scene.fog.density > 0)
+  if (scene.fog.distance)
+    out << "fog: distance " << length_text(*scene.fog.distance) << ", color " << vec(scene.fog.color) << "\n";
+  else if (scene.fog.density > 0)
     out << "fog: density " << num(scene.fog.density) << ", color " << vec(scene.fog.color) << "\n";
   else
     out << "fog: off\n";
@@ -418,13 +527,16 @@ std::string describe_scene(const Scene& scene) {
                           : r.precision == Precision::kDouble ? "double"
                                                               : "auto";
   out << "render: detail " << num(r.detail) << ", max_steps " << r.max_steps << ", max_distance "
-      << num(r.max_distance) << ", refine_steps " << r.refine_steps << ", relaxation " << num(r.relaxation)
-      << ", shadow_steps " << r.shadow_steps << ", precision " << precision << "\n";
+      << length_text(r.max_distance) << ", refine_steps " << r.refine_steps << ", relaxation "
+      << num(r.relaxation) << ", shadow_steps " << r.shadow_steps << ", shadow_reach "
+      << (r.shadow_reach ? length_text(*r.shadow_reach) : "the scene's bounds") << ", precision " << precision
+      << "\n";
   out << "ambient occlusion: ";
   if (r.ao_samples == 0)
     out << "off";
   else
-    out << r.ao_samples << " samples, radius " << num(r.ao_radius) << ", strength " << num(r.ao_strength);
+    out << r.ao_samples << " samples, radius " << length_text(r.ao_radius) << ", strength "
+        << num(r.ao_strength);
   out << "; ambient " << vec(r.ambient) << "\n";
   return out.str();
 }

@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "renderer/render/renderer.h"
 #include "renderer/scene/interpolate.h"
 #include "renderer/scene/scene_json.h"
 
@@ -15,6 +16,9 @@ namespace bulbfarm {
 namespace {
 
 constexpr const char* kTimelineOnlyKeys[] = {"tracks", "zoom", "orbit"};
+
+// render.shadow_reach in a timeline with a zoom that does not set it, in view distances (README).
+constexpr double kZoomShadowReach = 4;
 
 // --- small helpers
 // -------------------------------------------------------------------------------------------
@@ -551,13 +555,21 @@ Timeline::Timeline(JsonDoc doc) : doc_(std::move(doc)) {
   };
   if (auto zr = top.object("zoom", "the zoom")) {
     Zoom zoom;
-    const std::vector<std::string> kZoomKeys = {
-        "target", "direction", "start_distance", "end_distance", "start_frame", "end_frame", "ease"};
-    if (!zr->has("target"))
-      throw missing_key(doc_, *zr, kZoomKeys, "the zoom needs a \"target\" point [x, y, z]");
+    const std::vector<std::string> kZoomKeys = {"target",       "target_pixel", "direction", "start_distance",
+                                                "end_distance", "start_frame",  "end_frame", "ease"};
+    if (!zr->has("target") && !zr->has("target_pixel"))
+      throw missing_key(doc_, *zr, kZoomKeys,
+                        "the zoom needs a \"target\" point [x, y, z] or a \"target_pixel\" [x, y]");
+    if (zr->has("target") && zr->has("target_pixel"))
+      throw zr->error("target_pixel", "the zoom has both a target and a target_pixel", "give one of them");
     if (!zr->has("end_distance"))
       throw missing_key(doc_, *zr, kZoomKeys, "the zoom needs an \"end_distance\"");
-    zoom.target = zr->vec3("target", {});
+    zoom.start_frame = frame_in_range(*zr, "start_frame", first_, first_, last_);
+    zoom.end_frame = frame_in_range(*zr, "end_frame", last_, first_, last_);
+    if (zr->has("target_pixel"))
+      zoom.target = target_of_pixel(*zr, zoom.start_frame);
+    else
+      zoom.target = zr->vec3("target", {});
     if (zr->has("direction")) {
       zoom.direction = unit_or_throw(*zr, "direction", zr->vec3("direction", {}));
     } else {
@@ -571,8 +583,6 @@ Timeline::Timeline(JsonDoc doc) : doc_(std::move(doc)) {
     const double camera_distance = length(base_.camera.position - zoom.target);
     zoom.start_distance = zr->positive("start_distance", camera_distance > 0 ? camera_distance : 1);
     zoom.end_distance = zr->positive("end_distance", 1);
-    zoom.start_frame = frame_in_range(*zr, "start_frame", first_, first_, last_);
-    zoom.end_frame = frame_in_range(*zr, "end_frame", last_, first_, last_);
     if (zoom.end_frame <= zoom.start_frame)
       throw zr->error("end_frame", "the zoom's end_frame must come after its start_frame (" +
                                        std::to_string(zoom.start_frame) + ")");
@@ -609,6 +619,29 @@ Timeline::Timeline(JsonDoc doc) : doc_(std::move(doc)) {
     rig->orbit = orbit;
   }
   if (rig->zoom || rig->orbit) rig_ = rig;
+}
+
+// zoom.target_pixel [x, y]: the point where the ray through the centre of that pixel meets the surface, in
+// the frame `frame` as the scene and its tracks give it (before the zoom moves the camera: the zoom needs
+// the target to place the camera, so it cannot be part of the view the pixel is picked in).
+Vec3d Timeline::target_of_pixel(JsonReader& zoom, int frame) const {
+  const auto [x, y] = zoom.int_pair("target_pixel", {0, 0});
+  const Scene scene = evaluate(frame);
+  const std::string pointer = zoom.pointer() + "/target_pixel";
+  if (x < 0 || x >= scene.output.width || y < 0 || y >= scene.output.height)
+    throw doc_.error_at(pointer,
+                        "pixel [" + std::to_string(x) + ", " + std::to_string(y) + "] is outside the " +
+                            std::to_string(scene.output.width) + "x" + std::to_string(scene.output.height) +
+                            " frame",
+                        "pixels count from [0, 0] at the top left");
+  const Vec3d dir = pixel_direction(scene, x + 0.5, y + 0.5);
+  const std::optional<double> t = cast_ray(scene, scene.camera.position, dir);
+  if (!t)
+    throw doc_.error_at(pointer,
+                        "the ray through pixel [" + std::to_string(x) + ", " + std::to_string(y) + "] of frame " +
+                            std::to_string(frame) + " meets no surface",
+                        "pick a pixel on the fractal (render the frame and look), or give \"target\"");
+  return scene.camera.position + dir * *t;
 }
 
 Timeline Timeline::load(const std::string& path, const TimelineOptions& options) {
@@ -700,6 +733,14 @@ JsonDoc Timeline::evaluate_doc(int frame) const {
     camera["position"] = vec_json(position);
     camera["target"] = vec_json(target);
     camera["up"] = vec_json(up);
+    // A zoom's shadows come from what is near the surface in view, not from the whole fractal: the
+    // structure far outside the frame would otherwise shadow every deep frame (and cost most of its time).
+    if (rig_->zoom) {
+      Json& render = root["render"];
+      if (render.is_null()) render = Json::object();
+      if (render.is_object() && !render.contains("shadow_reach"))
+        render["shadow_reach"] = Json{{"relative", kZoomShadowReach}};
+    }
   }
   return out;
 }

@@ -61,6 +61,7 @@ class Timeline {
  private:
   explicit Timeline(JsonDoc doc);
   JsonDoc evaluate_doc(int frame) const;
+  Vec3d target_of_pixel(JsonReader& zoom, int frame) const;
   void validate_frames(const TimelineOptions& options) const;
 
   JsonDoc doc_;

@@ -1,0 +1,349 @@
+#include "renderer/zoom/find_zoom.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "renderer/core/error.h"
+#include "renderer/image/look.h"
+#include "renderer/render/renderer.h"
+#include "renderer/scene/scene_json.h"
+#include "renderer/scene/timeline.h"
+
+namespace bulbfarm {
+namespace {
+
+Vec3d operator+(const Vec3d& a, const Vec3d& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+Vec3d operator-(const Vec3d& a, const Vec3d& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+Vec3d operator*(const Vec3d& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+double dot(const Vec3d& a, const Vec3d& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+Vec3d normalized(const Vec3d& a) { return a * (1 / std::sqrt(dot(a, a))); }
+
+Json vec_json(const Vec3d& v) { return Json::array({v.x, v.y, v.z}); }
+
+// One scale of the path: the camera looks along `dir` at `target` (a point on the surface) from
+// `distance` away.
+struct Level {
+  Vec3d target, dir;
+  double distance = 1;
+  Vec3d camera() const { return target - dir * distance; }
+};
+
+// A fractal leaf whose iterations ramp with depth: resolving detail at scale s takes about
+// log(1/s) / log(growth) more iterations (growth: the power of a bulb, |scale| of a box).
+struct FractalLeaf {
+  std::string pointer;  // JSON pointer of its "iterations"
+  int base = 12;
+  double growth = 8;
+};
+
+void collect_fractals(const Object& o, const std::string& pointer, std::vector<FractalLeaf>* out) {
+  if (const auto* csg = std::get_if<Csg>(&o.node)) {
+    for (size_t i = 0; i < csg->children.size(); ++i)
+      collect_fractals(csg->children[i], pointer + "/objects/" + std::to_string(i), out);
+    return;
+  }
+  std::visit(
+      [&](const auto& s) {
+        using S = std::decay_t<decltype(s)>;
+        if constexpr (std::is_base_of_v<Mandelbulb, S>)
+          out->push_back({pointer + "/iterations", s.iterations, s.power});
+        else if constexpr (std::is_same_v<S, Mandelbox>)
+          out->push_back({pointer + "/iterations", s.iterations, std::fabs(s.scale)});
+      },
+      std::get<ShapeParams>(o.node));
+}
+
+std::vector<FractalLeaf> fractals_of(const Scene& scene) {
+  std::vector<FractalLeaf> out;
+  for (size_t i = 0; i < scene.objects.size(); ++i)
+    collect_fractals(scene.objects[i], "/objects/" + std::to_string(i), &out);
+  return out;
+}
+
+int iterations_at(const FractalLeaf& leaf, double scale) {
+  const double extra = std::ceil(std::log(1 / scale) / std::log(leaf.growth) - 1e-9);
+  return static_cast<int>(std::clamp(leaf.base + std::max(extra, 0.0), 1.0, 1000.0));
+}
+
+// Sets every ramped leaf's iterations for a view at `scale` of the start distance.
+void set_iterations(Object& o, double scale) {
+  if (auto* csg = std::get_if<Csg>(&o.node)) {
+    for (Object& child : csg->children) set_iterations(child, scale);
+    return;
+  }
+  std::visit(
+      [&](auto& s) {
+        using S = std::decay_t<decltype(s)>;
+        if constexpr (std::is_base_of_v<Mandelbulb, S>)
+          s.iterations = iterations_at({"", s.iterations, s.power}, scale);
+        else if constexpr (std::is_same_v<S, Mandelbox>)
+          s.iterations = iterations_at({"", s.iterations, std::fabs(s.scale)}, scale);
+      },
+      std::get<ShapeParams>(o.node));
+}
+
+// splitmix64: the candidates' jitter, a pure function of (seed, level, candidate).
+double jitter(uint64_t seed, int level, int candidate) {
+  uint64_t h = seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(level) * 0xBF58476D1CE4E5B9ull +
+               static_cast<uint64_t>(candidate) * 0x94D049BB133111EBull;
+  h ^= h >> 30;
+  h *= 0xBF58476D1CE4E5B9ull;
+  h ^= h >> 27;
+  h *= 0x94D049BB133111EBull;
+  h ^= h >> 31;
+  return static_cast<double>(h >> 11) / 9007199254740992.0 - 0.5;  // [-0.5, 0.5)
+}
+
+struct Candidate {
+  double u = 0.5, v = 0.5;  // centre, as fractions of the probe's width and height
+  double score = -std::numeric_limits<double>::infinity();
+  double coverage = 0, coherence = 0, breaks = 0;
+  Vec3d dir;
+  double t = 0;  // where the centre ray meets the surface
+};
+
+// How much fine structure the window shows (see find_zoom.h). Every term is in [0, 1].
+void score_window(const Film& film, const LumaPlane& luma, const PixelRect& r, Candidate* c) {
+  double alpha = 0, dark = 0, n = 0, hits = 0, log_z = 0, log_z2 = 0;
+  Vec3d normal_sum;
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x) {
+      n += 1;
+      alpha += film.at(Film::kA, x, y);
+      dark += luma.at(x, y) < kDarkLuminance;
+      const float z = film.at(Film::kZ, x, y);
+      if (!std::isfinite(z)) continue;
+      hits += 1;
+      log_z += std::log(z);
+      log_z2 += std::log(z) * std::log(z);
+      normal_sum = normal_sum + Vec3d{film.at(Film::kNX, x, y), film.at(Film::kNY, x, y), film.at(Film::kNZ, x, y)};
+    }
+  // Depth breaks: pixels whose right or lower neighbour is much nearer or farther, or hit/miss across. A
+  // clean silhouette has a line of them; a tangle of thin filaments (which alias into noise in motion)
+  // has them everywhere.
+  double breaks = 0;
+  for (int y = r.y0; y + 1 < r.y1; ++y)
+    for (int x = r.x0; x + 1 < r.x1; ++x) {
+      const float z = film.at(Film::kZ, x, y);
+      for (const float zn : {film.at(Film::kZ, x + 1, y), film.at(Film::kZ, x, y + 1)})
+        if (std::isfinite(z) != std::isfinite(zn) ||
+            (std::isfinite(z) && std::fabs(std::log(zn / z)) > 0.1)) {
+          breaks += 1;
+          break;
+        }
+    }
+  c->coverage = alpha / n;
+  const double coverage_term = 1 - 2 * std::fabs(c->coverage - 0.5);
+  double depth_term = 0, normal_term = 0;
+  if (hits > 1) {
+    const double mean = log_z / hits;
+    depth_term = std::min(1.0, std::sqrt(std::max(log_z2 / hits - mean * mean, 0.0)) / 0.35);
+    normal_term = 1 - std::sqrt(dot(normal_sum, normal_sum)) / hits;
+  }
+  c->coherence = gradient_coherence(luma, r);
+  const double offset = std::hypot(c->u - 0.5, c->v - 0.5) / 0.5;
+  c->breaks = breaks / n;
+  c->score = coverage_term + 0.5 * depth_term + 0.5 * normal_term - 1.2 * c->coherence - dark / n -
+             0.25 * offset - 3 * std::max(0.0, c->breaks - 0.12);
+}
+
+// The probe's view of a level: the scene from the level's camera at the probe's size, iterations for
+// its depth.
+Scene probe_scene(const Scene& base, const Level& level, double scale, const ZoomPlanOptions& o) {
+  Scene s = base;
+  s.output.width = o.probe_width;
+  s.output.height = o.probe_height;
+  s.output.samples = 1;
+  s.camera.position = level.camera();
+  s.camera.target = level.target;
+  for (Object& obj : s.objects) set_iterations(obj, scale);
+  return s;
+}
+
+// The distance from p to the nearest surface, as the renderer estimates it (its view distance there).
+double clearance(const Scene& scene, const Vec3d& p) {
+  Scene at = scene;
+  at.camera.position = p;
+  return view_distance(at);
+}
+// How clear of the surface a camera must stay, in units of its distance to the target.
+constexpr double kClearance = 0.25;
+
+// A probe's view: its coverage, and the regions one step smaller, best first (none when no candidate's
+// centre ray meets the surface).
+struct ProbeResult {
+  double coverage = 0;
+  std::vector<Candidate> ranked;
+};
+
+ProbeResult rank_regions(const Scene& probe, const Level& level, int index, double next_distance,
+                                    const ZoomPlanOptions& o) {
+  const Film film = render_frame(probe, 0, RenderOptions{o.threads});
+  const LumaPlane luma = display_luminance(film);
+  const int ww = std::max(4, static_cast<int>(std::lround(o.probe_width / o.step)));
+  const int wh = std::max(4, static_cast<int>(std::lround(o.probe_height / o.step)));
+  const Vec3d up = normalized(probe.camera.up);
+  constexpr int kGrid = 9;
+  ProbeResult result;
+  result.coverage = measure_look(film).coverage;
+  std::vector<Candidate>& ranked = result.ranked;
+  for (int gy = 0; gy < kGrid; ++gy)
+    for (int gx = 0; gx < kGrid; ++gx) {
+      const int id = gy * kGrid + gx;
+      const double cell = 0.6 / (kGrid - 1);
+      Candidate c;
+      c.u = std::clamp(0.2 + gx * cell + cell * jitter(o.seed, index, 2 * id), 0.15, 0.85);
+      c.v = std::clamp(0.2 + gy * cell + cell * jitter(o.seed, index, 2 * id + 1), 0.15, 0.85);
+      const double cx = c.u * o.probe_width, cy = c.v * o.probe_height;
+      const PixelRect r{static_cast<int>(cx - ww / 2.0), static_cast<int>(cy - wh / 2.0),
+                        static_cast<int>(cx - ww / 2.0) + ww, static_cast<int>(cy - wh / 2.0) + wh};
+      if (r.x0 < 0 || r.y0 < 0 || r.x1 > o.probe_width || r.y1 > o.probe_height) continue;
+      c.dir = pixel_direction(probe, cx, cy);
+      if (std::fabs(dot(c.dir, up)) > 0.97) continue;  // the camera's up would be along the view
+      const std::optional<double> t = cast_ray(probe, level.camera(), c.dir);
+      // The next camera sits on this ray, next_distance before the surface: it must stay ahead of this one.
+      if (!t || *t < 1.5 * next_distance) continue;
+      c.t = *t;
+      // The camera must stay clear of the surface on its way in, or the surface's relative lengths
+      // shrink with it and filaments sweep past the lens.
+      const Vec3d next_camera = level.camera() + c.dir * (c.t - next_distance);
+      const Vec3d halfway = level.camera() + c.dir * (0.5 * (c.t - next_distance));
+      if (clearance(probe, next_camera) < kClearance * next_distance ||
+          clearance(probe, halfway) < kClearance * (c.t - 0.5 * (c.t - next_distance)))
+        continue;
+      score_window(film, luma, r, &c);
+      ranked.push_back(c);
+    }
+  // Stable: equal scores keep grid order, so the plan never depends on the sort's implementation.
+  std::stable_sort(ranked.begin(), ranked.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  return result;
+}
+
+// Catmull-Rom through p[k-1..k+2] (clamped at the ends) at u in [0, 1] of segment k.
+template <class V>
+V catmull_rom(const std::vector<V>& p, int k, double u) {
+  const int last = static_cast<int>(p.size()) - 1;
+  const V& p0 = p[std::max(k - 1, 0)];
+  const V& p1 = p[k];
+  const V& p2 = p[std::min(k + 1, last)];
+  const V& p3 = p[std::min(k + 2, last)];
+  const double u2 = u * u, u3 = u2 * u;
+  return (p1 * 2 + (p2 - p0) * u + (p0 * 2 - p1 * 5 + p2 * 4 - p3) * u2 + (p1 * 3 - p0 - p2 * 3 + p3) * u3) *
+         0.5;
+}
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+}  // namespace
+
+Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
+  if (!(o.depth >= kMinZoomDepth && o.depth < 1))
+    throw bad_input("--depth must be in [" + number(kMinZoomDepth) + ", 1), got " + number(o.depth),
+                    "depth is the end distance over the start distance: 1e-5 zooms in 100,000 times");
+  if (o.frames < 2) throw bad_input("--frames must be at least 2, got " + std::to_string(o.frames));
+  if (!(o.step > 1)) throw bad_input("the zoom step must be > 1, got " + number(o.step));
+
+  // The scene as at the source's first frame, with a zoom's default shadow reach made explicit.
+  Json base = source.evaluate_json(source.first_frame());
+  if (!base.contains("render")) base["render"] = Json::object();
+  if (!base["render"].contains("shadow_reach")) base["render"]["shadow_reach"] = Json{{"relative", 4}};
+  const Scene scene = parse_scene(JsonDoc::parse_text(base.dump(), source.file()));
+  const std::vector<FractalLeaf> fractals = fractals_of(scene);
+
+  // Levels from the start view down to the depth, an equal zoom factor apart.
+  const int levels = std::max(1, static_cast<int>(std::ceil(std::log(1 / o.depth) / std::log(o.step) - 1e-9)));
+  const double step = std::pow(1 / o.depth, 1.0 / levels);
+  const Vec3d start_dir = normalized(scene.camera.target - scene.camera.position);
+  const std::optional<double> t0 = cast_ray(scene, scene.camera.position, start_dir);
+  const double d0 = t0 ? *t0 : std::sqrt(dot(scene.camera.target - scene.camera.position,
+                                              scene.camera.target - scene.camera.position));
+  std::vector<Level> path{{scene.camera.position + start_dir * d0, start_dir, d0}};
+  // Greedy with one level of look-ahead: of the best few regions, the one whose own best region scores
+  // highest as well, so that the path does not walk into a view with no way on (all surface, say).
+  auto ranked_at = [&](const Level& level, int k) {
+    return rank_regions(probe_scene(scene, level, level.distance / d0, o), level, k, level.distance / step, o);
+  };
+  auto next_level = [&](const Level& level, const Candidate& c) {
+    return Level{level.camera() + c.dir * c.t, c.dir, level.distance / step};
+  };
+  constexpr size_t kLookAhead = 4;
+  for (int k = 0; k < levels; ++k) {
+    const Level& level = path.back();
+    const std::vector<Candidate> ranked = ranked_at(level, k).ranked;
+    std::optional<Candidate> c;
+    double best_total = -std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < ranked.size() && i < kLookAhead; ++i) {
+      // The next view itself, whole: its coverage is what the frames there will show.
+      const ProbeResult after = ranked_at(next_level(level, ranked[i]), k + 1);
+      const double view_term = 1 - 2 * std::fabs(after.coverage - 0.5);
+      const double total = ranked[i].score + 2 * view_term - (view_term < 0.25 ? 5 : 0) +
+                           (after.ranked.empty() ? -10.0 : after.ranked.front().score);
+      if (total > best_total) {
+        best_total = total;
+        c = ranked[i];
+      }
+    }
+    if (!c)
+      throw bad_input(k == 0 ? "no surface in view: no probe ray of the scene's camera meets the fractal"
+                             : "the zoom lost the surface at level " + std::to_string(k) + " (distance " +
+                                   number(level.distance) + ")",
+                      k == 0 ? "point the camera at the fractal (bulbfarm render FILE and look)"
+                             : "try another --seed");
+    path.push_back(next_level(level, *c));
+    if (o.progress)
+      o.progress(k + 1, levels,
+                 "distance " + number(path.back().distance) + ", region (" + number(c->u) + ", " +
+                     number(c->v) + "), coverage " + number(c->coverage) + ", coherence " +
+                     number(c->coherence) + ", depth breaks " + number(c->breaks) + ", score " +
+                     number(c->score));
+  }
+
+  // The path between levels: the target's offset from the final target in units of the level's distance,
+  // and the view direction, each a Catmull-Rom curve over levels; the distance falls at a constant rate.
+  // In world units the targets' steps shrink by the zoom factor per level and a spline through them
+  // would swing out of the view; in units of the distance they are all of one size.
+  const Vec3d final_target = path.back().target;
+  std::vector<Vec3d> offsets, dirs;
+  for (const Level& l : path) {
+    offsets.push_back((l.target - final_target) * (1 / l.distance));
+    dirs.push_back(l.dir);
+  }
+  Json position_keys = Json::array(), target_keys = Json::array();
+  for (int f = 0; f < o.frames; ++f) {
+    const double lambda = static_cast<double>(levels) * f / (o.frames - 1);
+    const int k = std::min(static_cast<int>(lambda), levels - 1);
+    const double u = lambda - k;
+    const double distance = d0 * std::pow(step, -lambda);
+    const Vec3d target = f == o.frames - 1 ? final_target : final_target + catmull_rom(offsets, k, u) * distance;
+    const Vec3d dir = normalized(catmull_rom(dirs, k, u));
+    position_keys.push_back({{"frame", f}, {"value", vec_json(target - dir * distance)}});
+    target_keys.push_back({{"frame", f}, {"value", vec_json(target)}});
+  }
+
+  Json out = {{"version", 1}};
+  for (auto it = base.begin(); it != base.end(); ++it) out[it.key()] = it.value();
+  out["output"]["frames"] = Json::array({0, o.frames - 1});
+  out["camera"]["position"] = position_keys[0]["value"];
+  out["camera"]["target"] = target_keys[0]["value"];
+  Json tracks = Json::array({{{"path", "/camera/position"}, {"keys", position_keys}},
+                             {{"path", "/camera/target"}, {"keys", target_keys}}});
+  for (const FractalLeaf& leaf : fractals) {
+    const int end = iterations_at(leaf, o.depth);
+    if (end == leaf.base) continue;
+    tracks.push_back({{"path", leaf.pointer},
+                      {"keys", Json::array({{{"frame", 0}, {"value", leaf.base}},
+                                            {{"frame", o.frames - 1}, {"value", end}}})}});
+  }
+  out["tracks"] = tracks;
+  return out;
+}
+
+}  // namespace bulbfarm
