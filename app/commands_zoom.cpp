@@ -89,8 +89,8 @@ void run_look(const LookArgs& a) {
     const Film film = render_frame(scene, f, RenderOptions{a.threads}, &stats);
     const FrameLook look = measure_look(film);
     std::printf("%6d %8s %8.3f %10.1f %11.3g %9.3f %6.3f %9.3f\n", f, stats.precision.c_str(), stats.seconds,
-                static_cast<double>(stats.de_evaluations) / static_cast<double>(stats.rays), stats.view_distance,
-                look.coverage, look.dark_fraction, look.coherence);
+                static_cast<double>(stats.de_evaluations) / static_cast<double>(stats.rays),
+                stats.view_distance, look.coverage, look.dark_fraction, look.coherence);
     std::fflush(stdout);
     seconds += stats.seconds;
     worst_dark = std::max(worst_dark, look.dark_fraction);
@@ -110,7 +110,8 @@ void run_look(const LookArgs& a) {
 void add_zoom_commands(CLI::App& app) {
   auto fz = std::make_shared<FindZoomArgs>();
   CLI::App* find = app.add_subcommand("find-zoom", "Plan a zoom-in that keeps fine structure in view");
-  find->add_option("scene", fz->scene, "Scene or timeline JSON (its first frame is the start view)")->required();
+  find->add_option("scene", fz->scene, "Scene or timeline JSON (its first frame is the start view)")
+      ->required();
   find->add_option("--depth", fz->plan.depth, "End distance / start distance, down to 1e-12")
       ->capture_default_str();
   find->add_option("--frames", fz->plan.frames, "Frames of the zoom (>= 2)")->capture_default_str();
@@ -127,11 +128,14 @@ void add_zoom_commands(CLI::App& app) {
   CLI::App* look = app.add_subcommand(
       "look", "Render every Nth frame small and print coverage, dark share, gradient coherence and timing");
   look->add_option("file", lk->file, "Scene or timeline JSON")->required();
-  look->add_option("--every", lk->every, "Every Nth frame")->capture_default_str()->check(CLI::Range(1, 1000000));
+  look->add_option("--every", lk->every, "Every Nth frame")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
   look->add_option("--width", lk->width, "Width")->capture_default_str()->check(CLI::Range(1, 16384));
   look->add_option("--height", lk->height, "Height")->capture_default_str()->check(CLI::Range(1, 16384));
   look->add_option("--samples", lk->samples, "Override output.samples")->check(CLI::Range(1, 1024));
-  look->add_option("--threads", lk->threads, "Render threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  look->add_option("--threads", lk->threads, "Render threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
   look->callback([lk] { run_look(*lk); });
 }
 

@@ -15,12 +15,8 @@ const std::string kData = BULBFARM_TEST_DATA;
 const std::string kScenes = kData + "/scenes";
 const std::string kTimelines = std::string(BULBFARM_SOURCE_DIR) + "/timelines";
 
-Scene load(const std::string& path) {
-  return parse_scene(JsonDoc::parse_file(path));
-}
-Scene from_text(const std::string& text) {
-  return parse_scene(JsonDoc::parse_text(text, "s.json"));
-}
+Scene load(const std::string& path) { return parse_scene(JsonDoc::parse_file(path)); }
+Scene from_text(const std::string& text) { return parse_scene(JsonDoc::parse_text(text, "s.json")); }
 
 struct Expected {
   int line, column;

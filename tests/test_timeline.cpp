@@ -40,15 +40,9 @@ Timeline make(const std::string& animation, int last = 100) {
   return Timeline::from_text(timeline_text(animation, last), "test.json");
 }
 
-Vec3d sub(const Vec3d& a, const Vec3d& b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-double dot(const Vec3d& a, const Vec3d& b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-double length(const Vec3d& a) {
-  return std::sqrt(dot(a, a));
-}
+Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+double dot(const Vec3d& a, const Vec3d& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
 Vec3d cross(const Vec3d& a, const Vec3d& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
@@ -56,9 +50,7 @@ Vec3d unit(const Vec3d& a) {
   const double l = length(a);
   return {a.x / l, a.y / l, a.z / l};
 }
-Vec3d right_vector(const Camera& c) {
-  return unit(cross(sub(c.target, c.position), c.up));
-}
+Vec3d right_vector(const Camera& c) { return unit(cross(sub(c.target, c.position), c.up)); }
 
 // ---- interpolation ----------------------------------------------------------------------------------------
 
@@ -510,8 +502,8 @@ std::vector<std::string> example_timelines() {
 }
 
 TEST(TimelineExamples, AllExamplesExist) {
-  for (const char* name :
-       {"zoom-in.json", "orbit.json", "power-morph.json", "mandelbox-flight.json", "csg.json"})
+  for (const char* name : {"zoom-in.json", "bulb-view.json", "mandelbox-zoom.json", "mandelbox-view.json",
+                           "orbit.json", "power-morph.json", "mandelbox-flight.json", "csg.json"})
     EXPECT_TRUE(fs::exists(kTimelines + "/" + name)) << name;
 }
 
@@ -546,8 +538,10 @@ TEST(TimelineCli, CheckAcceptsEveryExample) {
     EXPECT_NE(r.out.find("frames"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("resolution"), std::string::npos) << r.out;
   }
+  // The main job is find-zoom's: per-frame camera keys and an iteration ramp, an ordinary timeline.
   const auto zoom = test::bulbfarm("check " + test::quote(kTimelines + "/zoom-in.json"));
-  EXPECT_NE(zoom.out.find("zoom: toward"), std::string::npos) << zoom.out;
+  EXPECT_NE(zoom.out.find("/camera/position"), std::string::npos) << zoom.out;
+  EXPECT_NE(zoom.out.find("/objects/0/iterations"), std::string::npos) << zoom.out;
 }
 
 TEST(TimelineCli, CheckRejectsABadFileWithItsLocation) {

@@ -56,8 +56,8 @@ Scene scaled_about_camera(Scene scene, double s) {
 }
 
 struct Difference {
-  double mean = 0;        // mean |difference| over R, G, B
-  double over_2pct = 0;   // share of pixels with a channel off by more than 0.02
+  double mean = 0;       // mean |difference| over R, G, B
+  double over_2pct = 0;  // share of pixels with a channel off by more than 0.02
 };
 Difference compare(const Film& a, const Film& b) {
   Difference d;
@@ -124,12 +124,14 @@ TEST(Lengths, BadFormsAreRefusedNamingTheField) {
       EXPECT_NE(e.format().find(says), std::string::npos) << e.format();
     }
   };
-  expect_bad(R"("render": {"ao_radius": {"relative": 0.1, "world": 1}})", "/render/ao_radius/relative", "one unit");
+  expect_bad(R"("render": {"ao_radius": {"relative": 0.1, "world": 1}})", "/render/ao_radius/relative",
+             "one unit");
   expect_bad(R"("render": {"shadow_reach": {}})", "/render/shadow_reach", "needs a unit");
   expect_bad(R"("render": {"shadow_reach": {"relativ": 2}})", "/render/shadow_reach/relativ", "relative");
   expect_bad(R"("fog": {"distance": {"pixels": 3}})", "/fog/distance/pixels", "whole frame");
   expect_bad(R"("fog": {"distance": 3, "density": 0.1})", "/fog/distance", "both");
-  expect_bad(R"("render": {"max_distance": {"relative": -1}})", "/render/max_distance/relative", "must be > 0");
+  expect_bad(R"("render": {"max_distance": {"relative": -1}})", "/render/max_distance/relative",
+             "must be > 0");
   expect_bad(R"("lights": [{"type": "sky", "direction": [0, 1, 0]}])", "/lights/0/direction", "sky light");
   expect_bad(R"("lights": [{"type": "point", "space": "camera"}])", "/lights/0/space", "directional");
   expect_bad(R"("camera": {"exposure": 40})", "/camera/exposure", "40");
@@ -147,7 +149,8 @@ TEST(Lights, ACameraSpaceLightFollowsTheCamera) {
   world.lights[0].space = LightSpace::kWorld;
   Scene world_b = world;
   world_b.camera.position = {3, 0, 0};
-  EXPECT_GT(compare(render_frame(world, 0, RenderOptions{}), render_frame(world_b, 0, RenderOptions{})).mean, 0.01)
+  EXPECT_GT(compare(render_frame(world, 0, RenderOptions{}), render_frame(world_b, 0, RenderOptions{})).mean,
+            0.01)
       << "a world light does not follow";
 }
 
@@ -165,7 +168,8 @@ TEST(Lights, TheSkyLightsWhatTheKeyLightLeavesInShadow) {
 }
 
 TEST(Lights, ExposureScalesEveryValueByPowersOfTwo) {
-  Scene a = scene_from(R"({"output": {"width": 32, "height": 32}, "objects": [{"type": "mandelbulb", "iterations": 6}]})");
+  Scene a = scene_from(
+      R"({"output": {"width": 32, "height": 32}, "objects": [{"type": "mandelbulb", "iterations": 6}]})");
   Scene b = a;
   b.camera.exposure = 1;
   const Film fa = render_frame(a, 0, RenderOptions{}), fb = render_frame(b, 0, RenderOptions{});
@@ -173,6 +177,17 @@ TEST(Lights, ExposureScalesEveryValueByPowersOfTwo) {
     ASSERT_EQ(fb.planes[Film::kR][i], 2 * fa.planes[Film::kR][i]);
     ASSERT_EQ(fb.planes[Film::kA][i], fa.planes[Film::kA][i]);
   }
+}
+
+TEST(Lights, ExposureAndRelativeLengthsCanBeKeyed) {
+  const Timeline t =
+      Timeline::from_text(R"({"version": 1, "output": {"width": 32, "height": 18, "frames": [0, 10]},
+    "camera": {"exposure": 0}, "objects": [{"type": "sphere"}], "render": {"shadow_reach": {"relative": 2}},
+    "tracks": [{"path": "/camera/exposure", "keys": [{"frame": 0, "value": -1}, {"frame": 10, "value": 1}]},
+               {"path": "/render/shadow_reach/relative", "keys": [{"frame": 0, "value": 1}, {"frame": 10, "value": 3}]}]})",
+                          "keyed.json");
+  EXPECT_EQ(t.evaluate(5).camera.exposure, 0);
+  EXPECT_EQ(t.evaluate(10).render.shadow_reach, Length::relative(3));
 }
 
 TEST(Shadows, AReachShorterThanTheOccluderLetsTheLightThrough) {
@@ -277,7 +292,9 @@ TEST(FindZoomCli, BadOptionsExit2NamingThem) {
   expect(view + " --depth 2", "--depth");
   expect(view + " --frames 1", "--frames");
   const std::string away = dir.file("away.json");
-  test::write_file(away, R"({"camera": {"position": [0, 0, -3], "target": [0, 0, -6]}, "objects": [{"type": "mandelbulb"}]})");
+  test::write_file(
+      away,
+      R"({"camera": {"position": [0, 0, -3], "target": [0, 0, -6]}, "objects": [{"type": "mandelbulb"}]})");
   expect(test::quote(away) + " --depth 1e-3", "no surface in view");
 
   const auto ok = test::bulbfarm("find-zoom " + view + " --depth 1e-2 --frames 4" + out);

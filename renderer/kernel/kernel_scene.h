@@ -72,7 +72,7 @@ struct KernelSettings {
   double ao_strength = 1;
   int shadow_steps = 160;
   double shadow_world = 1e30, shadow_per_t = 0;  // unset: the scene's bounds end every shadow ray first
-  double view_distance = 1;  // the scene DE at the camera, what relative lengths are multiples of
+  double view_distance = 1;         // the scene DE at the camera, what relative lengths are multiples of
   bool time_primary_march = false;  // KernelCounters::primary_march_ns (see RenderOptions)
   // The benchmark's record of the primary march (see RenderOptions); written by one thread only.
   MarchRecord* record_primary_march = nullptr;

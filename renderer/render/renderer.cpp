@@ -23,9 +23,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kTile = 16;  // tile edge in pixels; rays are batched per tile
 constexpr int kBlock = 4;  // 4x4 pixel blocks: one AVX-512 float vector, two AVX2, four SSE4
-// cast_ray's epsilon per unit of distance: near double precision's relative resolution, so that a zoom
-// down to 1e-12 of its start distance still aims at the surface.
-constexpr double kCastEpsilonPerT = 1e-13;
 
 // ---- small double vector helpers (scene side, not the kernel) ----
 Vec3d add(Vec3d a, Vec3d b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
@@ -280,10 +277,10 @@ namespace {
 struct Frame {
   KernelScene kernel;
   std::vector<const Material*> materials;
-  std::vector<Vec3d> to_light;       // directional lights: unit vector toward the light (world)
-  std::vector<double> falloff_r2;    // point lights: falloff_distance^2 (world)
-  double fog_density = 0;            // per world unit
-  double gain = 1;                   // 2^exposure
+  std::vector<Vec3d> to_light;     // directional lights: unit vector toward the light (world)
+  std::vector<double> falloff_r2;  // point lights: falloff_distance^2 (world)
+  double fog_density = 0;          // per world unit
+  double gain = 1;                 // 2^exposure
   Vec3d eye, forward, right, up;
   double tan_half_fov = 0, aspect = 1;
   bool use_double = false;
@@ -514,16 +511,18 @@ bool renders_in_double(const Scene& scene) { return build_frame(scene).use_doubl
 
 double view_distance(const Scene& scene) { return build_kernel_scene(scene).settings.view_distance; }
 
+double epsilon_at(const Scene& scene, double t) {
+  return std::max(scene.render.detail * pixel_angle_of(scene) * t, scene.render.epsilon_floor);
+}
+
 Vec3d pixel_direction(const Scene& scene, double x, double y) {
   return ray_direction(build_frame(scene), x / scene.output.width, y / scene.output.height);
 }
 
-std::optional<double> cast_ray(const Scene& scene, const Vec3d& origin, const Vec3d& dir) {
+std::optional<double> cast_ray(const Scene& scene, const Vec3d& origin, const Vec3d& dir, double epsilon) {
   KernelScene ks = build_kernel_scene(scene);
-  // Onto the surface itself, not the frame's epsilon surface a pixel footprint before it: a zoom aims at
-  // this point from distances far below the footprint of the frame it was picked in.
-  ks.settings.eps_per_t = kCastEpsilonPerT;
-  ks.settings.eps_floor = std::min(ks.settings.eps_floor, kCastEpsilonPerT);
+  ks.settings.eps_per_t = 0;  // epsilon(t) = max(0 * t, floor): the same everywhere along the ray
+  ks.settings.eps_floor = epsilon;
   ks.settings.max_steps = 100000;
   ks.settings.relaxation = 1;
   ks.settings.ao_samples = 0;

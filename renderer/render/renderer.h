@@ -41,8 +41,8 @@ struct RenderStats {
   uint64_t lane_slots = 0;  // lanes offered to SIMD DE calls (active or not): utilisation = evals / slots
   double primary_march_seconds = 0;  // thread time marching primary rays, summed (0 unless timed)
   double seconds = 0;
-  std::string simd_target;  // what actually ran: "scalar", "AVX2", ...
-  std::string precision;    // "float" or "double"
+  std::string simd_target;   // what actually ran: "scalar", "AVX2", ...
+  std::string precision;     // "float" or "double"
   double view_distance = 0;  // what relative lengths multiplied (scene.h: Length)
 };
 
@@ -60,9 +60,14 @@ double view_distance(const Scene& scene);
 Vec3d pixel_direction(const Scene& scene, double x, double y);
 
 // The distance along the ray (origin, dir) at which the renderer's march first meets a surface (scalar,
-// double precision, an epsilon of 1e-13 x the distance: onto the surface, not a pixel footprint before
-// it), or nothing.
-std::optional<double> cast_ray(const Scene& scene, const Vec3d& origin, const Vec3d& dir);
+// double precision), or nothing. `epsilon` (world units, the same all along the ray) is the surface's
+// resolution: a fractal DE at finite iterations has no surface of its own (a Mandelbox's interior stays a
+// little above 0), so aim with the epsilon of the frame that will look at the point: for a zoom, the
+// pixel footprint at its end distance.
+std::optional<double> cast_ray(const Scene& scene, const Vec3d& origin, const Vec3d& dir, double epsilon);
+
+// The renderer's epsilon for a frame of this scene at distance t: detail x t x pixel angle.
+double epsilon_at(const Scene& scene, double t);
 
 // SIMD paths available on this CPU, best first, plus "scalar".
 std::vector<std::string> available_simd_targets();

@@ -126,11 +126,11 @@ struct RenderSettings {
   double epsilon_floor = 1e-12;  // epsilon never goes below this
   int max_steps = 300;
   Length max_distance = Length::world(100);  // world or relative
-  int refine_steps = 4;        // steps toward the epsilon surface after a hit, against banding
-  double relaxation = 1.0;     // over-relaxation factor for sphere tracing (1 = classic)
-  double normal_offset = 0.5;  // central-difference offset, in units of epsilon at the hit
-  int ao_samples = 5;          // 0 disables ambient occlusion
-  Length ao_radius = Length::hit(0.02);  // AO reach; a bare number in the file is a fraction of the hit
+  int refine_steps = 4;                      // steps toward the epsilon surface after a hit, against banding
+  double relaxation = 1.0;                   // over-relaxation factor for sphere tracing (1 = classic)
+  double normal_offset = 0.5;                // central-difference offset, in units of epsilon at the hit
+  int ao_samples = 5;                        // 0 disables ambient occlusion
+  Length ao_radius = Length::hit(0.02);      // AO reach; a bare number in the file is a fraction of the hit
   double ao_strength = 1.0;
   Vec3d ambient{0.12, 0.14, 0.18};  // constant ambient light, scaled by AO
   int shadow_steps = 160;

@@ -40,15 +40,11 @@ std::string vec(const Vec3d& v) {
   return out;
 }
 
-Vec3d sub(const Vec3d& a, const Vec3d& b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
+Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 Vec3d cross(const Vec3d& a, const Vec3d& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-double length(const Vec3d& v) {
-  return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
-}
+double length(const Vec3d& v) { return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z); }
 
 // ---- shapes: the registry's variant is the list of types; nothing here names a shape.
 
@@ -108,19 +104,21 @@ constexpr LengthUnitName kLengthUnits[] = {{"world", Length::Unit::kWorld},
 enum class LengthKind { kPerFrame, kAny };
 
 // A bare positive number (in `bare` units) or {"UNIT": positive number} with exactly one unit.
-Length parse_length(JsonReader& r, const std::string& key, Length fallback, Length::Unit bare, LengthKind kind) {
-  const std::string units =
-      kind == LengthKind::kAny ? "\"world\", \"relative\", \"pixels\" or \"hit\"" : "\"world\" or \"relative\"";
+Length parse_length(JsonReader& r, const std::string& key, Length fallback, Length::Unit bare,
+                    LengthKind kind) {
+  const std::string units = kind == LengthKind::kAny ? "\"world\", \"relative\", \"pixels\" or \"hit\""
+                                                     : "\"world\" or \"relative\"";
   if (!r.is_object(key)) return {bare, r.positive(key, fallback.value)};
   auto obj = r.object(key, "a length");
   std::optional<Length> out;
   for (const LengthUnitName& u : kLengthUnits) {
     obj->accept(u.key);  // every unit is a known key, for finish()'s did-you-mean
     if (!obj->has(u.key)) continue;
-    const bool allowed = kind == LengthKind::kAny || u.unit == Length::Unit::kWorld || u.unit == Length::Unit::kRelative;
+    const bool allowed =
+        kind == LengthKind::kAny || u.unit == Length::Unit::kWorld || u.unit == Length::Unit::kRelative;
     if (!allowed)
-      throw obj->error(u.key, "'" + key + "' needs one length for the whole frame; '" + u.key +
-                                  "' varies per pixel",
+      throw obj->error(u.key,
+                       "'" + key + "' needs one length for the whole frame; '" + u.key + "' varies per pixel",
                        "give it as " + units);
     if (out)
       throw obj->error(u.key, "a length has one unit; this one has two",
@@ -290,7 +288,8 @@ Light parse_light(const JsonDoc& doc, const std::string& pointer) {
                     "use \"direction\" (the way the light travels), or \"type\": \"point\"");
     if (r.has("falloff_distance"))
       throw r.error("falloff_distance", "a directional light does not fall off", "use a point light");
-    l.space = r.choice("space", "world", {"world", "camera"}) == "camera" ? LightSpace::kCamera : LightSpace::kWorld;
+    l.space = r.choice("space", "world", {"world", "camera"}) == "camera" ? LightSpace::kCamera
+                                                                          : LightSpace::kWorld;
     l.direction = r.vec3("direction", l.direction);
     if (length(l.direction) == 0) throw r.error("direction", "the light direction must not be zero");
   }
@@ -340,7 +339,8 @@ RenderSettings parse_render(JsonReader& top) {
   s.ambient = r->color("ambient", s.ambient);
   s.shadow_steps = r->integer("shadow_steps", s.shadow_steps, 1, 100000);
   if (r->has("shadow_reach"))
-    s.shadow_reach = parse_length(*r, "shadow_reach", Length::world(1), Length::Unit::kWorld, LengthKind::kAny);
+    s.shadow_reach =
+        parse_length(*r, "shadow_reach", Length::world(1), Length::Unit::kWorld, LengthKind::kAny);
   r->accept("shadow_reach");
   const std::string precision = r->choice("precision", "auto", {"auto", "float", "double"});
   s.precision = precision == "float"    ? Precision::kFloat
@@ -352,12 +352,8 @@ RenderSettings parse_render(JsonReader& top) {
 
 // ---- describe
 
-std::string shape_summary(const Sphere& s) {
-  return "radius " + num(s.radius);
-}
-std::string shape_summary(const Box& b) {
-  return "half_size " + vec(b.half_size);
-}
+std::string shape_summary(const Sphere& s) { return "radius " + num(s.radius); }
+std::string shape_summary(const Box& b) { return "half_size " + vec(b.half_size); }
 std::string shape_summary(const Mandelbulb& b) {
   const char* form = b.form == BulbForm::kTrig         ? "trig"
                      : b.form == BulbForm::kPolynomial ? "polynomial"
@@ -504,7 +500,8 @@ std::string describe_scene(const Scene& scene) {
       out << "directional, direction " << vec(l.direction)
           << (l.space == LightSpace::kCamera ? " (camera space)" : "");
     else
-      out << "point, position " << vec(l.position) << ", falloff distance " << length_text(l.falloff_distance);
+      out << "point, position " << vec(l.position) << ", falloff distance "
+          << length_text(l.falloff_distance);
     out << ", color " << vec(l.color) << ", intensity " << num(l.intensity) << ", shadows ";
     if (!l.shadows)
       out << "off";

@@ -35,24 +35,14 @@ std::string vec_text(const Vec3d& v) {
   return out;
 }
 
-Vec3d operator+(const Vec3d& a, const Vec3d& b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-Vec3d operator-(const Vec3d& a, const Vec3d& b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-Vec3d operator*(const Vec3d& a, double s) {
-  return {a.x * s, a.y * s, a.z * s};
-}
-double dot(const Vec3d& a, const Vec3d& b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
+Vec3d operator+(const Vec3d& a, const Vec3d& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+Vec3d operator-(const Vec3d& a, const Vec3d& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+Vec3d operator*(const Vec3d& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+double dot(const Vec3d& a, const Vec3d& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 Vec3d cross(const Vec3d& a, const Vec3d& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-double length(const Vec3d& a) {
-  return std::sqrt(dot(a, a));
-}
+double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
 
 // Rotation of v by `degrees` about the unit axis (Rodrigues).
 Vec3d rotate(const Vec3d& v, const Vec3d& axis, double degrees) {
@@ -61,9 +51,7 @@ Vec3d rotate(const Vec3d& v, const Vec3d& axis, double degrees) {
   return v * c + cross(axis, v) * s + axis * (dot(axis, v) * (1 - c));
 }
 
-Json vec_json(const Vec3d& v) {
-  return Json::array({v.x, v.y, v.z});
-}
+Json vec_json(const Vec3d& v) { return Json::array({v.x, v.y, v.z}); }
 
 size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<size_t> row(b.size() + 1);
@@ -635,11 +623,14 @@ Vec3d Timeline::target_of_pixel(JsonReader& zoom, int frame) const {
                             " frame",
                         "pixels count from [0, 0] at the top left");
   const Vec3d dir = pixel_direction(scene, x + 0.5, y + 0.5);
-  const std::optional<double> t = cast_ray(scene, scene.camera.position, dir);
+  // Aimed at the surface as the zoom's last frame resolves it (its pixel footprint at end_distance).
+  const double end_distance = zoom.positive("end_distance", 1);
+  const std::optional<double> t =
+      cast_ray(scene, scene.camera.position, dir, epsilon_at(scene, end_distance));
   if (!t)
     throw doc_.error_at(pointer,
-                        "the ray through pixel [" + std::to_string(x) + ", " + std::to_string(y) + "] of frame " +
-                            std::to_string(frame) + " meets no surface",
+                        "the ray through pixel [" + std::to_string(x) + ", " + std::to_string(y) +
+                            "] of frame " + std::to_string(frame) + " meets no surface",
                         "pick a pixel on the fractal (render the frame and look), or give \"target\"");
   return scene.camera.position + dir * *t;
 }
@@ -745,9 +736,7 @@ JsonDoc Timeline::evaluate_doc(int frame) const {
   return out;
 }
 
-Json Timeline::evaluate_json(int frame) const {
-  return evaluate_doc(frame).root();
-}
+Json Timeline::evaluate_json(int frame) const { return evaluate_doc(frame).root(); }
 
 Scene Timeline::evaluate(int frame) const {
   const JsonDoc doc = evaluate_doc(frame);
@@ -841,8 +830,6 @@ std::string Timeline::describe() const {
   return out;
 }
 
-std::string Timeline::content_hash() const {
-  return json_sha1(doc_.root());
-}
+std::string Timeline::content_hash() const { return json_sha1(doc_.root()); }
 
 }  // namespace bulbfarm

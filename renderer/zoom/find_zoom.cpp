@@ -120,7 +120,8 @@ void score_window(const Film& film, const LumaPlane& luma, const PixelRect& r, C
       hits += 1;
       log_z += std::log(z);
       log_z2 += std::log(z) * std::log(z);
-      normal_sum = normal_sum + Vec3d{film.at(Film::kNX, x, y), film.at(Film::kNY, x, y), film.at(Film::kNZ, x, y)};
+      normal_sum =
+          normal_sum + Vec3d{film.at(Film::kNX, x, y), film.at(Film::kNY, x, y), film.at(Film::kNZ, x, y)};
     }
   // Depth breaks: pixels whose right or lower neighbour is much nearer or farther, or hit/miss across. A
   // clean silhouette has a line of them; a tangle of thin filaments (which alias into noise in motion)
@@ -171,7 +172,7 @@ double clearance(const Scene& scene, const Vec3d& p) {
   return view_distance(at);
 }
 // How clear of the surface a camera must stay, in units of its distance to the target.
-constexpr double kClearance = 0.25;
+constexpr double kClearance = 0.1;
 
 // A probe's view: its coverage, and the regions one step smaller, best first (none when no candidate's
 // centre ray meets the surface).
@@ -180,8 +181,8 @@ struct ProbeResult {
   std::vector<Candidate> ranked;
 };
 
-ProbeResult rank_regions(const Scene& probe, const Level& level, int index, double next_distance,
-                                    const ZoomPlanOptions& o) {
+ProbeResult rank_regions(const Scene& output, const Scene& probe, const Level& level, int index,
+                         double next_distance, const ZoomPlanOptions& o) {
   const Film film = render_frame(probe, 0, RenderOptions{o.threads});
   const LumaPlane luma = display_luminance(film);
   const int ww = std::max(4, static_cast<int>(std::lround(o.probe_width / o.step)));
@@ -204,7 +205,9 @@ ProbeResult rank_regions(const Scene& probe, const Level& level, int index, doub
       if (r.x0 < 0 || r.y0 < 0 || r.x1 > o.probe_width || r.y1 > o.probe_height) continue;
       c.dir = pixel_direction(probe, cx, cy);
       if (std::fabs(dot(c.dir, up)) > 0.97) continue;  // the camera's up would be along the view
-      const std::optional<double> t = cast_ray(probe, level.camera(), c.dir);
+      // The surface as the output frames at the next level resolve it.
+      const std::optional<double> t =
+          cast_ray(probe, level.camera(), c.dir, epsilon_at(output, next_distance));
       // The next camera sits on this ray, next_distance before the surface: it must stay ahead of this one.
       if (!t || *t < 1.5 * next_distance) continue;
       c.t = *t;
@@ -219,7 +222,8 @@ ProbeResult rank_regions(const Scene& probe, const Level& level, int index, doub
       ranked.push_back(c);
     }
   // Stable: equal scores keep grid order, so the plan never depends on the sort's implementation.
-  std::stable_sort(ranked.begin(), ranked.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
   return result;
 }
 
@@ -259,17 +263,21 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
   const std::vector<FractalLeaf> fractals = fractals_of(scene);
 
   // Levels from the start view down to the depth, an equal zoom factor apart.
-  const int levels = std::max(1, static_cast<int>(std::ceil(std::log(1 / o.depth) / std::log(o.step) - 1e-9)));
+  const int levels =
+      std::max(1, static_cast<int>(std::ceil(std::log(1 / o.depth) / std::log(o.step) - 1e-9)));
   const double step = std::pow(1 / o.depth, 1.0 / levels);
   const Vec3d start_dir = normalized(scene.camera.target - scene.camera.position);
-  const std::optional<double> t0 = cast_ray(scene, scene.camera.position, start_dir);
-  const double d0 = t0 ? *t0 : std::sqrt(dot(scene.camera.target - scene.camera.position,
-                                              scene.camera.target - scene.camera.position));
+  const double start = std::sqrt(
+      dot(scene.camera.target - scene.camera.position, scene.camera.target - scene.camera.position));
+  const std::optional<double> t0 =
+      cast_ray(scene, scene.camera.position, start_dir, epsilon_at(scene, start));
+  const double d0 = t0 ? *t0 : start;
   std::vector<Level> path{{scene.camera.position + start_dir * d0, start_dir, d0}};
   // Greedy with one level of look-ahead: of the best few regions, the one whose own best region scores
   // highest as well, so that the path does not walk into a view with no way on (all surface, say).
   auto ranked_at = [&](const Level& level, int k) {
-    return rank_regions(probe_scene(scene, level, level.distance / d0, o), level, k, level.distance / step, o);
+    return rank_regions(scene, probe_scene(scene, level, level.distance / d0, o), level, k,
+                        level.distance / step, o);
   };
   auto next_level = [&](const Level& level, const Candidate& c) {
     return Level{level.camera() + c.dir * c.t, c.dir, level.distance / step};
@@ -292,11 +300,11 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
       }
     }
     if (!c)
-      throw bad_input(k == 0 ? "no surface in view: no probe ray of the scene's camera meets the fractal"
-                             : "the zoom lost the surface at level " + std::to_string(k) + " (distance " +
-                                   number(level.distance) + ")",
-                      k == 0 ? "point the camera at the fractal (bulbfarm render FILE and look)"
-                             : "try another --seed");
+      throw bad_input(
+          k == 0 ? "no surface in view: no probe ray of the scene's camera meets the fractal"
+                 : "the zoom lost the surface at level " + std::to_string(k) + " (distance " +
+                       number(level.distance) + ")",
+          k == 0 ? "point the camera at the fractal (bulbfarm render FILE and look)" : "try another --seed");
     path.push_back(next_level(level, *c));
     if (o.progress)
       o.progress(k + 1, levels,
@@ -322,7 +330,8 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
     const int k = std::min(static_cast<int>(lambda), levels - 1);
     const double u = lambda - k;
     const double distance = d0 * std::pow(step, -lambda);
-    const Vec3d target = f == o.frames - 1 ? final_target : final_target + catmull_rom(offsets, k, u) * distance;
+    const Vec3d target =
+        f == o.frames - 1 ? final_target : final_target + catmull_rom(offsets, k, u) * distance;
     const Vec3d dir = normalized(catmull_rom(dirs, k, u));
     position_keys.push_back({{"frame", f}, {"value", vec_json(target - dir * distance)}});
     target_keys.push_back({{"frame", f}, {"value", vec_json(target)}});
