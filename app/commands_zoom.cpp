@@ -55,7 +55,7 @@ void run_find_zoom(FindZoomArgs a) {
     std::fprintf(stderr, "find-zoom: level %d/%d: %s\n", level, levels, line.c_str());
   };
   const Json plan = plan_zoom(source, a.plan);
-  const std::string text = plan.dump(2) + "\n";
+  const std::string text = pretty_json(plan);
   try {  // what `check` would say of it: anything but ok is a bug of the finder
     (void)Timeline::from_text(text, a.out);
   } catch (const Error& e) {

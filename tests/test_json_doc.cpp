@@ -29,9 +29,7 @@ void expect_at(const Error& e, int line, int column) {
   EXPECT_EQ(e.where().column, column) << e.format();
 }
 
-std::string message(const Error& e) {
-  return e.what();
-}
+std::string message(const Error& e) { return e.what(); }
 
 TEST(JsonDoc, ParsesValuesInOrderWithTheirTypes) {
   const JsonDoc doc = JsonDoc::parse_text(
@@ -476,6 +474,17 @@ TEST(EditDistance, SuggestsOnlyCloseMatches) {
   EXPECT_EQ(closest_match("x", fields), "");
   EXPECT_EQ(closest_match("camera", fields), "");
   EXPECT_EQ(suggestion_hint("qqqq", fields, "fields"), "fields: position, target, up, fov");
+}
+
+TEST(PrettyJson, ShortValuesStayOnOneLineAndTheTextParsesBack) {
+  const Json v =
+      Json::parse(R"({"a": [1, 2, 3], "b": {"s": "x, \"y\": z"}, "long": [)" + std::string(40, '1') + ", " +
+                  std::string(40, '2') + ", " + std::string(40, '3') + "]}");
+  const std::string text = pretty_json(v, 60);
+  EXPECT_EQ(Json::parse(text), v);
+  EXPECT_NE(text.find("\"a\": [1, 2, 3],\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("{\"s\": \"x, \\\"y\\\": z\"}"), std::string::npos) << text;  // strings untouched
+  EXPECT_NE(text.find("\"long\": [\n    "), std::string::npos) << text;             // too long: one per line
 }
 
 }  // namespace

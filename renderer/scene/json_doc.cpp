@@ -681,17 +681,55 @@ JsonReader::JsonReader(const JsonDoc& doc, std::string pointer, const char* what
   node_ = node;
 }
 
-bool JsonReader::has(const std::string& key) const {
-  return node_->contains(key);
+bool JsonReader::has(const std::string& key) const { return node_->contains(key); }
+
+const Json& JsonReader::value(const std::string& key) const { return node_->at(key); }
+
+namespace {
+
+void pretty(const Json& v, size_t width, const std::string& indent, std::string* out) {
+  const std::string flat = v.dump(-1, ' ', false, Json::error_handler_t::replace);
+  if (!v.is_structured() || v.empty() || indent.size() + flat.size() <= width) {
+    // One line, with a space after each ',' and ':' outside strings, as people write it.
+    bool in_string = false, escaped = false;
+    for (const char c : flat) {
+      *out += c;
+      if (in_string) {
+        if (escaped)
+          escaped = false;
+        else if (c == '\\')
+          escaped = true;
+        else if (c == '"')
+          in_string = false;
+      } else if (c == '"') {
+        in_string = true;
+      } else if (c == ',' || c == ':') {
+        *out += ' ';
+      }
+    }
+    return;
+  }
+  const std::string inner = indent + "  ";
+  *out += v.is_object() ? "{\n" : "[\n";
+  size_t i = 0;
+  for (auto it = v.begin(); it != v.end(); ++it, ++i) {
+    *out += inner;
+    if (v.is_object()) *out += Json(it.key()).dump() + ": ";
+    pretty(*it, width, inner, out);
+    *out += i + 1 < v.size() ? ",\n" : "\n";
+  }
+  *out += indent + (v.is_object() ? "}" : "]");
 }
 
-const Json& JsonReader::value(const std::string& key) const {
-  return node_->at(key);
+}  // namespace
+
+std::string pretty_json(const Json& value, size_t width) {
+  std::string out;
+  pretty(value, width, "", &out);
+  return out + "\n";
 }
 
-bool JsonReader::is_object(const std::string& key) const {
-  return has(key) && value(key).is_object();
-}
+bool JsonReader::is_object(const std::string& key) const { return has(key) && value(key).is_object(); }
 
 void JsonReader::accept(const std::string& key) {
   if (std::find(known_.begin(), known_.end(), key) == known_.end()) known_.push_back(key);

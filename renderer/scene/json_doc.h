@@ -49,6 +49,10 @@ class JsonDoc {
   friend class JsonParser;
 };
 
+// JSON for people to read and edit: indented by two, but an object or array whose text fits in `width`
+// characters stays on one line (a track key, a vector), so a timeline of 300 keys is 300 lines, not 3000.
+std::string pretty_json(const Json& value, size_t width = 110);
+
 // Escape one reference token for a JSON pointer ("~" -> "~0", "/" -> "~1").
 std::string pointer_token(const std::string& key);
 
