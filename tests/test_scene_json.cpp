@@ -261,6 +261,14 @@ struct BadFile {
   Expected expected;
 };
 
+// The leaf of csg_too_deep.json: under 16 unions.
+std::string deep_pointer() {
+  std::string p = "/objects/0";
+  for (int i = 0; i < 16; ++i) p += "/objects/0";
+  return p;
+}
+const std::string kDeepPointer = deep_pointer();
+
 TEST(SceneJson, BadFixtureFiles) {
   const BadFile cases[] = {
       {"not_json.json", {1, 1, "", "unexpected 'this'; expected a value"}},
@@ -281,6 +289,8 @@ TEST(SceneJson, BadFixtureFiles) {
       {"camera_degenerate.json",
        {2, 47, "/camera/target", "the camera target is the same point as its position"}},
       {"frames_reversed.json", {2, 29, "/output/frames/1", "the last frame (5) is before the first (10)"}},
+      {"csg_too_deep.json", {19, 5, kDeepPointer, "nested 17 levels deep; at most 16 are supported"}},
+      {"too_many_lights.json", {12, 5, "/lights/8", "9 lights; at most 8 are supported"}},
   };
   for (const BadFile& c : cases) {
     SCOPED_TRACE(c.file);

@@ -7,12 +7,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "renderer/scene/limits.h"
 #include "renderer/shapes/registry.h"
 
 namespace bulbfarm {
-
-inline constexpr int kMaxLights = 8;
-inline constexpr int kMaxCsgDepth = 16;
 
 template <class T>
 struct Affine {  // p_local = m * (p_world - t); distances scale back by `scale`

@@ -58,7 +58,7 @@ HWY_INLINE DeSample<F> csg_union(const DeSample<F>& a, const DeSample<F>& b) {
 template <class F>
 HWY_INLINE DeSample<F> scene_de(const KernelScene& scene, const Vec3<F>& p) {
   using T = Elem<F>;
-  DeSample<F> stack[kMaxCsgDepth];
+  DeSample<F> stack[kMaxCsgNesting];
   stack[0] = {F(T(1e30)), F(T(0)), F(T(0)), F(T(0))};  // (the program is never empty)
   int top = 0;
   F iterations(T(0));

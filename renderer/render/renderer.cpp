@@ -116,8 +116,9 @@ struct SceneBuilder {
 
   // Emits the node's postfix program; returns its world bound.
   BoundSphere emit(const Object& obj, const Similarity& parent, int depth) {
-    if (depth >= kMaxCsgDepth)
-      throw bad_input("CSG nesting deeper than " + std::to_string(kMaxCsgDepth) + " levels");
+    // parse_scene refuses such scenes with the place in the file; this guards scenes built in code.
+    if (depth >= kMaxCsgNesting)
+      throw failure("the scene nests objects deeper than " + std::to_string(kMaxCsgNesting) + " levels");
     const Similarity world = parent.then(to_similarity(obj.transform));
     if (const auto* shape = std::get_if<ShapeParams>(&obj.node)) {
       KernelNode n;
@@ -208,8 +209,10 @@ KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>*
     kl.softness = l.softness;
     ks_out.lights.push_back(kl);
   }
+  // parse_scene refuses more with the place in the file; this guards scenes built in code.
   if (ks_out.lights.size() > static_cast<size_t>(kMaxLights))
-    throw bad_input("at most " + std::to_string(kMaxLights) + " lights are supported");
+    throw failure("the scene has " + std::to_string(ks_out.lights.size()) + " lights; at most " +
+                  std::to_string(kMaxLights) + " are supported");
 
   return ks_out;
 }

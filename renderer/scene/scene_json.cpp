@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "renderer/core/sha1.h"
+#include "renderer/scene/limits.h"
 
 namespace bulbfarm {
 
@@ -125,7 +126,13 @@ Material parse_material(JsonReader& parent, const Material& inherited) {
   return m;
 }
 
-Object parse_node(const JsonDoc& doc, const std::string& pointer, const Material& inherited) {
+// `depth`: 0 at the top level.
+Object parse_node(const JsonDoc& doc, const std::string& pointer, const Material& inherited, int depth) {
+  if (depth >= kMaxCsgNesting)
+    throw doc.error_at(pointer,
+                       "this object is nested " + std::to_string(depth + 1) + " levels deep; at most " +
+                           std::to_string(kMaxCsgNesting) + " are supported",
+                       "a union takes any number of objects: flatten nested unions into one");
   JsonReader r(doc, pointer, "a scene object");
   const std::vector<std::string> types = all_object_types();
   if (!r.has("type"))
@@ -150,7 +157,8 @@ Object parse_node(const JsonDoc& doc, const std::string& pointer, const Material
                                    (kind.min_children == 1 ? " object" : " objects") + why + ", got " +
                                    std::to_string(children.size()));
     }
-    for (const std::string& child : children) csg.children.push_back(parse_node(doc, child, object.material));
+    for (const std::string& child : children)
+      csg.children.push_back(parse_node(doc, child, object.material, depth + 1));
     r.finish();
     object.node = std::move(csg);
     return object;
@@ -333,7 +341,7 @@ void describe_object(std::ostringstream& out, const Object& o, int depth) {
 }  // namespace
 
 Object parse_object(const JsonDoc& doc, const std::string& pointer) {
-  return parse_node(doc, pointer, Material{});
+  return parse_node(doc, pointer, Material{}, 0);
 }
 
 Scene parse_scene(const JsonDoc& doc) {
@@ -355,7 +363,13 @@ Scene parse_scene(const JsonDoc& doc) {
 
   // No "lights" at all means one default key light; "lights": [] means ambient light only.
   if (top.has("lights")) {
-    for (const std::string& p : top.array("lights")) scene.lights.push_back(parse_light(doc, p));
+    const std::vector<std::string> lights = top.array("lights");
+    if (lights.size() > static_cast<size_t>(kMaxLights))
+      throw doc.error_at(
+          lights[kMaxLights],
+          std::to_string(lights.size()) + " lights; at most " + std::to_string(kMaxLights) + " are supported",
+          "each light costs a shadow march per hit: merge lights that come from one side");
+    for (const std::string& p : lights) scene.lights.push_back(parse_light(doc, p));
   } else {
     top.accept("lights");
     scene.lights.push_back(Light{});

@@ -1,0 +1,14 @@
+// Limits of what bulbfarm renders, in one place: parse_scene refuses scenes beyond them (so `check` and
+// `render` agree), and the kernel sizes its fixed arrays by them.
+#pragma once
+
+namespace bulbfarm {
+
+// Each light has its own visibility buffer per ray (GBuffer::visibility is a fixed array).
+inline constexpr int kMaxLights = 8;
+
+// Levels of the object tree, the top level counted. The CSG evaluation keeps its values in a fixed array
+// sized by this, because the DE is inlined into the march: no allocation per call.
+inline constexpr int kMaxCsgNesting = 16;
+
+}  // namespace bulbfarm
