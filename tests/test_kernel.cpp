@@ -257,6 +257,113 @@ TEST(Csg, CombinesLikeThePaper) {
   EXPECT_NEAR(de_at(smooth, 3, 0, 0), db(3), 1e-12);
 }
 
+Object sphere_object(double x, double y, double z, double r) {
+  Object o;
+  o.type = "sphere";
+  o.node = ShapeParams{Sphere{r}};
+  o.transform.position = {x, y, z};
+  return o;
+}
+
+Object csg_object(CsgOp op, std::vector<Object> children) {
+  Object o;
+  o.type = "csg";
+  Csg c;
+  c.op = op;
+  c.children = std::move(children);
+  o.node = std::move(c);
+  return o;
+}
+
+// The evaluation once kept every operand of a node, and every root, on a 16-entry stack at once: 17 objects
+// side by side wrote past its end. Any count and fan-out must combine exactly like the paper's min/max.
+TEST(Csg, AnyNumberOfRootsAndOperandsCombine) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-2, 2), ur(0.05, 0.4);
+  struct Ball {
+    double x, y, z, r;
+    double at(double px, double py, double pz) const {
+      return std::sqrt((px - x) * (px - x) + (py - y) * (py - y) + (pz - z) * (pz - z)) - r;
+    }
+  };
+  std::vector<Ball> balls(200);
+  for (Ball& b : balls) b = {u(rng), u(rng), u(rng), ur(rng)};
+  const auto objects = [&](size_t first, size_t count) {
+    std::vector<Object> out;
+    for (size_t i = first; i < first + count; ++i)
+      out.push_back(sphere_object(balls[i].x, balls[i].y, balls[i].z, balls[i].r));
+    return out;
+  };
+  Scene roots17, roots200, union40, difference30, nested;
+  roots17.objects = objects(0, 17);
+  roots200.objects = objects(0, 200);
+  union40.objects = {csg_object(CsgOp::kUnion, objects(0, 40))};
+  difference30.objects = {csg_object(CsgOp::kDifference, objects(0, 30))};
+  // Fan-out at every level of a nesting as deep as allowed, plus 20 roots beside it.
+  Object deep = csg_object(CsgOp::kUnion, objects(0, 10));
+  for (int level = 1; level < kMaxCsgNesting - 1; ++level) {
+    std::vector<Object> children = objects(10 + level, 3);
+    children.push_back(std::move(deep));
+    deep = csg_object(CsgOp::kUnion, std::move(children));
+  }
+  nested.objects = objects(100, 20);
+  nested.objects.push_back(std::move(deep));
+
+  const auto union_of = [&](const std::vector<size_t>& which, double x, double y, double z) {
+    double d = 1e300;
+    for (size_t i : which) d = std::min(d, balls[i].at(x, y, z));
+    return d;
+  };
+  const auto range = [](size_t first, size_t count) {
+    std::vector<size_t> out;
+    for (size_t i = first; i < first + count; ++i) out.push_back(i);
+    return out;
+  };
+  std::vector<size_t> nested_balls = range(0, 10);
+  for (int level = 1; level < kMaxCsgNesting - 1; ++level)
+    for (size_t i = 10 + level; i < 13 + static_cast<size_t>(level); ++i) nested_balls.push_back(i);
+  for (size_t i : range(100, 20)) nested_balls.push_back(i);
+
+  const KernelScene k17 = build_kernel_scene(roots17), k200 = build_kernel_scene(roots200);
+  const KernelScene k40 = build_kernel_scene(union40), kdiff = build_kernel_scene(difference30);
+  const KernelScene knested = build_kernel_scene(nested);
+  Points p;
+  for (int i = 0; i < 301; ++i) p.add(u(rng), u(rng), u(rng));
+  for (size_t i = 0; i < p.x.size(); ++i) {
+    const double x = p.x[i], y = p.y[i], z = p.z[i];
+    EXPECT_NEAR(de_at(k17, x, y, z), union_of(range(0, 17), x, y, z), 1e-12) << i;
+    EXPECT_NEAR(de_at(k200, x, y, z), union_of(range(0, 200), x, y, z), 1e-12) << i;
+    EXPECT_NEAR(de_at(k40, x, y, z), union_of(range(0, 40), x, y, z), 1e-12) << i;
+    double diff = balls[0].at(x, y, z);
+    for (size_t j = 1; j < 30; ++j) diff = std::max(diff, -balls[j].at(x, y, z));
+    EXPECT_NEAR(de_at(kdiff, x, y, z), diff, 1e-12) << i;
+    EXPECT_NEAR(de_at(knested, x, y, z), union_of(nested_balls, x, y, z), 1e-12) << i;
+  }
+  for (const KernelScene* ks : {&k17, &k200, &k40, &kdiff, &knested}) {
+    const auto ref32 = de_f32(kernel_entries().back(), *ks, p);
+    const auto ref64 = de_f64(kernel_entries().back(), *ks, p);
+    for (const auto& e : kernel_entries()) {
+      EXPECT_EQ(std::memcmp(de_f32(e, *ks, p).data(), ref32.data(), ref32.size() * sizeof(float)), 0)
+          << e.name;
+      EXPECT_EQ(std::memcmp(de_f64(e, *ks, p).data(), ref64.data(), ref64.size() * sizeof(double)), 0)
+          << e.name;
+    }
+  }
+}
+
+// A scene built in code (not parsed, so never checked) that nests deeper than the kernel evaluates is
+// refused, not overrun.
+TEST(Csg, NestingDeeperThanTheLimitIsRefusedByTheBuilder) {
+  Object o = sphere_object(0, 0, 0, 1);
+  for (int level = 1; level < kMaxCsgNesting; ++level) o = csg_object(CsgOp::kUnion, {o});
+  Scene at_limit;
+  at_limit.objects = {o};
+  EXPECT_NEAR(de_at(build_kernel_scene(at_limit), 0, 0, 3), 2, 1e-12);
+  Scene beyond;
+  beyond.objects = {csg_object(CsgOp::kUnion, {o})};
+  EXPECT_THROW(build_kernel_scene(beyond), Error);
+}
+
 TEST(Transform, ScalesAndMovesDistances) {
   Scene s = scene_of(Sphere{1});
   s.objects[0].transform.position = {1, 2, 3};

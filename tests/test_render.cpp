@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "renderer/image/image_io.h"
@@ -133,6 +134,113 @@ TEST(Render, SamplesDependOnTheFrameNumberOnly) {
   const std::string a = film_pixel_hash(render_frame(s, 1, RenderOptions{}));
   EXPECT_EQ(film_pixel_hash(render_frame(s, 1, RenderOptions{})), a) << "same frame, same pixels";
   EXPECT_NE(film_pixel_hash(render_frame(s, 2, RenderOptions{})), a) << "another frame draws other samples";
+}
+
+struct Ball {
+  Vec3d c;
+  double r;
+};
+
+// Spheres on a grid in the z = 0 plane, seen head-on; `grouped` puts them all under one union instead of
+// side by side at the top level.
+Scene balls_scene(const std::vector<Ball>& balls, bool grouped) {
+  Scene s;
+  std::vector<Object> objects;
+  for (const Ball& b : balls) {
+    Object o;
+    o.type = "sphere";
+    o.node = ShapeParams{Sphere{b.r}};
+    o.transform.position = b.c;
+    objects.push_back(o);
+  }
+  if (grouped) {
+    Object u;
+    u.type = "union";
+    Csg c;
+    c.children = std::move(objects);
+    u.node = std::move(c);
+    s.objects = {u};
+  } else {
+    s.objects = std::move(objects);
+  }
+  s.camera.position = {0, 0, -5};
+  s.camera.target = {0, 0, 0};
+  Light l;
+  l.shadows = false;
+  s.lights.push_back(l);
+  s.render.ao_samples = 0;
+  return small(s, 120, 80);
+}
+
+std::vector<Ball> ball_grid(int columns, int rows, double spacing, double r) {
+  std::vector<Ball> out;
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < columns; ++i)
+      out.push_back({{(i - (columns - 1) / 2.0) * spacing, (j - (rows - 1) / 2.0) * spacing, 0}, r});
+  return out;
+}
+
+// Every pixel-centre ray that enters a sphere hits, on the epsilon surface of the nearest sphere (as in
+// NormalsAreExactOnAnAnalyticSphere); every ray that stays clear of all of them by more than epsilon misses.
+// Rays that pass within epsilon of a sphere without entering it may go either way and are only checked if
+// they hit.
+void expect_analytic_balls(const Scene& s, const Film& film, const std::vector<Ball>& balls) {
+  const double tan_half = std::tan(s.camera.fov * M_PI / 360);
+  const double aspect = static_cast<double>(film.width) / film.height;
+  const double pixel_angle = 2 * tan_half / film.height;
+  int hits = 0, misses = 0, wrong = 0;
+  for (int y = 0; y < film.height; ++y)
+    for (int x = 0; x < film.width; ++x) {
+      // The camera looks down +z from (0, 0, -5) with y up, so right is -x (cross(forward, up)).
+      const double u = (2 * (x + 0.5) / film.width - 1) * tan_half * aspect;
+      const double v = (1 - 2 * (y + 0.5) / film.height) * tan_half;
+      const double len = std::sqrt(u * u + v * v + 1);
+      const Vec3d d{-u / len, v / len, 1 / len}, o = s.camera.position;
+      bool enters = false, near = false;
+      for (const Ball& b : balls) {
+        const Vec3d oc{o.x - b.c.x, o.y - b.c.y, o.z - b.c.z};
+        const double along = -(oc.x * d.x + oc.y * d.y + oc.z * d.z);
+        const double gap = std::sqrt(std::max(oc.x * oc.x + oc.y * oc.y + oc.z * oc.z - along * along, 0.0));
+        enters = enters || gap < b.r;
+        near = near || gap < b.r + 1.5 * s.render.detail * along * pixel_angle;
+      }
+      const float z = film.at(Film::kZ, x, y);
+      if (!std::isfinite(z)) {
+        if (enters) ++wrong;
+        continue;
+      }
+      if (!near) ++wrong;
+      if (enters) ++hits;
+      double surface = std::numeric_limits<double>::infinity();
+      const Vec3d p{o.x + d.x * z, o.y + d.y * z, o.z + d.z * z};
+      for (const Ball& b : balls)
+        surface = std::min(surface, std::hypot(p.x - b.c.x, p.y - b.c.y, p.z - b.c.z) - b.r);
+      const double eps = s.render.detail * z * pixel_angle;
+      if (surface < -1e-4 || surface > 1.05 * eps) ++wrong;
+    }
+  for (int y = 0; y < film.height; ++y)
+    for (int x = 0; x < film.width; ++x) misses += !std::isfinite(film.at(Film::kZ, x, y));
+  EXPECT_GT(hits, 100);
+  EXPECT_GT(misses, 1000);
+  EXPECT_EQ(wrong, 0) << "of " << hits << " rays that enter a sphere and " << misses << " misses";
+}
+
+// 17 objects side by side once overran the CSG evaluation's 16 entries, and crashed the renderer; any count
+// and fan-out that fits in memory must render what the spheres analytically look like, on every SIMD path.
+TEST(Render, ManyObjectsRenderTheirAnalyticSilhouettesOnEveryPath) {
+  const std::vector<Ball> seventeen = ball_grid(17, 1, 0.22, 0.1);
+  const std::vector<Ball> two_hundred = ball_grid(20, 10, 0.2, 0.08);
+  const std::vector<Ball> forty = ball_grid(8, 5, 0.4, 0.15);
+  for (const auto& [balls, grouped] : {std::pair{seventeen, false}, std::pair{two_hundred, false},
+                                       std::pair{forty, true}, std::pair{two_hundred, true}}) {
+    const Scene s = balls_scene(balls, grouped);
+    const Film film = render_frame(s, 0, RenderOptions{2, "scalar"});
+    SCOPED_TRACE(std::to_string(balls.size()) + (grouped ? " in one union" : " side by side"));
+    expect_analytic_balls(s, film, balls);
+    const std::string ref = film_pixel_hash(film);
+    for (const std::string& target : available_simd_targets())
+      EXPECT_EQ(film_pixel_hash(render_frame(s, 0, RenderOptions{2, target})), ref) << target;
+  }
 }
 
 // The golden frame. If a deliberate change to rendering alters it, re-pin the hash in the same commit and

@@ -20,14 +20,20 @@ struct Affine {  // p_local = m * (p_world - t); distances scale back by `scale`
   bool identity;
 };
 
+// The program walks the object tree in order: kOpen where a CSG node starts, its children, kClose where it
+// ends. A leaf's value, and a node's once closed, folds at once into the running value of the innermost open
+// node (at the top level: the scene's union). So the evaluation holds one value per open node, whatever
+// the number of operands or roots.
 struct KernelNode {
-  enum Kind : uint8_t { kShape, kUnion, kIntersection, kDifference, kSmoothUnion };
+  enum Kind : uint8_t { kShape, kOpen, kClose };
+  // How the value joins its parent's running value; a first operand starts it.
+  enum Fold : uint8_t { kFirst, kUnion, kIntersection, kDifference, kSmoothUnion };
   Kind kind = kShape;
-  int child_count = 0;  // operators: how many operands precede them on the evaluation stack
-  ShapeParams shape;    // kShape only
+  Fold fold = kFirst;  // kShape, kClose
+  ShapeParams shape;   // kShape only
   Affine<float> xf_f;
   Affine<double> xf_d;
-  float smooth_f = 0;  // smooth union blend radius in world units
+  float smooth_f = 0;  // fold kSmoothUnion: the parent's blend radius in world units
   double smooth_d = 0;
   float object_f = 0;  // kShape: index of the leaf (material lookup), as the float the kernel carries
   double object_d = 0;
@@ -74,7 +80,7 @@ struct KernelSettings {
 };
 
 struct KernelScene {
-  std::vector<KernelNode> program;  // postfix: operands before their operator; the whole program is one union
+  std::vector<KernelNode> program;  // at most kMaxCsgNesting - 1 nodes open at once (see KernelNode)
   std::vector<BoundSphere> bounds;  // world bounding sphere of each root
   std::vector<KernelLight> lights;
   KernelSettings settings;

@@ -55,54 +55,58 @@ HWY_INLINE DeSample<F> csg_union(const DeSample<F>& a, const DeSample<F>& b) {
   return select(b.d < a.d, b, a);
 }
 
+// Joins `b` into the running value `acc` as `node.fold` says.
+template <class F>
+HWY_INLINE void csg_fold(DeSample<F>& acc, const DeSample<F>& b, const KernelNode& node) {
+  using T = Elem<F>;
+  switch (node.fold) {
+    case KernelNode::kFirst:
+      acc = b;
+      break;
+    case KernelNode::kUnion:
+      acc = csg_union(acc, b);
+      break;
+    case KernelNode::kIntersection:
+      acc = select(b.d > acc.d, b, acc);
+      break;
+    case KernelNode::kDifference: {
+      const F cut = -b.d;
+      acc.d = max(acc.d, cut);
+      break;
+    }
+    case KernelNode::kSmoothUnion: {
+      // Quadratic smooth minimum (blend radius k): min(a, b) - h^2 k / 4, h = max(k - |a - b|, 0) / k.
+      const F k(sizeof(T) == 4 ? static_cast<T>(node.smooth_f) : static_cast<T>(node.smooth_d));
+      const F h = max(k - abs(acc.d - b.d), F(T(0))) / k;
+      DeSample<F> nearer = csg_union(acc, b);
+      nearer.d = nearer.d - h * h * k * F(T(0.25));
+      acc = nearer;
+      break;
+    }
+  }
+}
+
 template <class F>
 HWY_INLINE DeSample<F> scene_de(const KernelScene& scene, const Vec3<F>& p) {
   using T = Elem<F>;
-  DeSample<F> stack[kMaxCsgNesting];
-  stack[0] = {F(T(1e30)), F(T(0)), F(T(0)), F(T(0))};  // (the program is never empty)
+  // [0]: the union of the roots so far; [i]: the running value of the i-th open CSG node. Sized by the
+  // nesting limit, which build_kernel_scene enforces; the program is never empty, so [0] is always set.
+  DeSample<F> open[kMaxCsgNesting];
   int top = 0;
   F iterations(T(0));
   for (const KernelNode& node : scene.program) {
     if (node.kind == KernelNode::kShape) {
-      stack[top] = de_leaf(node, p);
-      iterations = iterations + stack[top].iterations;
+      const DeSample<F> s = de_leaf(node, p);
+      iterations = iterations + s.iterations;
+      csg_fold(open[top], s, node);
+    } else if (node.kind == KernelNode::kOpen) {
       ++top;
-      continue;
+    } else {
+      --top;
+      csg_fold(open[top], open[top + 1], node);
     }
-    const int first = top - node.child_count;
-    DeSample<F> acc = stack[first];
-    for (int i = first + 1; i < top; ++i) {
-      const DeSample<F>& b = stack[i];
-      switch (node.kind) {
-        case KernelNode::kUnion:
-          acc = csg_union(acc, b);
-          break;
-        case KernelNode::kIntersection:
-          acc = select(b.d > acc.d, b, acc);
-          break;
-        case KernelNode::kDifference: {
-          const F cut = -b.d;
-          acc.d = max(acc.d, cut);
-          break;
-        }
-        case KernelNode::kSmoothUnion: {
-          // Quadratic smooth minimum (blend radius k): min(a, b) - h^2 k / 4, h = max(k - |a - b|, 0) / k.
-          const F k(sizeof(T) == 4 ? static_cast<T>(node.smooth_f) : static_cast<T>(node.smooth_d));
-          const F h = max(k - abs(acc.d - b.d), F(T(0))) / k;
-          DeSample<F> nearer = csg_union(acc, b);
-          nearer.d = nearer.d - h * h * k * F(T(0.25));
-          acc = nearer;
-          break;
-        }
-        case KernelNode::kShape:
-          break;
-      }
-    }
-    top = first + 1;
-    stack[first] = acc;
   }
-  DeSample<F> result = stack[0];
-  for (int i = 1; i < top; ++i) result = csg_union(result, stack[i]);
+  DeSample<F> result = open[0];
   result.iterations = iterations;
   return result;
 }

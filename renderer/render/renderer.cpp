@@ -114,8 +114,10 @@ struct SceneBuilder {
   KernelScene& ks;
   std::vector<const Material*>& materials;
 
-  // Emits the node's postfix program; returns its world bound.
-  BoundSphere emit(const Object& obj, const Similarity& parent, int depth) {
+  // Emits the node's program (see KernelNode), folding into its parent by `fold` (with the parent's blend
+  // radius `parent_smooth`); returns its world bound.
+  BoundSphere emit(const Object& obj, const Similarity& parent, int depth, KernelNode::Fold fold,
+                   double parent_smooth) {
     // parse_scene refuses such scenes with the place in the file; this guards scenes built in code.
     if (depth >= kMaxCsgNesting)
       throw failure("the scene nests objects deeper than " + std::to_string(kMaxCsgNesting) + " levels");
@@ -123,6 +125,9 @@ struct SceneBuilder {
     if (const auto* shape = std::get_if<ShapeParams>(&obj.node)) {
       KernelNode n;
       n.kind = KernelNode::kShape;
+      n.fold = fold;
+      n.smooth_d = parent_smooth;
+      n.smooth_f = static_cast<float>(parent_smooth);
       n.shape = *shape;
       n.xf_f = inverse_affine<float>(world);
       n.xf_d = inverse_affine<double>(world);
@@ -134,27 +139,35 @@ struct SceneBuilder {
       return {{world.t.x, world.t.y, world.t.z}, r * world.s};
     }
     const Csg& csg = std::get<Csg>(obj.node);
-    std::vector<BoundSphere> child_bounds;
-    for (const Object& child : csg.children) child_bounds.push_back(emit(child, world, depth + 1));
-    KernelNode n;
-    n.child_count = static_cast<int>(csg.children.size());
-    n.smooth_d = csg.smoothness * world.s;
-    n.smooth_f = static_cast<float>(n.smooth_d);
+    KernelNode open;
+    open.kind = KernelNode::kOpen;
+    ks.program.push_back(open);
+    KernelNode::Fold child_fold = KernelNode::kUnion;
     switch (csg.op) {
       case CsgOp::kUnion:
-        n.kind = KernelNode::kUnion;
+        child_fold = KernelNode::kUnion;
         break;
       case CsgOp::kIntersection:
-        n.kind = KernelNode::kIntersection;
+        child_fold = KernelNode::kIntersection;
         break;
       case CsgOp::kDifference:
-        n.kind = KernelNode::kDifference;
+        child_fold = KernelNode::kDifference;
         break;
       case CsgOp::kSmoothUnion:
-        n.kind = KernelNode::kSmoothUnion;
+        child_fold = KernelNode::kSmoothUnion;
         break;
     }
-    ks.program.push_back(n);
+    const double smooth = csg.smoothness * world.s;
+    std::vector<BoundSphere> child_bounds;
+    for (size_t i = 0; i < csg.children.size(); ++i)
+      child_bounds.push_back(
+          emit(csg.children[i], world, depth + 1, i == 0 ? KernelNode::kFirst : child_fold, smooth));
+    KernelNode close;
+    close.kind = KernelNode::kClose;
+    close.fold = fold;
+    close.smooth_d = parent_smooth;
+    close.smooth_f = static_cast<float>(parent_smooth);
+    ks.program.push_back(close);
     switch (csg.op) {
       case CsgOp::kIntersection:
         return *std::min_element(child_bounds.begin(), child_bounds.end(),
@@ -163,7 +176,7 @@ struct SceneBuilder {
         return child_bounds.front();
       case CsgOp::kSmoothUnion: {
         BoundSphere b = enclosing(child_bounds);
-        b.radius += n.smooth_d;  // the blend can bulge by at most k/4; k is a safe margin
+        b.radius += smooth;  // the blend can bulge by at most k/4; k is a safe margin
         return b;
       }
       case CsgOp::kUnion:
@@ -180,7 +193,9 @@ KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>*
   KernelScene ks_out;
   std::vector<const Material*> local;
   SceneBuilder builder{ks_out, materials ? *materials : local};
-  for (const Object& obj : scene.objects) ks_out.bounds.push_back(builder.emit(obj, Similarity{}, 0));
+  for (size_t i = 0; i < scene.objects.size(); ++i)
+    ks_out.bounds.push_back(
+        builder.emit(scene.objects[i], Similarity{}, 0, i == 0 ? KernelNode::kFirst : KernelNode::kUnion, 0));
   const double pixel_angle = 2 * std::tan(scene.camera.fov * kPi / 360) / scene.output.height;
   const RenderSettings& rs = scene.render;
   KernelSettings& ks = ks_out.settings;
