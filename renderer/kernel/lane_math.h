@@ -126,9 +126,11 @@ HWY_INLINE void sincos(F x, F* s_out, F* c_out) {
   const F sr = r * ps, cr = pc;
   // Quadrant q mod 4: 0 (s, c), 1 (c, -s), 2 (-s, -c), 3 (-c, s).
   const F qm = q - c<F>(4) * floor(q * c<F>(0.25));
-  const auto odd = (qm == c<F>(1)) | (qm == c<F>(3));
-  const auto neg_s = (qm == c<F>(2)) | (qm == c<F>(3));
-  const auto neg_c = (qm == c<F>(1)) | (qm == c<F>(2));
+  // Named first: on the scalar path these are bools, and Clang warns about '|' on a call's result.
+  const auto q1 = qm == c<F>(1), q2 = qm == c<F>(2), q3 = qm == c<F>(3);
+  const auto odd = q1 | q3;
+  const auto neg_s = q2 | q3;
+  const auto neg_c = q1 | q2;
   const F s = select(odd, cr, sr);
   const F co = select(odd, sr, cr);
   *s_out = select(neg_s, -s, s);
@@ -157,7 +159,8 @@ template <class F>
 HWY_INLINE F atan2(F y, F x) {
   using detail::c;
   const F ax = abs(x), ay = abs(y);
-  const auto zero = (ax == c<F>(0)) & (ay == c<F>(0));
+  const auto x_zero = ax == c<F>(0), y_zero = ay == c<F>(0);  // named: see sincos
+  const auto zero = x_zero & y_zero;
   const F ratio = select(ax == c<F>(0), c<F>(1e30), ay / select(ax == c<F>(0), c<F>(1), ax));
   F a = atan_nonneg(ratio);
   a = select(x < c<F>(0), c<F>(3.14159265358979323846) - a, a);

@@ -188,9 +188,11 @@ struct Tracer {
     LaneTraits<F>::store(ones_where<F>(!m.done), live);
     for (size_t i = 0; i < kLanes; ++i)
       if (live[i] > T(0)) {
-        out.x.push_back(x[i]);
-        out.y.push_back(y[i]);
-        out.z.push_back(z[i]);
+        // Explicit: the record is double for both precisions, and the kernel is built to refuse silent
+        // promotions (Clang's -Wdouble-promotion counts this argument conversion; GCC's does not).
+        out.x.push_back(static_cast<double>(x[i]));
+        out.y.push_back(static_cast<double>(y[i]));
+        out.z.push_back(static_cast<double>(z[i]));
       }
   }
 
