@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include "renderer/core/error.h"
+#include "renderer/scene/limits.h"
 
 namespace bulbfarm::farm {
 
@@ -39,6 +40,10 @@ FrameSelection FrameSelection::parse(const std::string& text) {
     }
   }
   if (pos != text.size() || s.last < s.first) throw bad();
+  // With every number within the limit, frames() can step past `last` without leaving int.
+  if (s.last > kMaxFrameNumber || s.step > kMaxFrameNumber)
+    throw bad_input("frame range '" + text + "' goes past frame " + std::to_string(kMaxFrameNumber),
+                    "frame numbers go up to " + std::to_string(kMaxFrameNumber) + ", like output.frames");
   return s;
 }
 

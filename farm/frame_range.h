@@ -11,7 +11,8 @@ struct FrameSelection {
   int last = 0;
   int step = 1;
 
-  // Throws Error(kBadInput) for anything but "N", "A-B" or "A-BxSTEP" with A <= B, STEP >= 1.
+  // Throws Error(kBadInput) for anything but "N", "A-B" or "A-BxSTEP" with A <= B, STEP >= 1, and for
+  // numbers past kMaxFrameNumber.
   static FrameSelection parse(const std::string& text);
   std::vector<int> frames() const;
   int count() const { return (last - first) / step + 1; }

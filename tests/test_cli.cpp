@@ -33,12 +33,13 @@ TEST(Cli, BadScenesExitTwoNamingFileLineColumnAndField) {
       {"power_low.json", "3:37", "/objects/0/power", "got 1.5"},
       {"empty_objects.json", "3:14", "/objects", "must not be empty"},
       {"unknown_type.json", "3:14", "/objects/0/type", "did you mean 'mandelbulb'?"},
-      // check once accepted these and only render refused them.
+      // check once accepted these and only render refused them (or, for the frames, looped forever).
       {"csg_too_deep.json", "19:5",
        "/objects/0/objects/0/objects/0/objects/0/objects/0/objects/0/objects/0/objects/0/objects/0/objects/0/"
        "objects/0/objects/0/objects/0/objects/0/objects/0/objects/0/objects/0",
        "at most 16 are supported"},
       {"too_many_lights.json", "12:5", "/lights/8", "at most 8 are supported"},
+      {"frames_too_large.json", "2:25", "/output/frames/0", "frame numbers go up to 9999999"},
   };
   TempDir dir;
   for (const BadCase& c : cases) {

@@ -42,6 +42,21 @@ TEST(FrameSelection, RejectsMalformedRanges) {
   }
 }
 
+// "2147483640-2147483647" once looped forever: f += step passed INT_MAX. Frame numbers stop at 9999999.
+TEST(FrameSelection, RefusesFrameNumbersPastTheLimit) {
+  for (const char* big : {"2147483640-2147483647", "10000000", "0-10000000", "0-2147483647x1000000000"}) {
+    try {
+      FrameSelection::parse(big);
+      ADD_FAILURE() << "accepted '" << big << "'";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ExitCode::kBadInput) << big;
+      EXPECT_NE(std::string(e.what()).find("9999999"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(FrameSelection::parse("9999990-9999999x5").frames(), std::vector<int>({9999990, 9999995}));
+  EXPECT_EQ(FrameSelection::parse("9999999-9999999x9999999").frames(), std::vector<int>({9999999}));
+}
+
 TEST(FrameSelection, DescribesFrameListsCompactly) {
   EXPECT_EQ(describe_frames({0, 1, 2, 5, 7, 8, 9}), "0-2, 5, 7-9");
   EXPECT_EQ(describe_frames({}), "none");

@@ -289,6 +289,8 @@ TEST(SceneJson, BadFixtureFiles) {
       {"camera_degenerate.json",
        {2, 47, "/camera/target", "the camera target is the same point as its position"}},
       {"frames_reversed.json", {2, 29, "/output/frames/1", "the last frame (5) is before the first (10)"}},
+      {"frames_too_large.json",
+       {2, 25, "/output/frames/0", "frame numbers go up to 9999999, got 2147483640"}},
       {"csg_too_deep.json", {19, 5, kDeepPointer, "nested 17 levels deep; at most 16 are supported"}},
       {"too_many_lights.json", {12, 5, "/lights/8", "9 lights; at most 8 are supported"}},
   };
@@ -365,6 +367,8 @@ TEST(SceneJson, OutputErrors) {
   expect_bad_text(R"({"output": {"frames": [-1, 3]})" + tail,
                   {1, 24, "/output/frames/0", "first frame must be >= 0"});
   expect_bad_text(R"({"output": {"frames": [1]})" + tail, {1, 23, "/output/frames", "2 integers"});
+  expect_bad_text(R"({"output": {"frames": [0, 10000000]})" + tail,
+                  {1, 27, "/output/frames/1", "frame numbers go up to 9999999, got 10000000"});
   expect_bad_text(R"({"output": {"frames": [0, 1.5]})" + tail,
                   {1, 27, "/output/frames/1", "expected an integer, got 1.5"});
   expect_bad_text(R"({"output": {"name": "../x"})" + tail,

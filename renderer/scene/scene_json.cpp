@@ -186,6 +186,12 @@ OutputSettings parse_output(JsonReader& top) {
   o.fps = r->positive("fps", o.fps);
   const auto [first, last] = r->int_pair("frames", {o.first_frame, o.last_frame});
   if (first < 0) throw r->doc().error_at(r->pointer() + "/frames/0", "the first frame must be >= 0");
+  for (const auto& [frame, index] : {std::pair{first, "0"}, std::pair{last, "1"}})
+    if (frame > kMaxFrameNumber)
+      throw r->doc().error_at(
+          r->pointer() + "/frames/" + index,
+          "frame numbers go up to " + std::to_string(kMaxFrameNumber) + ", got " + std::to_string(frame),
+          "output.frames is [first, last], inclusive; number the frames from 0");
   if (last < first)
     throw r->doc().error_at(
         r->pointer() + "/frames/1",
