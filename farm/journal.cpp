@@ -16,7 +16,9 @@ void Journal::append(const std::string& event, Json fields) const {
   line["time"] = utc_timestamp();
   line["event"] = event;
   for (auto& [key, value] : fields.items()) line[key] = value;
-  const std::string text = line.dump() + "\n";
+  // Paths and worker messages are bytes from outside, not necessarily UTF-8: replace what is invalid
+  // (U+FFFD) rather than throw, which would end the scheduler's loop in the middle of a job.
+  const std::string text = line.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n";
   const auto fail = [&](int err) {
     return OutputError("cannot append to the journal " + path_ + ": " + std::strerror(err),
                        "check that the job directory is writable and the disk is not full");

@@ -82,7 +82,14 @@ std::string format_message(const Message& m) {
       return "done " + std::to_string(m.frame);
     case Message::kError:
     case Message::kFatal: {
-      std::string text = m.text.substr(0, kMaxText);
+      std::string text = m.text;
+      if (text.size() > kMaxText) {
+        // Back off to the start of the UTF-8 sequence that straddles the cut (continuation bytes are
+        // 10xxxxxx): half a character is invalid UTF-8, which the journal's JSON cannot hold.
+        size_t end = kMaxText;
+        while (end > 0 && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80) --end;
+        text.resize(end);
+      }
       for (char& c : text)
         if (c == '\n' || c == '\r') c = ' ';
       return std::string(m.kind == Message::kError ? "error " : "fatal ") + std::to_string(m.frame) + " " +

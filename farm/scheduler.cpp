@@ -80,16 +80,21 @@ class Scheduler {
   SchedulerResult run() {
     const int count = std::max(1, std::min<int>(options_.workers, static_cast<int>(pending_.size())));
     slots_.resize(count);
-    for (int i = 0; i < count; ++i) {
-      slots_[i].index = i + 1;
-      spawn(slots_[i]);
-      journal_.append("worker_started", {{"worker", slots_[i].index}, {"pid", slots_[i].pid}});
-    }
-    while (!stop_error_ && !InterruptGuard::interrupted() && (!pending_.empty() || any_busy())) {
-      dispatch();
-      wait_and_read();
-      check_timeouts();
-      progress_.draw(views());
+    try {
+      for (int i = 0; i < count; ++i) {
+        slots_[i].index = i + 1;
+        spawn(slots_[i]);
+        journal_.append("worker_started", {{"worker", slots_[i].index}, {"pid", slots_[i].pid}});
+      }
+      while (!stop_error_ && !InterruptGuard::interrupted() && (!pending_.empty() || any_busy())) {
+        dispatch();
+        wait_and_read();
+        check_timeouts();
+        progress_.draw(views());
+      }
+    } catch (...) {
+      shut_down();  // a journal that cannot be written must not leave the workers running
+      throw;
     }
     result_.interrupted = InterruptGuard::interrupted() && !stop_error_;
     shut_down();

@@ -88,6 +88,21 @@ TEST(Protocol, RoundTripsEveryMessage) {
   EXPECT_EQ(parse_message("fatal -1 disk full").kind, Message::kFatal);
 }
 
+// A message is cut to fit a pipe write; a cut through a UTF-8 character made the journal's JSON throw.
+TEST(Protocol, LongTextIsCutAtACharacterBoundary) {
+  Message error(Message::kError);
+  error.frame = 1;
+  const auto cut = [&](const std::string& text) {
+    error.text = text;
+    return parse_message(format_message(error)).text;
+  };
+  EXPECT_EQ(cut(std::string(399, 'a') + "\xc3\xa9tail"), std::string(399, 'a'));
+  EXPECT_EQ(cut(std::string(398, 'a') + "\xe2\x82\xac"), std::string(398, 'a'));
+  EXPECT_EQ(cut(std::string(397, 'a') + "\xf0\x9f\x8e\xa8"), std::string(397, 'a'));
+  EXPECT_EQ(cut(std::string(398, 'a') + "\xc3\xa9z"), std::string(398, 'a') + "\xc3\xa9");
+  EXPECT_EQ(cut(std::string(500, 'a')), std::string(400, 'a'));
+}
+
 TEST(Protocol, RejectsMalformedLines) {
   for (const char* bad : {"", "frame", "frame x attempt 1", "frame 1 try 2", "done", "done 1 2",
                           "progress 1 abc", "hello world", "ready"})
@@ -165,6 +180,20 @@ TEST(Journal, AppendsOneParsableLinePerEventAndSkipsATornLine) {
   EXPECT_EQ(events[0]["to_render"], Json::array({1, 2}));
   EXPECT_EQ(events[1]["frame"], 1);
   EXPECT_TRUE(events[1].contains("time"));
+}
+
+// Log paths and worker messages are bytes, not necessarily UTF-8; nlohmann's dump() threw type_error.316 on
+// them, out of the scheduler's loop and past the workers' shut-down.
+TEST(Journal, NonUtf8TextIsWrittenWithReplacementCharacters) {
+  test::TempDir dir;
+  const Journal journal(dir.file("journal.jsonl"));
+  EXPECT_NO_THROW(
+      journal.append("attempt_failed", {{"frame", 3}, {"log", "logs/caf\xe9.log"}, {"reason", "x\xc3"}}));
+  const auto events = read_journal(journal.path());
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0]["log"], "logs/caf\xef\xbf\xbd.log");
+  EXPECT_EQ(events[0]["reason"], "x\xef\xbf\xbd");
+  EXPECT_EQ(events[0]["frame"], 3);
 }
 
 TEST(Record, RoundTripsThroughJson) {
