@@ -27,8 +27,12 @@ void on_signal(int sig) {
 }  // namespace
 
 InterruptGuard::InterruptGuard() {
-  g_signal = 0;
   if (g_pipe[0] < 0 && ::pipe2(g_pipe, O_CLOEXEC | O_NONBLOCK) != 0) throw failure("cannot create a pipe");
+  // An earlier guard's signal left its byte in the pipe: left there, it would wake every poll() at once.
+  char stale[64];
+  while (::read(g_pipe[0], stale, sizeof stale) > 0) {
+  }
+  g_signal = 0;
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);

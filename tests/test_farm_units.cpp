@@ -1,6 +1,8 @@
 // The farm's building blocks without processes: frame ranges, the line protocol, records, the journal,
 // atomic publication, SHA-1, the fault switch, timeline change descriptions, golden-file parsing.
 #include <gtest/gtest.h>
+#include <poll.h>
+#include <signal.h>
 
 #include <filesystem>
 
@@ -8,6 +10,7 @@
 #include "farm/frame_range.h"
 #include "farm/frame_task.h"
 #include "farm/inspect.h"
+#include "farm/interrupt.h"
 #include "farm/job.h"
 #include "farm/journal.h"
 #include "farm/protocol.h"
@@ -194,6 +197,21 @@ TEST(Journal, NonUtf8TextIsWrittenWithReplacementCharacters) {
   EXPECT_EQ(events[0]["log"], "logs/caf\xef\xbf\xbd.log");
   EXPECT_EQ(events[0]["reason"], "x\xef\xbf\xbd");
   EXPECT_EQ(events[0]["frame"], 3);
+}
+
+// The signal's byte stayed in the self-pipe: the next guard's poll() returned at once, forever.
+TEST(Interrupt, AGuardAfterASignalStartsClean) {
+  {
+    InterruptGuard guard;
+    ::raise(SIGTERM);
+    EXPECT_TRUE(InterruptGuard::interrupted());
+    pollfd p{InterruptGuard::wake_fd(), POLLIN, 0};
+    EXPECT_EQ(::poll(&p, 1, 0), 1);
+  }
+  InterruptGuard again;
+  EXPECT_FALSE(InterruptGuard::interrupted());
+  pollfd p{InterruptGuard::wake_fd(), POLLIN, 0};
+  EXPECT_EQ(::poll(&p, 1, 0), 0) << "the wake pipe still holds the old signal";
 }
 
 TEST(Record, RoundTripsThroughJson) {
