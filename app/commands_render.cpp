@@ -27,10 +27,17 @@ struct RenderArgs {
 void run_render(const RenderArgs& a) {
   const Timeline timeline = Timeline::load(a.file);
   const int frame = a.frame >= 0 ? a.frame : timeline.first_frame();
-  Scene scene = timeline.evaluate(frame);
-  if (a.width > 0) scene.output.width = a.width;
-  if (a.height > 0) scene.output.height = a.height;
-  if (a.samples > 0) scene.output.samples = a.samples;
+  // The overrides edit the frame's JSON, not the Scene, so that the EXR's scene hash is the one of the
+  // scene that is rendered (the same as a file asking for that size itself).
+  Json scene_json;
+  const Scene scene = timeline.evaluate_edited(
+      frame,
+      [&](Json& j) {
+        for (const auto& [key, value] :
+             {std::pair{"width", a.width}, std::pair{"height", a.height}, std::pair{"samples", a.samples}})
+          if (value > 0) j["output"][key] = value;
+      },
+      &scene_json);
   const std::string out = a.out.empty() ? std::filesystem::path(a.file).stem().string() + ".png" : a.out;
 
   RenderStats stats;
@@ -39,7 +46,7 @@ void run_render(const RenderArgs& a) {
   FrameMetadata meta;
   meta.frame = frame;
   meta.fps = scene.output.fps;
-  meta.scene_hash = json_sha1(timeline.evaluate_json(frame));
+  meta.scene_hash = json_sha1(scene_json);
   meta.build_fingerprint = build_fingerprint(stats.simd_target, stats.precision);
   write_image(film, meta, DisplayOptions{a.display, a.view}, out);
   std::printf("rendered frame %d (%dx%d, %d spp) in %.2f s [%s, %s] -> %s\n", frame, scene.output.width,

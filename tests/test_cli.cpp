@@ -6,6 +6,9 @@
 #include <regex>
 #include <string>
 
+#include "renderer/scene/json_doc.h"
+#include "renderer/scene/scene_json.h"
+#include "renderer/scene/timeline.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm::test {
@@ -86,6 +89,39 @@ TEST(Cli, RenderWritesPngAndExrWithPasses) {
                              "Z, 32-bit floating-point", "N.X, 32-bit", "N.Y, 32-bit", "N.Z, 32-bit",
                              "chromaticities", "framesPerSecond", "bulbfarm:build", "simd="})
     EXPECT_NE(header.out.find(needle), std::string::npos) << needle << "\n" << header.out;
+}
+
+std::string exr_scene_hash(const std::string& exr) {
+  const CommandResult header = run("exrheader " + quote(exr));
+  EXPECT_EQ(header.exit_code, 0) << header.err;
+  std::smatch m;
+  if (!std::regex_search(header.out, m,
+                         std::regex(R"(bulbfarm:sceneHash \(type string\): \"([0-9A-F]{40})\")")))
+    ADD_FAILURE() << header.out;
+  return m.size() > 1 ? m[1].str() : "";
+}
+
+// --width/--height/--samples change the scene: the EXR's scene hash must be the one of what was rendered,
+// i.e. the same as for a file that asks for that size itself.
+TEST(Cli, SceneHashDescribesTheOverriddenScene) {
+  TempDir dir;
+  const std::string still = kTimelines + "/still.json";
+  Json j = Json::parse(read_file(still));
+  const std::string original_hash = json_sha1(Timeline::load(still).evaluate_json(0));
+  j["output"]["width"] = 40;
+  j["output"]["height"] = 24;
+  j["output"]["samples"] = 2;
+  write_file(dir.file("small.json"), j.dump(2));
+  const CommandResult a =
+      bulbfarm("render " + quote(dir.file("small.json")) + " --out " + quote(dir.file("a.exr")));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const CommandResult b = bulbfarm("render " + quote(still) + " --width 40 --height 24 --samples 2 --out " +
+                                   quote(dir.file("b.exr")));
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const std::string hash_a = exr_scene_hash(dir.file("a.exr")), hash_b = exr_scene_hash(dir.file("b.exr"));
+  EXPECT_EQ(hash_b, hash_a);
+  EXPECT_NE(hash_b, original_hash);
+  EXPECT_EQ(b.out.substr(b.out.find("pixel sha1")), a.out.substr(a.out.find("pixel sha1")));
 }
 
 TEST(Cli, OutputExtensionMustBeKnownAndExistingFilesSurviveBadInput) {

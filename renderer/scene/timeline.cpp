@@ -708,8 +708,16 @@ Json Timeline::evaluate_json(int frame) const {
   return evaluate_doc(frame).root();
 }
 
-Scene Timeline::evaluate(int frame) const {
-  const JsonDoc doc = evaluate_doc(frame);
+Scene Timeline::evaluate(int frame) const { return parse_frame(evaluate_doc(frame), frame); }
+
+Scene Timeline::evaluate_edited(int frame, const std::function<void(Json&)>& edit, Json* json) const {
+  JsonDoc doc = evaluate_doc(frame);
+  edit(doc.root());
+  if (json) *json = doc.root();
+  return parse_frame(doc, frame);
+}
+
+Scene Timeline::parse_frame(const JsonDoc& doc, int frame) const {
   Scene scene;
   try {
     scene = parse_scene(doc);

@@ -10,6 +10,7 @@
 // README.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,6 +44,9 @@ class Timeline {
   // The fully substituted JSON of `frame` (what evaluate parses, without "tracks", "zoom" and "orbit");
   // its json_sha1 is the frame's scene hash.
   Json evaluate_json(int frame) const;
+  // evaluate() with `edit` applied to the frame's JSON first (a command line's --width); `json` receives
+  // the edited JSON, so that its json_sha1 describes the scene that is returned.
+  Scene evaluate_edited(int frame, const std::function<void(Json&)>& edit, Json* json) const;
 
   // For `bulbfarm check`: frames, duration, resolution, and a line per track.
   std::string describe() const;
@@ -61,6 +65,7 @@ class Timeline {
  private:
   explicit Timeline(JsonDoc doc);
   JsonDoc evaluate_doc(int frame) const;
+  Scene parse_frame(const JsonDoc& doc, int frame) const;
   void validate_frames(const TimelineOptions& options) const;
 
   JsonDoc doc_;
