@@ -30,6 +30,7 @@ struct RunArgs {
   int retries = 2;
   double frame_timeout = 0;
   double heartbeat_timeout = 15;
+  double stall_timeout = 600;
   std::string display, view;
   bool video = true;
   bool prores = false;
@@ -56,6 +57,10 @@ void add_execution_options(CLI::App* cmd, RunArgs& a) {
                   "seconds of worker silence before it is presumed hung")
       ->check(CLI::PositiveNumber)
       ->group("");  // for tests; the default suits every machine
+  cmd->add_option("--stall-timeout", a.stall_timeout,
+                  "seconds a frame may go without progress (about every 2% of its tiles) before its worker "
+                  "is killed and the frame retried, heartbeat or not (default: 600; 0: never)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--video,!--no-video", a.video,
                 "assemble video/NAME.mp4 (H.264) when every frame is done (default: on)");
   cmd->add_flag("--prores", a.prores, "also write a ProRes 422 HQ master, video/NAME.mov");
@@ -70,6 +75,7 @@ farm::RunRequest to_request(const RunArgs& a) {
   r.scheduler.retries = a.retries;
   r.scheduler.frame_timeout = a.frame_timeout;
   r.scheduler.heartbeat_timeout = a.heartbeat_timeout;
+  r.scheduler.stall_timeout = a.stall_timeout;
   r.video = a.video;
   r.prores = a.prores;
   r.terminal = ::isatty(1);

@@ -65,6 +65,9 @@ void apply_fault(const Fault& fault, const FrameTaskOptions& options, std::FILE*
       log_line(log, "BULBFARM_FAULT: hanging without heartbeat");
       if (options.stop_heartbeat) options.stop_heartbeat();
       for (;;) std::this_thread::sleep_for(std::chrono::hours(1));
+    case Fault::kStall:
+      log_line(log, "BULBFARM_FAULT: stalling with the heartbeat going");
+      for (;;) std::this_thread::sleep_for(std::chrono::hours(1));
     default:
       return;
   }
@@ -95,9 +98,11 @@ Fault fault_for(const std::string& spec, int frame, int attempt) {
           fault.kind = Fault::kSlow;
         else if (key == "hang-frame")
           fault.kind = Fault::kHang;
+        else if (key == "stall-frame")
+          fault.kind = Fault::kStall;
         else
           throw bad_input("unknown BULBFARM_FAULT kind '" + key + "'",
-                          "use fail-frame, crash-frame, slow-frame or hang-frame");
+                          "use fail-frame, crash-frame, slow-frame, hang-frame or stall-frame");
         fault_frame = std::atoi(value.c_str());
         first = false;
       } else if (key == "attempt") {

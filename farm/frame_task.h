@@ -30,9 +30,10 @@ FrameRecord render_and_publish_frame(const Job& job, int frame, int attempt, con
 //   crash-frame  the worker SIGKILLs itself after publishing the EXR and before the record
 //   slow-frame   sleeps S seconds (default 30) before rendering, heartbeats continue
 //   hang-frame   stops the heartbeat and sleeps forever
+//   stall-frame  sleeps forever, heartbeats continue (a render that never returns)
 // Without ":attempt=K" the fault hits every attempt of the frame.
 struct Fault {
-  enum Kind { kNone, kFail, kCrash, kSlow, kHang } kind = kNone;
+  enum Kind { kNone, kFail, kCrash, kSlow, kHang, kStall } kind = kNone;
   double seconds = 30;
 };
 Fault fault_for(const std::string& spec, int frame, int attempt);  // throws Error(kBadInput) on a bad spec

@@ -42,7 +42,7 @@ struct WorkerSlot {
   int frame = -1;  // -1: idle
   int attempt = 0;
   double fraction = 0;
-  Clock::time_point dispatched, last_heard;
+  Clock::time_point dispatched, last_heard, last_progress;
 
   bool alive() const { return pid > 0; }
   bool busy() const { return alive() && frame >= 0; }
@@ -178,7 +178,7 @@ class Scheduler {
       slot.frame = frame;
       slot.attempt = next_attempt_[frame]++;
       slot.fraction = 0;
-      slot.dispatched = slot.last_heard = Clock::now();
+      slot.dispatched = slot.last_heard = slot.last_progress = Clock::now();
       Message m{Message::kFrame};
       m.frame = frame;
       m.attempt = slot.attempt;
@@ -232,7 +232,10 @@ class Scheduler {
         startup_failures_ = 0;
         break;
       case Message::kProgress:
-        if (m.frame == slot.frame) slot.fraction = m.fraction;
+        if (m.frame == slot.frame) {
+          slot.fraction = m.fraction;
+          slot.last_progress = slot.last_heard;
+        }
         break;
       case Message::kDone:
         if (m.frame == slot.frame) frame_done(slot);
@@ -353,6 +356,11 @@ class Scheduler {
       if (slot.busy() && timeout > 0 && seconds_between(slot.dispatched, now) > timeout) {
         std::snprintf(text, sizeof text, "killed: frame %d passed its timeout of %.0f s", slot.frame,
                       timeout);
+        worker_died(slot, std::string(text));
+      } else if (slot.busy() && options_.stall_timeout > 0 &&
+                 seconds_between(slot.last_progress, now) > options_.stall_timeout) {
+        std::snprintf(text, sizeof text, "killed: frame %d made no progress for %.0f s", slot.frame,
+                      options_.stall_timeout);
         worker_died(slot, std::string(text));
       } else if (seconds_between(slot.last_heard, now) > silence_limit(slot)) {
         std::snprintf(text, sizeof text, "killed: no heartbeat for %.0f s", silence_limit(slot));

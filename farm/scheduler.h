@@ -18,6 +18,10 @@ struct SchedulerOptions {
   int retries = 2;           // a frame gets 1 + retries attempts in one run
   double frame_timeout = 0;  // seconds; 0: auto (none until a frame finished, then max(600, 10 x slowest))
   double heartbeat_timeout = 15;  // seconds of silence after which a worker is presumed hung
+  // Seconds a busy worker may go without reporting progress on its frame (the render reports about every
+  // 2% of its tiles) before it is presumed hung, heartbeat or not; 0: never. The heartbeat comes from its
+  // own thread, so only progress shows that the render itself moves.
+  double stall_timeout = 600;
   std::string worker_exe = "/proc/self/exe";
 };
 

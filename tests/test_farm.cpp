@@ -301,6 +301,23 @@ TEST(Farm, WorkerWhoseHeartbeatStopsIsKilledAndTheFrameRetried) {
   EXPECT_EQ(hashes(job), clean_hashes());
 }
 
+// A render that never returns while the worker's heartbeat thread keeps talking. No frame has finished, so
+// there was no frame timeout at all and the job waited forever. (`timeout` bounds the test if it regresses.)
+TEST(Farm, RenderThatNeverReturnsIsTimedOutAndRetried) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  const auto r =
+      run_farm(job, "--workers 1 --stall-timeout 10", "BULBFARM_FAULT=stall-frame=0:attempt=1 timeout 300");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  std::vector<Json> stalled;
+  for (const Json& e : events(job, "attempt_failed"))
+    if (e["frame"] == 0 && e["attempt"] == 1) stalled.push_back(e);
+  ASSERT_EQ(stalled.size(), 1u);
+  EXPECT_NE(stalled[0]["reason"].get<std::string>().find("no progress for 10 s"), std::string::npos)
+      << stalled[0].dump();
+  EXPECT_EQ(hashes(job), clean_hashes());
+}
+
 TEST(Farm, ChangedTimelineIsRefusedWithWhatChanged) {
   test::TempDir dir;
   const std::string job = dir.file("job");
