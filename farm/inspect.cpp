@@ -1,6 +1,7 @@
 #include "farm/inspect.h"
 
 #include <algorithm>
+#include <cctype>
 #include <sstream>
 
 #include "farm/files.h"
@@ -17,6 +18,13 @@ namespace {
 bool is_sha1(const std::string& s) {
   return s.size() == 40 &&
          std::all_of(s.begin(), s.end(), [](char c) { return std::isxdigit(static_cast<unsigned char>(c)); });
+}
+
+// Golden files may be written in either case (is_sha1 takes both); the records are upper case.
+bool same_hex(const std::string& a, const std::string& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::toupper(static_cast<unsigned char>(x)) == std::toupper(static_cast<unsigned char>(y));
+         });
 }
 
 }  // namespace
@@ -122,7 +130,7 @@ void verify_job(const std::string& job_dir, const std::string& golden_path, std:
         ok = false;
       } else {
         golden_seen.push_back(it->first);
-        if (!check.exr_hash.empty() && check.exr_hash != it->second) {
+        if (!check.exr_hash.empty() && !same_hex(check.exr_hash, it->second)) {
           std::fprintf(out, "%s: pixel hash %s differs from the golden %s\n", job.exr_name(frame).c_str(),
                        check.exr_hash.c_str(), it->second.c_str());
           ok = false;

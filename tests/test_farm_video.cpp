@@ -2,6 +2,8 @@
 // pixel format, colour tags), ffmpeg missing from PATH, and golden hash files through hashes/verify.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 
 #include "farm/journal.h"
@@ -117,6 +119,14 @@ TEST(FarmVideo, GoldenFileRoundTripsThroughHashesAndVerify) {
   EXPECT_NE(bad.out.find("small.0002.exr: pixel hash"), std::string::npos) << bad.out;
   EXPECT_NE(bad.out.find("small.0004.exr: not in the golden file"), std::string::npos) << bad.out;
   EXPECT_NE(bad.err.find("frame(s) 2, 4"), std::string::npos) << bad.err;
+
+  // is_sha1 takes lower-case hex, so the comparison must too.
+  std::string lower = text;
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  ASSERT_NE(lower, text);
+  test::write_file(golden, lower);
+  const auto lower_ok = test::bulbfarm("verify " + quote(job) + " --golden " + quote(golden));
+  EXPECT_EQ(lower_ok.exit_code, 0) << lower_ok.out << lower_ok.err;
 
   test::write_file(golden, "small.0000.exr nothex\n");
   EXPECT_EQ(test::bulbfarm("verify " + quote(job) + " --golden " + quote(golden)).exit_code, 2);
