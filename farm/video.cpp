@@ -56,7 +56,13 @@ ProcessResult run_tool(const std::string& program, const std::vector<std::string
     [[maybe_unused]] ssize_t n = ::write(log_fd, command.data(), command.size());
   }
   const pid_t pid = ::fork();
-  if (pid < 0) throw failure(std::string("cannot start ") + program + ": " + std::strerror(errno));
+  if (pid < 0) {
+    const int err = errno;
+    ::close(out_pipe[0]);
+    ::close(out_pipe[1]);
+    if (log_fd >= 0) ::close(log_fd);
+    throw failure(std::string("cannot start ") + program + ": " + std::strerror(err));
+  }
   if (pid == 0) {
     const int null_fd = ::open("/dev/null", O_RDONLY);
     if (null_fd >= 0) ::dup2(null_fd, 0);
@@ -276,7 +282,18 @@ std::vector<VideoResult> make_videos(const Job& job, bool prores, const Journal&
                           std::to_string(count) + "; it was not published",
                       "see " + log);
       }
-      fs::rename(temp, final_path);
+      std::error_code renamed;
+      fs::rename(temp, final_path, renamed);  // the throwing overload's filesystem_error is not an Error
+      if (renamed) {
+        std::error_code ignored;
+        fs::remove(temp, ignored);
+        journal.append("video_failed",
+                       {{"reason", "cannot publish " + final_path + ": " + renamed.message()}});
+        throw failure("cannot publish " + final_path + ": " + renamed.message(),
+                      "make " + job.video_dir() + " writable and remove anything named " +
+                          fs::path(final_path).filename().string() + " there, then run 'bulbfarm resume " +
+                          job.dir() + "'");
+      }
       journal.append("video_written", {{"path", final_path}, {"codec", kind.codec}, {"frames", count}});
       results.push_back({final_path, count});
     }

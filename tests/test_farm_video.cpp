@@ -90,6 +90,27 @@ TEST(FarmVideo, FfmpegMissingFromPathIsAnErrorThatKeepsTheFrames) {
   EXPECT_EQ(probe(job + "/video/small.mp4")["nb_read_frames"], "6");
 }
 
+// fs::rename's filesystem_error is not an Error: it reached main as a bare "filesystem error", unjournalled,
+// and left the encoded temporary file behind.
+TEST(FarmVideo, VideoThatCannotBePublishedIsAnErrorThatKeepsTheFrames) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  fs::create_directories(job + "/video/small.mp4");
+  test::write_file(job + "/video/small.mp4/in-the-way", "x");
+  const auto r = test::bulbfarm("run " + quote(kSmall) + " --job " + quote(job) + " --workers 2");
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("cannot publish"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("small.mp4"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("hint: "), std::string::npos) << r.err;
+  int failed = 0;
+  for (const Json& e : farm::read_journal(job + "/journal.jsonl"))
+    if (e.value("event", "") == "video_failed") ++failed;
+  EXPECT_EQ(failed, 1);
+  for (const auto& e : fs::directory_iterator(job + "/video"))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  EXPECT_EQ(test::bulbfarm("verify " + quote(job)).exit_code, 0);
+}
+
 TEST(FarmVideo, GoldenFileRoundTripsThroughHashesAndVerify) {
   test::TempDir dir;
   const std::string job = dir.file("job");
