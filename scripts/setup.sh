@@ -14,6 +14,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   ffmpeg python3 python3-jsonschema
   clang
+  slurm-wlm munge
 )
 
 missing=()

@@ -1,6 +1,8 @@
 // The farm's building blocks without processes: frame ranges, the line protocol, records, the journal,
 // atomic publication, SHA-1, the fault switch, timeline change descriptions, golden-file parsing.
 #include <gtest/gtest.h>
+#include <poll.h>
+#include <signal.h>
 
 #include <filesystem>
 
@@ -8,6 +10,7 @@
 #include "farm/frame_range.h"
 #include "farm/frame_task.h"
 #include "farm/inspect.h"
+#include "farm/interrupt.h"
 #include "farm/job.h"
 #include "farm/journal.h"
 #include "farm/protocol.h"
@@ -42,6 +45,21 @@ TEST(FrameSelection, RejectsMalformedRanges) {
   }
 }
 
+// "2147483640-2147483647" once looped forever: f += step passed INT_MAX. Frame numbers stop at 9999999.
+TEST(FrameSelection, RefusesFrameNumbersPastTheLimit) {
+  for (const char* big : {"2147483640-2147483647", "10000000", "0-10000000", "0-2147483647x1000000000"}) {
+    try {
+      FrameSelection::parse(big);
+      ADD_FAILURE() << "accepted '" << big << "'";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ExitCode::kBadInput) << big;
+      EXPECT_NE(std::string(e.what()).find("9999999"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(FrameSelection::parse("9999990-9999999x5").frames(), std::vector<int>({9999990, 9999995}));
+  EXPECT_EQ(FrameSelection::parse("9999999-9999999x9999999").frames(), std::vector<int>({9999999}));
+}
+
 TEST(FrameSelection, DescribesFrameListsCompactly) {
   EXPECT_EQ(describe_frames({0, 1, 2, 5, 7, 8, 9}), "0-2, 5, 7-9");
   EXPECT_EQ(describe_frames({}), "none");
@@ -71,6 +89,21 @@ TEST(Protocol, RoundTripsEveryMessage) {
   EXPECT_EQ(parse_message("heartbeat").kind, Message::kHeartbeat);
   EXPECT_EQ(parse_message("done 8").frame, 8);
   EXPECT_EQ(parse_message("fatal -1 disk full").kind, Message::kFatal);
+}
+
+// A message is cut to fit a pipe write; a cut through a UTF-8 character made the journal's JSON throw.
+TEST(Protocol, LongTextIsCutAtACharacterBoundary) {
+  Message error(Message::kError);
+  error.frame = 1;
+  const auto cut = [&](const std::string& text) {
+    error.text = text;
+    return parse_message(format_message(error)).text;
+  };
+  EXPECT_EQ(cut(std::string(399, 'a') + "\xc3\xa9tail"), std::string(399, 'a'));
+  EXPECT_EQ(cut(std::string(398, 'a') + "\xe2\x82\xac"), std::string(398, 'a'));
+  EXPECT_EQ(cut(std::string(397, 'a') + "\xf0\x9f\x8e\xa8"), std::string(397, 'a'));
+  EXPECT_EQ(cut(std::string(398, 'a') + "\xc3\xa9z"), std::string(398, 'a') + "\xc3\xa9");
+  EXPECT_EQ(cut(std::string(500, 'a')), std::string(400, 'a'));
 }
 
 TEST(Protocol, RejectsMalformedLines) {
@@ -150,6 +183,35 @@ TEST(Journal, AppendsOneParsableLinePerEventAndSkipsATornLine) {
   EXPECT_EQ(events[0]["to_render"], Json::array({1, 2}));
   EXPECT_EQ(events[1]["frame"], 1);
   EXPECT_TRUE(events[1].contains("time"));
+}
+
+// Log paths and worker messages are bytes, not necessarily UTF-8; nlohmann's dump() threw type_error.316 on
+// them, out of the scheduler's loop and past the workers' shut-down.
+TEST(Journal, NonUtf8TextIsWrittenWithReplacementCharacters) {
+  test::TempDir dir;
+  const Journal journal(dir.file("journal.jsonl"));
+  EXPECT_NO_THROW(
+      journal.append("attempt_failed", {{"frame", 3}, {"log", "logs/caf\xe9.log"}, {"reason", "x\xc3"}}));
+  const auto events = read_journal(journal.path());
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0]["log"], "logs/caf\xef\xbf\xbd.log");
+  EXPECT_EQ(events[0]["reason"], "x\xef\xbf\xbd");
+  EXPECT_EQ(events[0]["frame"], 3);
+}
+
+// The signal's byte stayed in the self-pipe: the next guard's poll() returned at once, forever.
+TEST(Interrupt, AGuardAfterASignalStartsClean) {
+  {
+    InterruptGuard guard;
+    ::raise(SIGTERM);
+    EXPECT_TRUE(InterruptGuard::interrupted());
+    pollfd p{InterruptGuard::wake_fd(), POLLIN, 0};
+    EXPECT_EQ(::poll(&p, 1, 0), 1);
+  }
+  InterruptGuard again;
+  EXPECT_FALSE(InterruptGuard::interrupted());
+  pollfd p{InterruptGuard::wake_fd(), POLLIN, 0};
+  EXPECT_EQ(::poll(&p, 1, 0), 0) << "the wake pipe still holds the old signal";
 }
 
 TEST(Record, RoundTripsThroughJson) {

@@ -1,0 +1,361 @@
+#!/usr/bin/env bash
+# Starts, stops and probes a PRIVATE single-node Slurm 22.05 cluster for bulbfarm's tests.
+#
+#   scripts/slurm-cluster.sh start DIR    # prints `export SLURM_CONF=...`; use: eval "$(... start DIR)"
+#   scripts/slurm-cluster.sh stop DIR     # stops everything started for DIR; idempotent
+#   scripts/slurm-cluster.sh status DIR   # says whether munged, slurmctld and the node answer
+#
+# MUST RUN AS ROOT (CI runs as root): slurmd launches jobs as their submitting user and munged must run as
+# the munge user, both of which need root. Needs Debian's slurm-wlm and munge packages (scripts/setup.sh).
+#
+# Everything lives under DIR (a temp dir the caller owns): slurm.conf, munge key/socket/log, state, spool,
+# pid and log files, and logs/ for the caller's job output. Nothing in /etc is read or changed, so it
+# coexists with a system Slurm and with other private clusters: ports are picked free at start (under a
+# lock, so two concurrent starts do not pick the same ones). Every daemon is started with
+# BULBFARM_SLURM_CLUSTER=DIR in its environment, which is how `stop` finds them (and their job steps) even
+# when pid files are missing.
+#
+# Overridable: SLURM_CLUSTER_START_TIMEOUT (seconds to wait for an idle node, default 60).
+set -euo pipefail
+
+readonly START_TIMEOUT=${SLURM_CLUSTER_START_TIMEOUT:-60}
+readonly STOP_TIMEOUT=10 # seconds between SIGTERM and SIGKILL for a daemon
+readonly ORPHAN_TIMEOUT=2 # the same for leftovers (slurmstepd ignores SIGTERM once its slurmd is gone)
+readonly MARK=BULBFARM_SLURM_CLUSTER
+readonly LOCK_FILE=/tmp/bulbfarm-slurm-cluster.lock
+
+log() { echo "slurm-cluster: $*" >&2; }
+die() { log "error: $*"; exit 1; }
+
+usage() {
+  echo "usage: $0 start|stop|status DIR" >&2
+  exit 2
+}
+
+# ---- paths -------------------------------------------------------------------------------------------------
+
+# Sets the global path names for cluster directory $1 (made absolute, so `stop` matches what `start` wrote).
+set_paths() {
+  dir=$(realpath -m -- "$1")
+  conf=$dir/slurm.conf
+  mdir=$dir/munge # owned by munge: munged refuses sockets/keys in dirs it does not own
+  msock=$mdir/munge.socket
+  rundir=$dir/run
+  logdir=$dir/log
+}
+
+# ---- liveness (pids can be zombies here: PID 1 of this container does not reap them) -----------------------
+
+# True if pid $1 exists and is not a zombie (kill -0 succeeds on zombies, so it cannot be used alone).
+alive() {
+  local state
+  state=$(awk '{print $3}' "/proc/$1/stat" 2>/dev/null) || return 1
+  [ -n "$state" ] && [ "$state" != Z ] && [ "$state" != X ]
+}
+
+# Pids of live processes that belong to this cluster, so `stop` leaves nothing behind even without pid files:
+#  - daemons started with $MARK=DIR in their environment, or with DIR's exact paths as arguments;
+#  - slurmstepd/slurmscriptd, which Slurm starts with a cleaned environment that keeps only SLURM_CONF;
+#  - every descendant of those (job scripts and what they started).
+# Exact-string matching, so stopping /tmp/c1 never touches /tmp/c10.
+cluster_pids() {
+  local p pid comm rest ppid
+  local -A mine=() parent=()
+  for p in /proc/[0-9]*; do
+    pid=${p#/proc/}
+    [ "$pid" = $$ ] && continue
+    alive "$pid" || continue
+    rest=$(cat "$p/stat" 2>/dev/null) || continue
+    rest=${rest##*) } # fields after "(comm) ", which may contain spaces
+    ppid=${rest#* }
+    parent[$pid]=${ppid%% *}
+    comm=$(tr '\0' ' ' 2>/dev/null <"$p/cmdline") || continue
+    # grep -z: environ and cmdline are NUL-separated lists.
+    if grep -qzFx -e "$MARK=$dir" "$p/environ" 2>/dev/null ||
+      grep -qzFx -e "$conf" -e "--socket=$msock" "$p/cmdline" 2>/dev/null ||
+      { [[ $comm == "slurmstepd: "* || $comm == ": slurmscriptd"* ]] &&
+        grep -qzFx -e "SLURM_CONF=$conf" "$p/environ" 2>/dev/null; }; then
+      mine[$pid]=1
+    fi
+  done
+  # Add descendants until nothing changes (process trees here are a few levels deep).
+  local changed=1
+  while ((changed)); do
+    changed=0
+    for pid in "${!parent[@]}"; do
+      if [ -z "${mine[$pid]:-}" ] && [ -n "${mine[${parent[$pid]}]:-}" ]; then
+        mine[$pid]=1
+        changed=1
+      fi
+    done
+  done
+  ((${#mine[@]})) && printf '%s\n' "${!mine[@]}" | sort -n
+  return 0
+}
+
+munge_answers() { [ -S "$msock" ] && munge -n --socket="$msock" 2>/dev/null | unmunge --socket="$msock" >/dev/null 2>&1; }
+# (No `| grep -q` here: with pipefail, grep exiting first can fail the pipeline through SIGPIPE.)
+ctld_answers() { [ -f "$conf" ] && [[ $(SLURM_CONF=$conf timeout 10 scontrol ping 2>/dev/null) == *"is UP"* ]]; }
+node_state() { SLURM_CONF=$conf timeout 10 sinfo -h -o %t 2>/dev/null | head -n1; }
+
+# ---- start -------------------------------------------------------------------------------------------------
+
+# Prints a TCP port that nothing listens on and that is not in "$@" (ports already picked). Random in a range
+# above Linux's default ephemeral range start (32768) is avoided too, so outgoing connections cannot take it.
+free_port() {
+  local port i
+  for ((i = 0; i < 200; i++)); do
+    port=$((20000 + RANDOM % 12000))
+    [[ " $* " == *" $port "* ]] && continue
+    [ -z "$(ss -Htan "( sport = :$port )" 2>/dev/null)" ] || continue
+    echo "$port"
+    return 0
+  done
+  die "no free TCP port found in 20000-31999"
+}
+
+make_layout() {
+  mkdir -p "$dir" "$rundir" "$logdir" "$dir/state" "$dir/spool" "$dir/logs" "$mdir"
+  # munged runs as munge and must traverse DIR (mktemp -d makes it 0700).
+  chmod 0755 "$dir"
+  # munged wants its socket dir owned by munge and executable by all (0711: others cannot list the key).
+  chown munge:munge "$mdir"
+  chmod 0711 "$mdir"
+  # Unix socket paths are limited to 108 bytes; slurmd puts per-step sockets in its spool dir.
+  ((${#dir} <= 60)) || die "DIR path too long for unix sockets (${#dir} > 60 chars): $dir"
+  runuser -u munge -- test -x "$mdir" ||
+    die "the munge user cannot reach $mdir: a parent of DIR is not world-executable"
+  # Debian's munged still checks /run/munge even with every path overridden.
+  install -d -o munge -g munge -m 0755 /run/munge
+}
+
+make_munge_key() {
+  [ -s "$mdir/munge.key" ] && return 0
+  dd if=/dev/urandom of="$mdir/munge.key" bs=1024 count=1 status=none
+  chown munge:munge "$mdir/munge.key"
+  chmod 0400 "$mdir/munge.key"
+}
+
+# Writes slurm.conf for controller port $1 and slurmd port $2.
+write_conf() {
+  local host cpus mem_mb
+  host=$(hostname -s)
+  cpus=$(nproc)
+  # Leave 10% (at least 512 MB) of RAM to the OS: slurmd drains a node whose RealMemory exceeds what it sees.
+  mem_mb=$(awk '/^MemTotal:/ {m = int($2 / 1024); h = int(m / 10); if (h < 512) h = 512; print m - h}' /proc/meminfo)
+  cat >"$conf" <<EOF
+# Private single-node test cluster, written by scripts/slurm-cluster.sh. Do not edit: rewritten on start.
+ClusterName=bulbfarm-test
+SlurmctldHost=$host(127.0.0.1)
+SlurmctldPort=$1
+SlurmdPort=$2
+# slurmd and clients bind 127.0.0.1 only. slurmctld ignores this (documented) and listens on 0.0.0.0:its
+# port; that port is unique and every message needs this cluster's munge key.
+CommunicationParameters=NoInAddrAny
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+CredType=cred/munge
+# The private munged (the default socket would reach a system munged with another key).
+AuthInfo=socket=$msock
+StateSaveLocation=$dir/state
+SlurmdSpoolDir=$dir/spool
+SlurmctldPidFile=$rundir/slurmctld.pid
+SlurmdPidFile=$rundir/slurmd.pid
+SlurmctldLogFile=$logdir/slurmctld.log
+SlurmdLogFile=$logdir/slurmd.log
+SlurmctldDebug=info
+SlurmdDebug=info
+# No systemd or cgroups in this container.
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+JobAcctGatherType=jobacct_gather/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core
+AccountingStorageType=accounting_storage/none
+JobCompType=jobcomp/filetxt
+JobCompLoc=$dir/jobcomp.txt
+MpiDefault=none
+MailProg=/bin/true
+ReturnToService=2
+# Scheduling latency, measured on 2 CPUs (see tests/slurm/README.md):
+$(sched_settings)
+NodeName=$host NodeAddr=127.0.0.1 NodeHostname=$host CPUs=$cpus RealMemory=$mem_mb State=UNKNOWN
+PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
+EOF
+}
+
+# The scheduler settings, kept apart because they are the tuned part. Slurm 22.05 does not schedule when a
+# job ends here; the next array task waits for a periodic pass. Defaults (batch_sched_delay=3,
+# sched_interval=60, bf_interval=30) gave 2-3 s per task slot: 10 tasks of 0.1 s on 2 CPUs took 8.7-13.2 s.
+# batch_sched_delay=0 lets the 1 s background pass start jobs, sched_interval=1 and bf_interval=1 run both
+# schedulers every second (the minimum): about 1 s per slot, 3.8-4.9 s for the same 10 tasks.
+# PriorityType=priority/basic is already the default; sched/builtin was no faster.
+sched_settings() {
+  cat <<'EOF'
+SchedulerType=sched/backfill
+SchedulerParameters=batch_sched_delay=0,sched_min_interval=0,sched_interval=1,bf_interval=1
+EOF
+}
+
+# Runs a daemon with the cluster mark, stdio and fd 3 (the real stdout) detached, since an inherited stdout
+# would keep the caller's "$(... start DIR)" open forever, and the port lock fd 9 closed (else the daemon
+# would hold the lock for its lifetime).
+launch() {
+  env "$MARK=$dir" SLURM_CONF="$conf" "$@" </dev/null >>"$logdir/daemons.out" 2>&1 3>&- 9>&-
+}
+
+start_munged() {
+  launch runuser -u munge -- munged \
+    --socket="$msock" --key-file="$mdir/munge.key" --pid-file="$mdir/munged.pid" \
+    --log-file="$mdir/munged.log" --seed-file="$mdir/munged.seed" ||
+    return 1
+  wait_for 10 munge_answers
+}
+
+# Polls command "$2..." every 0.2 s for at most $1 seconds.
+wait_for() {
+  local deadline=$((SECONDS + $1))
+  shift
+  until "$@"; do
+    ((SECONDS < deadline)) || return 1
+    sleep 0.2
+  done
+}
+
+listening() { [ -n "$(ss -Htln "( sport = :$1 )")" ]; }
+node_idle() { [ "$(node_state)" = idle ]; }
+
+# Prints the last lines of every log, to explain a failed start.
+dump_logs() {
+  local f
+  for f in "$mdir/munged.log" "$logdir/slurmctld.log" "$logdir/slurmd.log" "$logdir/daemons.out"; do
+    [ -s "$f" ] || continue
+    echo "----- tail of $f" >&2
+    tail -n 20 "$f" >&2
+  done
+}
+
+fail_start() {
+  log "error: $*"
+  dump_logs
+  log "tearing down the half-started cluster in $dir"
+  do_stop || true
+  exit 1
+}
+
+print_env() {
+  echo "export SLURM_CONF=$conf"
+  # The munge CLI has no env var for its socket; slurm clients get it from AuthInfo in slurm.conf.
+  echo "# munge socket (munge -n --socket=...): $msock"
+}
+
+do_start() {
+  # Only the export lines may reach stdout (the caller evals it): everything else goes to stderr.
+  exec 3>&1 1>&2
+  [ -n "$(command -v slurmctld)" ] && [ -n "$(command -v munged)" ] ||
+    die "slurm-wlm and munge are not installed (run scripts/setup.sh)"
+  if ctld_answers && node_idle; then
+    log "already running in $dir"
+    print_env >&3
+    return 0
+  fi
+  [ -f "$conf" ] && do_stop # clear what a previous, half-started run left
+  make_layout
+  make_munge_key
+  local t0=$SECONDS
+  {
+    # Ports are free until a daemon binds them: hold the lock until slurmctld and slurmd listen.
+    flock -w 120 9 || die "could not take $LOCK_FILE"
+    local ctld_port slurmd_port
+    ctld_port=$(free_port)
+    slurmd_port=$(free_port "$ctld_port")
+    write_conf "$ctld_port" "$slurmd_port"
+    log "starting in $dir (slurmctld :$ctld_port, slurmd :$slurmd_port)"
+    start_munged || fail_start "munged did not answer on $msock"
+    launch slurmctld -f "$conf" || fail_start "slurmctld exited at once"
+    wait_for 20 ctld_answers || fail_start "slurmctld did not answer scontrol ping"
+    launch slurmd -f "$conf" -N "$(hostname -s)" || fail_start "slurmd exited at once"
+    wait_for 20 listening "$slurmd_port" || fail_start "slurmd did not listen on :$slurmd_port"
+  } 9>>"$LOCK_FILE"
+  wait_for "$START_TIMEOUT" node_idle ||
+    fail_start "node not idle after ${START_TIMEOUT}s (state: $(node_state))"
+  log "up after $((SECONDS - t0))s"
+  print_env >&3
+}
+
+# ---- stop --------------------------------------------------------------------------------------------------
+
+# Sends SIGTERM to pids "$2...", waits up to $1 seconds, then SIGKILLs what is left and waits again.
+terminate() {
+  local timeout=$1
+  shift
+  (($#)) || return 0
+  kill -TERM "$@" 2>/dev/null || true
+  local deadline=$((SECONDS + timeout)) p left
+  while :; do
+    left=()
+    for p in "$@"; do alive "$p" && left+=("$p"); done
+    ((${#left[@]})) || return 0
+    ((SECONDS < deadline)) || break
+    sleep 0.2
+  done
+  log "SIGKILL to ${left[*]} (did not stop within ${timeout}s)"
+  kill -KILL "${left[@]}" 2>/dev/null || true
+  sleep 0.5
+}
+
+# Pid from pid file $1, if that process is alive.
+pid_from() {
+  local p
+  p=$(tr -dc 0-9 2>/dev/null <"$1") || return 0
+  if [ -n "$p" ] && alive "$p"; then echo "$p"; fi
+}
+
+do_stop() {
+  [ -d "$dir" ] || { log "nothing in $dir"; return 0; }
+  # Cancel jobs first so no job step outlives its slurmd.
+  if ctld_answers; then
+    SLURM_CONF=$conf timeout 10 scancel --full --user=root 2>/dev/null || true
+    SLURM_CONF=$conf timeout 10 scancel --full --state=PENDING 2>/dev/null || true
+  fi
+  # Order matters: slurmd (and its steps), then slurmctld, then munged, which the others use until they exit.
+  terminate "$STOP_TIMEOUT" $(pid_from "$rundir/slurmd.pid")
+  terminate "$STOP_TIMEOUT" $(pid_from "$rundir/slurmctld.pid")
+  terminate "$STOP_TIMEOUT" $(pid_from "$mdir/munged.pid")
+  # Whatever the pid files missed (half-started daemons, slurmstepd, a daemon restarted by hand).
+  terminate "$ORPHAN_TIMEOUT" $(cluster_pids)
+  local left
+  left=$(cluster_pids)
+  [ -z "$left" ] || die "still alive after SIGKILL: $left"
+  rm -f "$msock" "$rundir"/*.pid "$mdir/munged.pid"
+  log "stopped $dir"
+}
+
+# ---- status ------------------------------------------------------------------------------------------------
+
+do_status() {
+  local ok=0
+  if munge_answers; then echo "munged: answers on $msock"; else echo "munged: not answering"; ok=1; fi
+  if ctld_answers; then echo "slurmctld: answers"; else echo "slurmctld: not answering"; ok=1; fi
+  local st
+  st=$(node_state) || true
+  echo "node: ${st:-unknown}"
+  [ "$st" = idle ] || [ "$st" = mix ] || [ "$st" = alloc ] || ok=1
+  local pids
+  pids=$(cluster_pids | tr '\n' ' ')
+  echo "processes: ${pids:-none}"
+  return $ok
+}
+
+# ---- main --------------------------------------------------------------------------------------------------
+
+(($# == 2)) || usage
+[ "$(id -u)" -eq 0 ] || die "must run as root (slurmd and munged need it)"
+set_paths "$2"
+case $1 in
+  start) do_start ;;
+  stop) do_stop ;;
+  status) do_status ;;
+  *) usage ;;
+esac
