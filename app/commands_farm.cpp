@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <thread>
 
@@ -11,6 +12,7 @@
 #include "farm/frame_range.h"
 #include "farm/inspect.h"
 #include "farm/job_runner.h"
+#include "farm/slurm.h"
 #include "farm/worker.h"
 #include "renderer/core/error.h"
 #include "renderer/image/image_io.h"
@@ -34,7 +36,61 @@ struct RunArgs {
   std::string display, view;
   bool video = true;
   bool prores = false;
+  std::string backend = "local";
+  farm::SlurmOptions slurm;
+  std::string chunk = "auto";
 };
+
+// Options that mean something to one backend only: given to the other, they are a mistake to say so.
+constexpr const char* kLocalOnly[] = {"--workers", "--heartbeat-timeout"};
+constexpr const char* kSlurmOnly[] = {"--partition", "--max-running", "--time-limit",
+                                      "--mem",       "--chunk",       "--sbatch-arg"};
+
+void add_backend_options(CLI::App* cmd, RunArgs& a) {
+  cmd->add_option("--backend", a.backend, "where the frames render: local (worker processes here) or slurm")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->capture_default_str();
+  auto slurm = [&](CLI::Option* o) { o->group("Slurm (--backend slurm)"); };
+  slurm(
+      cmd->add_option("--partition", a.slurm.partition, "Slurm partition (default: the cluster's default)"));
+  slurm(cmd->add_option("--max-running", a.slurm.max_running,
+                        "array tasks running at once (sbatch --array=...%K; default: no limit)")
+            ->check(CLI::PositiveNumber));
+  slurm(cmd->add_option("--time-limit", a.slurm.time_limit,
+                        "per array task, sbatch --time format (e.g. 30, 1:30:00; default: the partition's)"));
+  slurm(cmd->add_option("--mem", a.slurm.mem,
+                        "memory per task, sbatch --mem (e.g. 2G; default: the partition's)"));
+  slurm(cmd->add_option(
+      "--chunk", a.chunk,
+      "frames per array task, or auto: two tasks per CPU slot of the partition (default: auto)"));
+  slurm(cmd->add_option("--sbatch-arg", a.slurm.sbatch_args,
+                        "an argument passed to sbatch as is (repeatable), e.g. --sbatch-arg=--qos=low"));
+}
+
+// Refuses options of the other backend (exit 2) and resolves --chunk.
+void check_backend_options(CLI::App* cmd, RunArgs& a) {
+  const bool slurm = a.backend == "slurm";
+  auto refuse = [&](const char* option) {
+    if (cmd->count(option))
+      throw bad_input(
+          std::string(option) + " is " + (slurm ? "for --backend local" : "for --backend slurm") + " only",
+          slurm ? "on Slurm, the array tasks are the workers: use --max-running and --chunk"
+                : "add --backend slurm, or leave it out to render here");
+  };
+  if (slurm)
+    for (const char* o : kLocalOnly) refuse(o);
+  else
+    for (const char* o : kSlurmOnly) refuse(o);
+  if (a.chunk == "auto") {
+    a.slurm.chunk = 0;
+  } else {
+    char* end = nullptr;
+    const long v = std::strtol(a.chunk.c_str(), &end, 10);
+    if (a.chunk.empty() || *end || v < 1 || v > 1000000)
+      throw bad_input("--chunk must be a number of frames (1 or more) or auto, got '" + a.chunk + "'");
+    a.slurm.chunk = static_cast<int>(v);
+  }
+}
 
 // Options shared by run and resume (how the frames are computed; never what they contain).
 void add_execution_options(CLI::App* cmd, RunArgs& a) {
@@ -98,14 +154,55 @@ void add_farm_commands(CLI::App& app) {
   run->add_option("--display", run_args->display, "OCIO display for the PNGs (default: the config's, sRGB)");
   run->add_option("--view", run_args->view, "OCIO view for the PNGs (default: the display's, ACES SDR)");
   add_execution_options(run, *run_args);
+  add_backend_options(run, *run_args);
   run->callback([run, run_args] {
     RunArgs& a = *run_args;
+    check_backend_options(run, a);
     if (a.job.empty()) a.job = farm::default_job_dir(a.timeline);
     farm::RunRequest request = to_request(a);
     if (!a.frames.empty()) request.frames = farm::FrameSelection::parse(a.frames);
     if (run->count("--display")) request.display = a.display;
     if (run->count("--view")) request.view = a.view;
-    farm::run_job(request);
+    if (a.backend == "slurm")
+      farm::run_on_slurm(request, a.slurm);
+    else
+      farm::run_job(request);
+  });
+
+  // submit
+  auto submit_args = std::make_shared<RunArgs>();
+  CLI::App* submit = app.add_subcommand(
+      "submit",
+      "Submit a timeline's frames that are not done to a batch system and return (prints the job ids)");
+  submit->add_option("timeline", submit_args->timeline, "timeline JSON file")->required();
+  submit->add_option("--job", submit_args->job, "job directory (default: jobs/<timeline file stem>)");
+  submit->add_option("--frames", submit_args->frames, "frames to render: A-B or A-BxSTEP");
+  add_execution_options(submit, *submit_args);
+  add_backend_options(submit, *submit_args);
+  submit->callback([submit, submit_args] {
+    RunArgs& a = *submit_args;
+    if (a.backend != "slurm")
+      throw bad_input("submit hands frames to a batch system: give --backend slurm",
+                      "to render on this machine, use 'bulbfarm run'");
+    check_backend_options(submit, a);
+    if (a.job.empty()) a.job = farm::default_job_dir(a.timeline);
+    farm::RunRequest request = to_request(a);
+    if (!a.frames.empty()) request.frames = farm::FrameSelection::parse(a.frames);
+    const farm::Submission s = farm::submit_to_slurm(request, a.slurm);
+    std::printf("bulbfarm: submitted %s: array job %s (%zu task(s)), finishing job %s\n", a.job.c_str(),
+                s.id.empty() ? "(none: every frame is done)" : s.id.c_str(), s.chunks.size(),
+                s.finish_id.c_str());
+    std::printf("  follow it with 'bulbfarm status %s'; cancel it with 'bulbfarm cancel %s'\n", a.job.c_str(),
+                a.job.c_str());
+  });
+
+  // cancel
+  auto cancel_dir = std::make_shared<std::string>();
+  CLI::App* cancel = app.add_subcommand("cancel", "Cancel a job's Slurm jobs; finished frames are kept");
+  cancel->add_option("dir", *cancel_dir, "job directory")->required();
+  cancel->callback([cancel_dir] {
+    const int n = farm::cancel_slurm_jobs(*cancel_dir);
+    std::printf("bulbfarm: cancelled %d Slurm job(s) of %s\n", n, cancel_dir->c_str());
   });
 
   // resume
@@ -115,10 +212,15 @@ void add_farm_commands(CLI::App& app) {
       "Continue a job with its frozen timeline: render the frames that are not done, then the video");
   resume->add_option("dir", resume_args->job, "job directory")->required();
   add_execution_options(resume, *resume_args);
-  resume->callback([resume_args] {
+  add_backend_options(resume, *resume_args);
+  resume->callback([resume, resume_args] {
+    check_backend_options(resume, *resume_args);
     farm::RunRequest request = to_request(*resume_args);
     request.timeline_path.clear();
-    farm::run_job(request);
+    if (resume_args->backend == "slurm")
+      farm::run_on_slurm(request, resume_args->slurm);
+    else
+      farm::run_job(request);
   });
 
   // status
@@ -154,6 +256,43 @@ void add_farm_commands(CLI::App& app) {
       farm::publish_file(*hashes_out, text);
       std::printf("bulbfarm: wrote %s\n", hashes_out->c_str());
     }
+  });
+
+  // slurm-task and slurm-finish (hidden): what the Slurm submission's jobs run
+  struct SlurmTaskArgs {
+    std::string job, submission;
+    int threads = 1;
+    int retries = 2;
+    double frame_timeout = 0;
+    bool video = true, prores = false;
+  };
+  auto task_args = std::make_shared<SlurmTaskArgs>();
+  CLI::App* task = app.add_subcommand("slurm-task", "Render one Slurm array task's frames (internal)");
+  task->group("");
+  task->add_option("--job", task_args->job)->required();
+  task->add_option("--submission", task_args->submission)->required();
+  task->add_option("--threads", task_args->threads);
+  task->add_option("--retries", task_args->retries);
+  task->add_option("--frame-timeout", task_args->frame_timeout);
+  task->callback([task_args] {
+    farm::SchedulerOptions sched;
+    sched.threads_per_worker = task_args->threads;
+    sched.retries = task_args->retries;
+    sched.frame_timeout = task_args->frame_timeout;
+    const int status = farm::run_slurm_task(task_args->job, task_args->submission, sched);
+    if (status != 0) std::exit(status);
+  });
+  CLI::App* finish =
+      app.add_subcommand("slurm-finish", "Verify a Slurm submission's frames, make the video (internal)");
+  finish->group("");
+  finish->add_option("--job", task_args->job)->required();
+  finish->add_option("--submission", task_args->submission)->required();
+  finish->add_flag("--video,!--no-video", task_args->video);
+  finish->add_flag("--prores", task_args->prores);
+  finish->callback([task_args] {
+    const int status =
+        farm::run_slurm_finish(task_args->job, task_args->submission, task_args->video, task_args->prores);
+    if (status != 0) std::exit(status);
   });
 
   // worker (hidden): what the scheduler spawns, and the one-shot form a batch system can call

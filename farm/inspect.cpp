@@ -10,6 +10,7 @@
 #include "farm/journal.h"
 #include "farm/progress.h"
 #include "farm/record.h"
+#include "farm/slurm.h"
 
 namespace bulbfarm::farm {
 
@@ -35,7 +36,7 @@ void print_status(const std::string& job_dir, std::FILE* out) {
 
   // The journal says which frames ran out of attempts; the files say which are done.
   std::map<int, std::string> last_outcome;
-  for (const Json& e : read_journal(job.journal_path())) {
+  for (const Json& e : read_job_journals(job.dir())) {
     const std::string event = e.value("event", "");
     if ((event == "frame_done" || event == "frame_failed") && e.contains("frame"))
       last_outcome[e["frame"].get<int>()] = event;
@@ -75,6 +76,10 @@ void print_status(const std::string& job_dir, std::FILE* out) {
   if (!done.empty())
     std::fprintf(out, "render:   %.2f s in all, %.3f s mean, %.3f s slowest; peak RSS up to %.1f MiB\n",
                  total_seconds, total_seconds / done.size(), max_seconds, max_rss / 1024.0);
+  // Frames on Slurm: what squeue says of the tasks of live submissions (frames done are shown above).
+  for (const auto& [frame, state] : slurm_frame_states(job.dir()))
+    if (std::find(done.begin(), done.end(), frame) == done.end())
+      std::fprintf(out, "slurm:    frame %d %s\n", frame, state.c_str());
   const int holder = lock_holder(job.lock_path());
   if (holder)
     std::fprintf(out, "farm:     running (pid %d)\n", holder);

@@ -36,25 +36,6 @@ Error interrupted_error(const Job& job, int done, int total) {
       "run 'bulbfarm resume " + job.dir() + "' (or the same 'bulbfarm run' again) to render the rest");
 }
 
-// Removes what killed processes left behind: temporary files, and attempt logs that never got their closing
-// line (renamed to their final name with a note).
-void clean_up_after_crashes(const Job& job) {
-  for (const std::string& dir :
-       {job.dir(), job.frames_dir(), job.records_dir(), job.video_dir(), job.logs_dir()})
-    sweep_temp_files(dir);
-  std::error_code ec;
-  for (fs::directory_iterator it(job.video_dir(), ec), end; !ec && it != end; it.increment(ec))
-    if (it->path().filename().string().rfind(".sequence.tmp-", 0) == 0) fs::remove_all(it->path(), ec);
-  std::vector<std::string> partial;
-  for (fs::directory_iterator it(job.logs_dir(), ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string path = it->path().string();
-    if (path.size() > 5 && path.compare(path.size() - 5, 5, ".part") == 0) partial.push_back(path);
-  }
-  for (const std::string& path : partial)
-    finish_attempt_log(path.substr(0, path.size() - 5),
-                       "(the process writing this log ended without finishing it)");
-}
-
 // The video is current if it exists and is newer than every frame record.
 bool video_is_current(const Job& job, bool prores) {
   std::vector<std::string> videos = {job.video_dir() + "/" + job.name() + ".mp4"};
@@ -120,25 +101,36 @@ std::string failed_summary(const Job& job, const std::vector<int>& failed, int a
 
 }  // namespace
 
+void clean_up_after_crashes(const Job& job) {
+  for (const std::string& dir :
+       {job.dir(), job.frames_dir(), job.records_dir(), job.video_dir(), job.logs_dir()})
+    sweep_temp_files(dir);
+  std::error_code ec;
+  for (fs::directory_iterator it(job.video_dir(), ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().filename().string().rfind(".sequence.tmp-", 0) == 0) fs::remove_all(it->path(), ec);
+  std::vector<std::string> partial;
+  for (fs::directory_iterator it(job.logs_dir(), ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string path = it->path().string();
+    if (path.size() > 5 && path.compare(path.size() - 5, 5, ".part") == 0) partial.push_back(path);
+  }
+  for (const std::string& path : partial)
+    finish_attempt_log(path.substr(0, path.size() - 5),
+                       "(the process writing this log ended without finishing it)");
+}
+
 std::string default_job_dir(const std::string& timeline_path) {
   return "jobs/" + fs::path(timeline_path).stem().string();
 }
 
-void run_job(const RunRequest& request) {
-  InterruptGuard interrupt_guard;
-  const auto start = Clock::now();
-  bool resumed = false;
-  std::unique_ptr<JobLock> lock;
-  const Job job = open_or_create(request, &resumed, &lock);
-  const Journal journal(job.journal_path());
+PreparedJob prepare_job(const RunRequest& request) {
+  PreparedJob p;
+  p.job = std::make_unique<Job>(open_or_create(request, &p.resumed, &p.lock));
+  const Job& job = *p.job;
   clean_up_after_crashes(job);
   check_writable(job.frames_dir(), job.frame_bytes_estimate());
 
   // What is done is decided by the files alone: record + matching pixel hash + PNG.
   const std::vector<int> frames = job.frames();
-  std::vector<int> to_render;
-  Json redo = Json::object();
-  int already_done = 0;
   const std::vector<FrameCheck> checks =
       check_frames(job, frames, 0, [] { return InterruptGuard::interrupted(); });
   if (InterruptGuard::interrupted()) throw interrupted_error(job, 0, static_cast<int>(frames.size()));
@@ -146,14 +138,28 @@ void run_job(const RunRequest& request) {
     const int frame = frames[i];
     const FrameCheck& check = checks[i];
     if (check.done) {
-      ++already_done;
+      ++p.already_done;
       continue;
     }
-    to_render.push_back(frame);
+    p.to_render.push_back(frame);
     // Frames that left some trace but are not done are worth naming: deleted, truncated, corrupted.
     if (check.reason != "no record" || file_exists(job.exr_path(frame)))
-      redo[std::to_string(frame)] = check.reason;
+      p.redo[std::to_string(frame)] = check.reason;
   }
+  return p;
+}
+
+void run_job(const RunRequest& request) {
+  InterruptGuard interrupt_guard;
+  const auto start = Clock::now();
+  PreparedJob prepared = prepare_job(request);
+  const Job& job = *prepared.job;
+  const Journal journal(job.journal_path());
+  const bool resumed = prepared.resumed;
+  const std::vector<int> frames = job.frames();
+  const std::vector<int>& to_render = prepared.to_render;
+  const Json& redo = prepared.redo;
+  const int already_done = prepared.already_done;
 
   const SchedulerOptions& sched = request.scheduler;
   const Json run_settings = {{"frames", job.settings().frames.to_string()},

@@ -2,10 +2,14 @@
 // re-hashing), farm it out, report, and assemble the video once every frame verifies.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "farm/frame_range.h"
+#include "farm/job.h"
+#include "farm/job_lock.h"
 #include "farm/scheduler.h"
 
 namespace bulbfarm::farm {
@@ -20,6 +24,23 @@ struct RunRequest {
   bool prores = false;
   bool terminal = false;  // progress bar instead of log lines
 };
+
+// The part of a run before any frame is rendered, shared by every backend: the timeline loaded (bad input
+// fails before anything is created), the job opened or created under its lock, what crashed processes
+// left swept away, and the frames that are not done (the files alone decide: record + matching pixel hash).
+struct PreparedJob {
+  std::unique_ptr<JobLock> lock;
+  std::unique_ptr<Job> job;
+  bool resumed = false;
+  std::vector<int> to_render;
+  int already_done = 0;
+  Json redo = Json::object();  // frame -> why a frame that left a trace is redone
+};
+PreparedJob prepare_job(const RunRequest& request);
+
+// Removes what killed processes left behind: temporary files, and attempt logs that never got their
+// closing line (renamed to their final name with a note).
+void clean_up_after_crashes(const Job& job);
 
 // Returns when every frame is done (and the video made, if asked). Throws Error: kBadInput (bad timeline,
 // refused job), kFailure (I/O, ffmpeg), kFramesFailed (some frames failed; the rest is done),

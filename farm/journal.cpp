@@ -1,5 +1,8 @@
 #include "farm/journal.h"
 
+#include <algorithm>
+#include <filesystem>
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -50,6 +53,24 @@ std::vector<Json> read_journal(const std::string& path) {
       // a torn line from a crash: skip it
     }
   }
+  return events;
+}
+
+std::vector<Json> read_job_journals(const std::string& job_dir) {
+  std::vector<Json> events = read_journal(job_dir + "/journal.jsonl");
+  std::vector<std::string> tasks;
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(job_dir + "/slurm", ec), end; !ec && it != end;
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind("journal-", 0) == 0) tasks.push_back(it->path().string());
+  }
+  std::sort(tasks.begin(), tasks.end());
+  for (const std::string& t : tasks)
+    for (Json& e : read_journal(t)) events.push_back(std::move(e));
+  // ISO 8601 UTC times sort as strings.
+  std::stable_sort(events.begin(), events.end(),
+                   [](const Json& a, const Json& b) { return a.value("time", "") < b.value("time", ""); });
   return events;
 }
 

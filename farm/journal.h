@@ -26,4 +26,8 @@ class Journal {
 // Every complete line that parses; a torn last line (crash while writing) is skipped.
 std::vector<Json> read_journal(const std::string& path);
 
+// A job's whole story: DIR/journal.jsonl and the journals of its Slurm tasks (DIR/slurm/journal-*.jsonl,
+// one per task so that nodes never append to one file), merged in time order (stable for equal times).
+std::vector<Json> read_job_journals(const std::string& job_dir);
+
 }  // namespace bulbfarm::farm

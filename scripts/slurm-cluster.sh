@@ -8,12 +8,13 @@
 # MUST RUN AS ROOT (CI runs as root): slurmd launches jobs as their submitting user and munged must run as
 # the munge user, both of which need root. Needs Debian's slurm-wlm and munge packages (scripts/setup.sh).
 #
-# Everything lives under DIR (a temp dir the caller owns): slurm.conf, munge key/socket/log, state, spool,
-# pid and log files, and logs/ for the caller's job output. Nothing in /etc is read or changed, so it
-# coexists with a system Slurm and with other private clusters: ports are picked free at start (under a
-# lock, so two concurrent starts do not pick the same ones). Every daemon is started with
-# BULBFARM_SLURM_CLUSTER=DIR in its environment, which is how `stop` finds them (and their job steps) even
-# when pid files are missing.
+# Everything lives under DIR (a temp dir the caller owns; at most 60 characters, for unix socket paths; made
+# 0755 so the munge user can enter it): slurm.conf, munge key/socket/log, state, spool, pid and log files,
+# and logs/ for the caller's job output. Nothing in /etc is read or changed, so it coexists with a system
+# Slurm and with other private clusters: ports are picked free at start, under the lock
+# /tmp/bulbfarm-slurm-cluster.lock so that two concurrent starts do not pick the same ones. Every daemon is
+# started with BULBFARM_SLURM_CLUSTER=DIR in its environment, which is how `stop` finds them (and their job
+# steps) even when pid files are missing.
 #
 # Overridable: SLURM_CLUSTER_START_TIMEOUT (seconds to wait for an idle node, default 60).
 set -euo pipefail
@@ -44,7 +45,7 @@ set_paths() {
   logdir=$dir/log
 }
 
-# ---- liveness (pids can be zombies here: PID 1 of this container does not reap them) -----------------------
+# ---- liveness (a dead daemon can linger as a zombie here: this container's PID 1 reaps late) ----------
 
 # True if pid $1 exists and is not a zombie (kill -0 succeeds on zombies, so it cannot be used alone).
 alive() {
@@ -59,7 +60,7 @@ alive() {
 #  - every descendant of those (job scripts and what they started).
 # Exact-string matching, so stopping /tmp/c1 never touches /tmp/c10.
 cluster_pids() {
-  local p pid comm rest ppid
+  local p pid cmd rest ppid
   local -A mine=() parent=()
   for p in /proc/[0-9]*; do
     pid=${p#/proc/}
@@ -69,11 +70,11 @@ cluster_pids() {
     rest=${rest##*) } # fields after "(comm) ", which may contain spaces
     ppid=${rest#* }
     parent[$pid]=${ppid%% *}
-    comm=$(tr '\0' ' ' 2>/dev/null <"$p/cmdline") || continue
+    cmd=$(tr '\0' ' ' 2>/dev/null <"$p/cmdline") || continue
     # grep -z: environ and cmdline are NUL-separated lists.
     if grep -qzFx -e "$MARK=$dir" "$p/environ" 2>/dev/null ||
       grep -qzFx -e "$conf" -e "--socket=$msock" "$p/cmdline" 2>/dev/null ||
-      { [[ $comm == "slurmstepd: "* || $comm == ": slurmscriptd"* ]] &&
+      { [[ $cmd == "slurmstepd: "* || $cmd == ": slurmscriptd"* ]] &&
         grep -qzFx -e "SLURM_CONF=$conf" "$p/environ" 2>/dev/null; }; then
       mine[$pid]=1
     fi
@@ -93,15 +94,19 @@ cluster_pids() {
   return 0
 }
 
-munge_answers() { [ -S "$msock" ] && munge -n --socket="$msock" 2>/dev/null | unmunge --socket="$msock" >/dev/null 2>&1; }
+munge_answers() {
+  [ -S "$msock" ] && munge -n --socket="$msock" 2>/dev/null | unmunge --socket="$msock" >/dev/null 2>&1
+}
 # (No `| grep -q` here: with pipefail, grep exiting first can fail the pipeline through SIGPIPE.)
-ctld_answers() { [ -f "$conf" ] && [[ $(SLURM_CONF=$conf timeout 10 scontrol ping 2>/dev/null) == *"is UP"* ]]; }
+ctld_answers() {
+  [ -f "$conf" ] && [[ $(SLURM_CONF=$conf timeout 10 scontrol ping 2>/dev/null) == *"is UP"* ]]
+}
 node_state() { SLURM_CONF=$conf timeout 10 sinfo -h -o %t 2>/dev/null | head -n1; }
 
 # ---- start -------------------------------------------------------------------------------------------------
 
-# Prints a TCP port that nothing listens on and that is not in "$@" (ports already picked). Random in a range
-# above Linux's default ephemeral range start (32768) is avoided too, so outgoing connections cannot take it.
+# Prints a TCP port that nothing uses and that is not in "$@" (ports already picked). Drawn from 20000-31999,
+# below Linux's ephemeral range (32768+), so an outgoing connection cannot grab it before the daemon binds.
 free_port() {
   local port i
   for ((i = 0; i < 200; i++)); do
@@ -142,7 +147,8 @@ write_conf() {
   host=$(hostname -s)
   cpus=$(nproc)
   # Leave 10% (at least 512 MB) of RAM to the OS: slurmd drains a node whose RealMemory exceeds what it sees.
-  mem_mb=$(awk '/^MemTotal:/ {m = int($2 / 1024); h = int(m / 10); if (h < 512) h = 512; print m - h}' /proc/meminfo)
+  mem_mb=$(awk '/^MemTotal:/ { m = int($2 / 1024); h = int(m / 10); if (h < 512) h = 512; print m - h }' \
+    /proc/meminfo)
   cat >"$conf" <<EOF
 # Private single-node test cluster, written by scripts/slurm-cluster.sh. Do not edit: rewritten on start.
 ClusterName=bulbfarm-test
@@ -190,7 +196,7 @@ EOF
 # sched_interval=60, bf_interval=30) gave 2-3 s per task slot: 10 tasks of 0.1 s on 2 CPUs took 8.7-13.2 s.
 # batch_sched_delay=0 lets the 1 s background pass start jobs, sched_interval=1 and bf_interval=1 run both
 # schedulers every second (the minimum): about 1 s per slot, 3.8-4.9 s for the same 10 tasks.
-# PriorityType=priority/basic is already the default; sched/builtin was no faster.
+# PriorityType=priority/basic is already the default.
 sched_settings() {
   cat <<'EOF'
 SchedulerType=sched/backfill
@@ -224,6 +230,8 @@ wait_for() {
 }
 
 listening() { [ -n "$(ss -Htln "( sport = :$1 )")" ]; }
+# Up and usable, busy or not ("idle*", "down" and "unk" are not).
+node_up() { [[ $(node_state) =~ ^(idle|mix|alloc|comp)$ ]]; }
 node_idle() { [ "$(node_state)" = idle ]; }
 
 # Prints the last lines of every log, to explain a failed start.
@@ -253,9 +261,10 @@ print_env() {
 do_start() {
   # Only the export lines may reach stdout (the caller evals it): everything else goes to stderr.
   exec 3>&1 1>&2
-  [ -n "$(command -v slurmctld)" ] && [ -n "$(command -v munged)" ] ||
+  if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
     die "slurm-wlm and munge are not installed (run scripts/setup.sh)"
-  if ctld_answers && node_idle; then
+  fi
+  if ctld_answers && node_up; then
     log "already running in $dir"
     print_env >&3
     return 0
@@ -312,12 +321,15 @@ pid_from() {
   if [ -n "$p" ] && alive "$p"; then echo "$p"; fi
 }
 
+# shellcheck disable=SC2046 # unquoted $(...) below are pid lists: one pid per word, possibly none
 do_stop() {
   [ -d "$dir" ] || { log "nothing in $dir"; return 0; }
-  # Cancel jobs first so no job step outlives its slurmd.
-  if ctld_answers; then
-    SLURM_CONF=$conf timeout 10 scancel --full --user=root 2>/dev/null || true
-    SLURM_CONF=$conf timeout 10 scancel --full --state=PENDING 2>/dev/null || true
+  # Cancel jobs first so that slurmd ends their steps (a slurmstepd outlives a stopped slurmd).
+  local jobs=""
+  if ctld_answers; then jobs=$(SLURM_CONF=$conf timeout 10 squeue -h -o %A 2>/dev/null | sort -u) || true; fi
+  if [ -n "$jobs" ]; then
+    # shellcheck disable=SC2086 # one job id per word
+    SLURM_CONF=$conf timeout 10 scancel --full $jobs 2>/dev/null || true
   fi
   # Order matters: slurmd (and its steps), then slurmctld, then munged, which the others use until they exit.
   terminate "$STOP_TIMEOUT" $(pid_from "$rundir/slurmd.pid")
@@ -341,7 +353,7 @@ do_status() {
   local st
   st=$(node_state) || true
   echo "node: ${st:-unknown}"
-  [ "$st" = idle ] || [ "$st" = mix ] || [ "$st" = alloc ] || ok=1
+  node_up || ok=1
   local pids
   pids=$(cluster_pids | tr '\n' ' ')
   echo "processes: ${pids:-none}"

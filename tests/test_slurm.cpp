@@ -1,0 +1,169 @@
+// The Slurm backend against a real single-node cluster (scripts/slurm-cluster.sh: munge, slurmctld and
+// slurmd of Slurm 22.05 on 127.0.0.1, private to this test process): the same pixel hashes as the local
+// farm, a worker killed mid-frame retried inside its task, a job cancelled half way and resumed, the
+// finishing job's video, status from squeue, and the bad inputs.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include "farm/journal.h"
+#include "renderer/scene/json_doc.h"
+#include "tests/support/test_support.h"
+
+namespace bulbfarm {
+namespace {
+
+namespace fs = std::filesystem;
+using test::quote;
+
+const std::string kSource = BULBFARM_SOURCE_DIR;
+const std::string kTimeline = std::string(BULBFARM_TEST_DATA) + "/farm/small.json";  // frames 0-5, 48x32
+
+// One private cluster per test process, torn down at its end (the script leaves no daemon behind).
+class SlurmCluster : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    char dir[] = "/tmp/bf-slurm-XXXXXX";
+    ASSERT_NE(::mkdtemp(dir), nullptr);
+    dir_ = dir;
+    const auto r = test::run(quote(kSource + "/scripts/slurm-cluster.sh") + " start " + quote(dir_));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    ::setenv("SLURM_CONF", (dir_ + "/slurm.conf").c_str(), 1);
+  }
+  void TearDown() override {
+    if (dir_.empty()) return;
+    const auto r = test::run(quote(kSource + "/scripts/slurm-cluster.sh") + " stop " + quote(dir_));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+
+ private:
+  std::string dir_;
+};
+const auto* const kCluster = ::testing::AddGlobalTestEnvironment(new SlurmCluster);
+
+std::string hashes(const std::string& job) {
+  const auto r = test::bulbfarm("hashes " + quote(job));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return r.out;
+}
+
+const std::string& local_hashes() {
+  static const std::string text = [] {
+    test::TempDir dir;
+    const auto r =
+        test::bulbfarm("run " + quote(kTimeline) + " --job " + quote(dir.file("job")) + " --no-video");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return hashes(dir.file("job"));
+  }();
+  return text;
+}
+
+std::vector<Json> events(const std::string& job, const std::string& name) {
+  std::vector<Json> out;
+  for (const Json& e : farm::read_job_journals(job))
+    if (e.value("event", "") == name) out.push_back(e);
+  return out;
+}
+
+int records(const std::string& job) {
+  int n = 0;
+  std::error_code ec;
+  for (fs::directory_iterator it(job + "/records", ec), end; !ec && it != end; it.increment(ec)) ++n;
+  return n;
+}
+
+TEST(Slurm, ARunGivesTheLocalHashesAndTheVideo) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  const auto r =
+      test::bulbfarm("run " + quote(kTimeline) + " --job " + quote(job) + " --backend slurm --chunk 2");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(hashes(job), local_hashes());
+  // Three array tasks of two frames, each with its own journal; the finishing job made the video.
+  ASSERT_EQ(events(job, "slurm_submitted").size(), 1u);
+  EXPECT_EQ(events(job, "slurm_submitted")[0]["tasks"], 3);
+  EXPECT_EQ(events(job, "task_finished").size(), 3u);
+  const auto probe = test::run(
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=nb_read_frames -of default=nokey=1:noprint_wrappers=1 " +
+      quote(job + "/video/small.mp4"));
+  EXPECT_EQ(probe.out, "6\n") << probe.err;
+  EXPECT_NE(r.out.find("video"), std::string::npos) << r.out;
+}
+
+TEST(Slurm, AWorkerKilledMidFrameIsRetriedInsideItsTask) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  // The first attempt of frame 2 SIGKILLs its worker after the EXR is written, before the record.
+  const auto r = test::run("BULBFARM_FAULT=crash-frame=2:attempt=1 " + quote(BULBFARM_EXE) + " run " +
+                           quote(kTimeline) + " --job " + quote(job) + " --backend slurm --no-video");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(hashes(job), local_hashes());
+  EXPECT_TRUE(fs::exists(job + "/logs/small.0002.attempt-2.log")) << "a second attempt rendered frame 2";
+}
+
+TEST(Slurm, ACancelledJobResumesRenderingOnlyWhatIsMissing) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  // One frame per task, one task at a time, frame 3 slow: cancel while it renders.
+  const auto submitted = test::run("BULBFARM_FAULT=slow-frame=3:seconds=60 " + quote(BULBFARM_EXE) +
+                                   " submit " + quote(kTimeline) + " --job " + quote(job) +
+                                   " --backend slurm --chunk 1 --max-running 1 --no-video");
+  ASSERT_EQ(submitted.exit_code, 0) << submitted.err;
+  EXPECT_NE(submitted.out.find("array job"), std::string::npos) << submitted.out;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);
+  while (records(job) < 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_EQ(records(job), 3);
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // frame 3's task is running
+  const auto status = test::bulbfarm("status " + quote(job));
+  EXPECT_NE(status.out.find("slurm:    frame 3 running on"), std::string::npos) << status.out;
+  const auto cancelled = test::bulbfarm("cancel " + quote(job));
+  ASSERT_EQ(cancelled.exit_code, 0) << cancelled.err;
+  EXPECT_NE(cancelled.out.find("cancelled"), std::string::npos);
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  EXPECT_EQ(records(job), 3) << "nothing is rendered after the cancel";
+
+  const auto resumed = test::bulbfarm("resume " + quote(job) + " --backend slurm --no-video");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
+  EXPECT_EQ(hashes(job), local_hashes());
+  const auto subs = events(job, "slurm_submitted");
+  ASSERT_EQ(subs.size(), 2u);
+  EXPECT_EQ(subs[1]["to_render"], Json::parse("[3, 4, 5]")) << "only the missing frames";
+  EXPECT_EQ(subs[1]["already_done"], 3);
+}
+
+TEST(Slurm, BadInputsExitWithTheirCodesAndMessages) {
+  test::TempDir dir;
+  const std::string job = " --job " + quote(dir.file("job"));
+  auto expect = [&](const std::string& command, int code, const std::string& says) {
+    const auto r = test::run(command);
+    EXPECT_EQ(r.exit_code, code) << command << "\n" << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << command << "\n" << r.err;
+  };
+  const std::string run = quote(BULBFARM_EXE) + " run " + quote(kTimeline) + job;
+  expect(run + " --backend slurm --workers 2", 2, "--workers is for --backend local only");
+  expect(run + " --partition debug", 2, "--partition is for --backend slurm only");
+  expect(run + " --backend slurm --chunk 0", 2, "--chunk");
+  expect(run + " --backend slurm --partition nosuch", 2, "nosuch");
+  expect(quote(BULBFARM_EXE) + " submit " + quote(kTimeline) + job, 2, "--backend slurm");
+  // No Slurm on PATH: exit 1, naming the package.
+  expect("PATH=/usr/local/nonexistent " + run + " --backend slurm", 1, "slurm-client");
+  // A controller that does not answer.
+  const std::string conf = dir.file("dead.conf");
+  test::write_file(conf, test::read_file(std::getenv("SLURM_CONF")));
+  test::run("sed -i 's/^SlurmctldPort=.*/SlurmctldPort=9/' " + quote(conf));
+  expect("SLURM_CONF=" + quote(conf) + " " + run + " --backend slurm", 1, "does not answer");
+  EXPECT_FALSE(fs::exists(dir.file("job") + "/slurm")) << "nothing was submitted";
+}
+
+}  // namespace
+}  // namespace bulbfarm
