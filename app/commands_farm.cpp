@@ -62,7 +62,7 @@ void add_backend_options(CLI::App* cmd, RunArgs& a) {
                         "memory per task, sbatch --mem (e.g. 2G; default: the partition's)"));
   slurm(cmd->add_option(
       "--chunk", a.chunk,
-      "frames per array task, or auto: two tasks per CPU slot of the partition (default: auto)"));
+      "frames per array task, or auto: one task per CPU slot of the partition (default: auto)"));
   slurm(cmd->add_option("--sbatch-arg", a.slurm.sbatch_args,
                         "an argument passed to sbatch as is (repeatable), e.g. --sbatch-arg=--qos=low"));
 }

@@ -62,6 +62,9 @@ Error slurm_error(const std::string& what, const ProcessResult& r, const SlurmOp
   if (contains(err, "invalid partition") || contains(err, "Invalid partition"))
     return bad_input("Slurm has no partition '" + options.partition + "': " + err,
                      "list the partitions with 'sinfo -s', or leave --partition out for the default");
+  if (contains(err, "Could not establish a configuration source"))
+    return failure("Slurm has no configuration here: " + err,
+                   "set $SLURM_CONF to the cluster's slurm.conf, or install it as /etc/slurm/slurm.conf");
   if (contains(err, "Unable to contact slurm controller") || contains(err, "Connection refused") ||
       contains(err, "Zero Bytes were transmitted") || contains(err, "Socket timed out"))
     return failure(
@@ -101,20 +104,6 @@ int partition_cpus(const SlurmOptions& options) {
                     "list the partitions with 'sinfo -s', or leave --partition out for the default");
   const size_t slash = text.rfind('/');
   return std::max(1, std::atoi(text.c_str() + (slash == std::string::npos ? 0 : slash + 1)));
-}
-
-// Frames per task. auto: two tasks per CPU slot of the partition, so that the load balances while each
-// task renders many frames (a task start costs seconds on Slurm: NOTES.md measured ~3 s per task slot).
-// Never more tasks than the cluster's MaxArraySize.
-std::vector<std::vector<int>> make_chunks(const std::vector<int>& frames, int chunk, int slots,
-                                          int max_tasks) {
-  const int n = static_cast<int>(frames.size());
-  if (chunk <= 0) chunk = std::max(1, (n + 2 * slots - 1) / (2 * slots));
-  if ((n + chunk - 1) / chunk > max_tasks) chunk = (n + max_tasks - 1) / max_tasks;
-  std::vector<std::vector<int>> chunks;
-  for (int i = 0; i < n; i += chunk)
-    chunks.emplace_back(frames.begin() + i, frames.begin() + std::min(n, i + chunk));
-  return chunks;
 }
 
 std::string slurm_dir(const std::string& job_dir) { return job_dir + "/slurm"; }
@@ -169,6 +158,22 @@ std::set<std::string> live_ids(const std::vector<std::string>& ids) {
 
 }  // namespace
 
+// The array's tasks: frames dealt out in turn (task k gets frames k, k + T, k + 2T, ...), so that each task
+// holds cheap and dear frames alike (a zoom's deep frames cost ten times its first) and the tasks end
+// together. auto: one task per CPU slot of the partition, as many frames each as that takes (a task start
+// costs about a second of Slurm scheduling). Never more tasks than the cluster's MaxArraySize.
+std::vector<std::vector<int>> make_chunks(const std::vector<int>& frames, int chunk, int slots,
+                                          int max_tasks) {
+  const int n = static_cast<int>(frames.size());
+  if (n == 0) return {};
+  int tasks = chunk > 0 ? (n + chunk - 1) / chunk : std::min(n, slots);
+  tasks = std::clamp(tasks, 1, max_tasks);
+  std::vector<std::vector<int>> chunks(static_cast<size_t>(tasks));
+  for (int i = 0; i < n; ++i)
+    chunks[static_cast<size_t>(i % tasks)].push_back(frames[static_cast<size_t>(i)]);
+  return chunks;
+}
+
 Submission submit_to_slurm(const RunRequest& request, const SlurmOptions& options) {
   slurm_tool("sbatch");  // fail before anything is created
   const int max_tasks = max_array_size(options);
@@ -213,8 +218,13 @@ Submission submit_to_slurm(const RunRequest& request, const SlurmOptions& option
   std::string dependency;
   if (!s.chunks.empty()) {
     std::vector<std::string> args = common;
-    std::string array = "--array=0-" + std::to_string(s.chunks.size() - 1);
-    if (options.max_running > 0) array += "%" + std::to_string(options.max_running);
+    // Appended piecewise: "literal" + std::string trips GCC 12's false -Wrestrict (PR 105329).
+    std::string array = "--array=0-";
+    array += std::to_string(s.chunks.size() - 1);
+    if (options.max_running > 0) {
+      array += "%";
+      array += std::to_string(options.max_running);
+    }
     args.insert(args.end(), {array, "--job-name=bulbfarm:" + job.name(),
                              "--cpus-per-task=" + std::to_string(sched.threads_per_worker),
                              "--output=" + dir + "/logs/slurm-" + token + "_%a.txt"});
@@ -277,7 +287,15 @@ void run_on_slurm(const RunRequest& request, const SlurmOptions& options) {
   for (int frame : frames)
     if (file_exists(job.record_path(frame))) seen.insert(frame);
   int polls = 0;
+  bool finished_here = false;
   while (!file_exists(finished_path(job.dir(), token))) {
+    // Without a video to wait for, every frame's record is the answer, as in the local farm: a worker
+    // publishes the record only after reading its EXR back and hashing it. The finishing job verifies
+    // them all again; its scheduling latency and that second pass need not be the user's wait.
+    if (!request.video && seen.size() == frames.size()) {
+      finished_here = true;
+      break;
+    }
     if (InterruptGuard::interrupted()) {
       progress.finish();
       std::vector<std::string> ids;
@@ -315,8 +333,14 @@ void run_on_slurm(const RunRequest& request, const SlurmOptions& options) {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
   progress.finish();
-  const Json report = Json::parse(read_file(finished_path(job.dir(), token)));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (finished_here) {
+    std::fprintf(
+        stdout, "bulbfarm: all %zu frames done in %s (%s); the finishing job %s verifies them again\n",
+        frames.size(), job.frames_dir().c_str(), format_duration(seconds).c_str(), s.finish_id.c_str());
+    return;
+  }
+  const Json report = Json::parse(read_file(finished_path(job.dir(), token)));
   const std::vector<int> missing = report["not_done"].get<std::vector<int>>();
   if (!missing.empty()) {
     std::string text = std::to_string(missing.size()) + " frame(s) are not done after the Slurm run:";

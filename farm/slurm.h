@@ -54,6 +54,11 @@ int run_slurm_finish(const std::string& job_dir, const std::string& id, bool vid
 // Cancels every Slurm job of the job's submissions that is still queued or running; returns how many.
 int cancel_slurm_jobs(const std::string& job_dir);
 
+// The array's chunks: frames dealt out in turn to ceil(n / chunk) tasks (chunk 0: one per slot), never more
+// than max_tasks (the cluster's MaxArraySize). Exposed for tests.
+std::vector<std::vector<int>> make_chunks(const std::vector<int>& frames, int chunk, int slots,
+                                          int max_tasks);
+
 // For `status`: "queued", "running on NODE" per frame of the job's live submissions (empty without any).
 std::vector<std::pair<int, std::string>> slurm_frame_states(const std::string& job_dir);
 

@@ -16,6 +16,7 @@
 #include "farm/protocol.h"
 #include "farm/record.h"
 #include "farm/scheduler.h"
+#include "farm/slurm.h"
 #include "farm/video.h"
 #include "tests/support/test_support.h"
 
@@ -337,6 +338,18 @@ TEST(Video, FfmpegArgumentsCarryTheColourTagsAndTheFrameCount) {
 TEST(Scheduler, DescribesWaitStatuses) {
   EXPECT_EQ(describe_wait_status(9), "was killed by signal 9 (SIGKILL)");
   EXPECT_EQ(describe_wait_status(3 << 8), "exited with status 3");
+}
+
+TEST(SlurmChunks, FramesAreDealtOutInTurnAndTheArrayFitsTheCluster) {
+  const std::vector<int> frames = {0, 1, 2, 3, 4, 5, 6};
+  EXPECT_EQ(make_chunks(frames, 0, 3, 1001), (std::vector<std::vector<int>>{{0, 3, 6}, {1, 4}, {2, 5}}));
+  EXPECT_EQ(make_chunks(frames, 2, 1, 1001).size(), 4u);  // ceil(7 / 2) tasks
+  EXPECT_EQ(make_chunks(frames, 1, 1, 3).size(), 3u) << "never more tasks than MaxArraySize";
+  EXPECT_EQ(make_chunks(frames, 0, 100, 1001).size(), 7u) << "no empty tasks";
+  EXPECT_TRUE(make_chunks({}, 0, 4, 1001).empty());
+  size_t total = 0;
+  for (const auto& c : make_chunks(frames, 1, 1, 3)) total += c.size();
+  EXPECT_EQ(total, frames.size());
 }
 
 }  // namespace

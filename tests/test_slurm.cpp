@@ -141,6 +141,55 @@ TEST(Slurm, ACancelledJobResumesRenderingOnlyWhatIsMissing) {
   EXPECT_EQ(subs[1]["already_done"], 3);
 }
 
+// Slurm counts time limits in minutes and checks them every 30 s or so: this test takes one to two minutes.
+TEST(Slurm, ATaskStoppedAtItsTimeLimitReportsItsFramesTimedOutWithTheLog) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  const auto r = test::run("BULBFARM_FAULT=slow-frame=1:seconds=600 " + quote(BULBFARM_EXE) + " run " +
+                           quote(kTimeline) + " --job " + quote(job) +
+                           " --backend slurm --chunk 6 --time-limit 1 --no-video");
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_NE(r.err.find("frame 1: timed out"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/logs/slurm-submission-"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(job + "/records/small.0000.json")) << "the frame before is kept";
+  EXPECT_FALSE(fs::exists(job + "/records/small.0001.json"));
+  // The next run renders only the missing frames.
+  const auto resumed = test::bulbfarm("resume " + quote(job) + " --backend slurm --no-video");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(hashes(job), local_hashes());
+}
+
+TEST(Slurm, CtrlCCancelsTheSlurmJobsAndExits130) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  const std::string script =
+      "BULBFARM_FAULT=slow-frame=4:seconds=120 " + quote(BULBFARM_EXE) + " run " + quote(kTimeline) +
+      " --job " + quote(job) +
+      " --backend slurm --chunk 1 --max-running 1 --no-video >/dev/null 2>&1 & pid=$!; " + "while [ ! -e " +
+      quote(job + "/records/small.0003.json") + " ]; do sleep 0.2; done; sleep 1; " +
+      "kill -INT $pid; wait $pid; echo $?";
+  const auto r = test::run("bash -c " + quote(script));
+  EXPECT_EQ(r.out, "130\n") << r.err;
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const auto queue = test::run("squeue -h -n bulbfarm:small");
+  EXPECT_EQ(queue.out, "") << "no task of the job is left queued or running";
+  EXPECT_EQ(records(job), 4) << "frames 0-3 kept, nothing after";
+}
+
+TEST(Slurm, AJobDirectoryOnTmpfsGetsAWarning) {
+  if (test::run("stat -f -c %T /dev/shm").out != "tmpfs\n") GTEST_SKIP() << "no tmpfs at /dev/shm here";
+  char dir[] = "/dev/shm/bf-slurm-job-XXXXXX";
+  ASSERT_NE(::mkdtemp(dir), nullptr);
+  const std::string job = std::string(dir) + "/job";
+  const auto r =
+      test::bulbfarm("submit " + quote(kTimeline) + " --job " + quote(job) + " --backend slurm --no-video");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("is on tmpfs"), std::string::npos) << r.err;
+  test::bulbfarm("cancel " + quote(job));
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+}
+
 TEST(Slurm, BadInputsExitWithTheirCodesAndMessages) {
   test::TempDir dir;
   const std::string job = " --job " + quote(dir.file("job"));
