@@ -92,6 +92,9 @@ if [[ $(id -u) -eq 0 ]] && command -v slurmctld >/dev/null && [[ "${BENCH_SLURM:
     [[ $size == small ]] && timeline="$work/bench.json" label="${width}x${height}"
     local_wall=$(run_timed "local-$size" "$timeline" --workers "$cores")
     slurm_wall=$(run_timed "slurm-$size" "$timeline" --backend slurm --chunk auto)
+    # run returns on the records; the finishing job then verifies every frame again. Let it end before the
+    # next measurement, which it would otherwise slow down.
+    for _ in $(seq 600); do compgen -G "$work/slurm-$size/slurm/*.finished.json" >/dev/null && break; sleep 0.1; done
     slurm_lines+=("$(awk -v l="$local_wall" -v s="$slurm_wall" -v n="$frames" -v c="$cores" -v z="$label" 'BEGIN {
       printf "Slurm, one node, --chunk auto, %d frames at %s: wall %6.2f s, local (%d workers) %6.2f s: %.3f x (target <= 1.3)", n, z, s, c, l, s / l }')")
   done
