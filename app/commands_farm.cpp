@@ -41,7 +41,8 @@ struct RunArgs {
   std::string chunk = "auto";
 };
 
-// Options that mean something to one backend only: given to the other, they are a mistake to say so.
+// Options that mean something to one backend only: given with the other, they are refused (exit 2) rather
+// than silently ignored.
 constexpr const char* kLocalOnly[] = {"--workers", "--heartbeat-timeout"};
 constexpr const char* kSlurmOnly[] = {"--partition", "--max-running", "--time-limit",
                                       "--mem",       "--chunk",       "--sbatch-arg"};
