@@ -148,7 +148,8 @@ std::set<std::string> live_ids(const std::vector<std::string>& ids) {
   if (ids.empty() || find_on_path("squeue").empty()) return live;
   std::string list;
   for (const std::string& id : ids) list += (list.empty() ? "" : ",") + id;
-  const ProcessResult r = run_tool(find_on_path("squeue"), {"-h", "-j", list, "-o", "%A"});
+  // %F: an array task answers with its array's id (%A would give each task an id of its own).
+  const ProcessResult r = run_tool(find_on_path("squeue"), {"-h", "-j", list, "-o", "%F"});
   std::istringstream lines(r.out);
   std::string line;
   while (std::getline(lines, line))

@@ -131,6 +131,7 @@ TEST(Slurm, ACancelledJobResumesRenderingOnlyWhatIsMissing) {
   EXPECT_NE(cancelled.out.find("cancelled"), std::string::npos);
   std::this_thread::sleep_for(std::chrono::seconds(3));
   EXPECT_EQ(records(job), 3) << "nothing is rendered after the cancel";
+  EXPECT_EQ(test::run("squeue -h -n bulbfarm:small").out, "") << "no task of the job is left queued or running";
 
   const auto resumed = test::bulbfarm("resume " + quote(job) + " --backend slurm --no-video");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
