@@ -264,6 +264,9 @@ do_start() {
   if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
     die "slurm-wlm and munge are not installed (run scripts/setup.sh)"
   fi
+  # slurmd looks its own node name up; a name that does not resolve ends in a silent retry loop.
+  getent hosts "$(hostname -s)" >/dev/null ||
+    die "this machine's name '$(hostname -s)' does not resolve: add '127.0.1.1 $(hostname -s)' to /etc/hosts"
   if ctld_answers && node_up; then
     log "already running in $dir"
     print_env >&3

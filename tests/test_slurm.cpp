@@ -25,15 +25,27 @@ using test::quote;
 const std::string kSource = BULBFARM_SOURCE_DIR;
 const std::string kTimeline = std::string(BULBFARM_TEST_DATA) + "/farm/small.json";  // frames 0-5, 48x32
 
+// Why the cluster did not start ("" when it did). A failure in a gtest Environment's SetUp marks the tests
+// skipped, which ctest counts as passed: each test asserts on this instead, so a cluster that cannot start
+// fails every test here.
+std::string& cluster_error() {
+  static std::string error = "the cluster was not started";
+  return error;
+}
+
 // One private cluster per test process, torn down at its end (the script leaves no daemon behind).
 class SlurmCluster : public ::testing::Environment {
  public:
   void SetUp() override {
     char dir[] = "/tmp/bf-slurm-XXXXXX";
-    ASSERT_NE(::mkdtemp(dir), nullptr);
+    if (!::mkdtemp(dir)) return;
     dir_ = dir;
     const auto r = test::run(quote(kSource + "/scripts/slurm-cluster.sh") + " start " + quote(dir_));
-    ASSERT_EQ(r.exit_code, 0) << r.err;
+    if (r.exit_code != 0) {
+      cluster_error() = "scripts/slurm-cluster.sh start failed:\n" + r.err;
+      return;
+    }
+    cluster_error().clear();
     ::setenv("SLURM_CONF", (dir_ + "/slurm.conf").c_str(), 1);
   }
   void TearDown() override {
@@ -48,6 +60,11 @@ class SlurmCluster : public ::testing::Environment {
   std::string dir_;
 };
 const auto* const kCluster = ::testing::AddGlobalTestEnvironment(new SlurmCluster);
+
+class Slurm : public ::testing::Test {
+ protected:
+  void SetUp() override { ASSERT_EQ(cluster_error(), "") << "no Slurm cluster to test against"; }
+};
 
 std::string hashes(const std::string& job) {
   const auto r = test::bulbfarm("hashes " + quote(job));
@@ -80,7 +97,7 @@ int records(const std::string& job) {
   return n;
 }
 
-TEST(Slurm, ARunGivesTheLocalHashesAndTheVideo) {
+TEST_F(Slurm, ARunGivesTheLocalHashesAndTheVideo) {
   test::TempDir dir;
   const std::string job = dir.file("job");
   const auto r =
@@ -99,7 +116,7 @@ TEST(Slurm, ARunGivesTheLocalHashesAndTheVideo) {
   EXPECT_NE(r.out.find("video"), std::string::npos) << r.out;
 }
 
-TEST(Slurm, AWorkerKilledMidFrameIsRetriedInsideItsTask) {
+TEST_F(Slurm, AWorkerKilledMidFrameIsRetriedInsideItsTask) {
   test::TempDir dir;
   const std::string job = dir.file("job");
   // The first attempt of frame 2 SIGKILLs its worker after the EXR is written, before the record.
@@ -110,7 +127,7 @@ TEST(Slurm, AWorkerKilledMidFrameIsRetriedInsideItsTask) {
   EXPECT_TRUE(fs::exists(job + "/logs/small.0002.attempt-2.log")) << "a second attempt rendered frame 2";
 }
 
-TEST(Slurm, ACancelledJobResumesRenderingOnlyWhatIsMissing) {
+TEST_F(Slurm, ACancelledJobResumesRenderingOnlyWhatIsMissing) {
   test::TempDir dir;
   const std::string job = dir.file("job");
   // One frame per task, one task at a time, frame 3 slow: cancel while it renders.
@@ -131,7 +148,8 @@ TEST(Slurm, ACancelledJobResumesRenderingOnlyWhatIsMissing) {
   EXPECT_NE(cancelled.out.find("cancelled"), std::string::npos);
   std::this_thread::sleep_for(std::chrono::seconds(3));
   EXPECT_EQ(records(job), 3) << "nothing is rendered after the cancel";
-  EXPECT_EQ(test::run("squeue -h -n bulbfarm:small").out, "") << "no task of the job is left queued or running";
+  EXPECT_EQ(test::run("squeue -h -n bulbfarm:small").out, "")
+      << "no task of the job is left queued or running";
 
   const auto resumed = test::bulbfarm("resume " + quote(job) + " --backend slurm --no-video");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
@@ -143,7 +161,7 @@ TEST(Slurm, ACancelledJobResumesRenderingOnlyWhatIsMissing) {
 }
 
 // Slurm counts time limits in minutes and checks them every 30 s or so: this test takes one to two minutes.
-TEST(Slurm, ATaskStoppedAtItsTimeLimitReportsItsFramesTimedOutWithTheLog) {
+TEST_F(Slurm, ATaskStoppedAtItsTimeLimitReportsItsFramesTimedOutWithTheLog) {
   test::TempDir dir;
   const std::string job = dir.file("job");
   const auto r = test::run("BULBFARM_FAULT=slow-frame=1:seconds=600 " + quote(BULBFARM_EXE) + " run " +
@@ -160,7 +178,7 @@ TEST(Slurm, ATaskStoppedAtItsTimeLimitReportsItsFramesTimedOutWithTheLog) {
   EXPECT_EQ(hashes(job), local_hashes());
 }
 
-TEST(Slurm, CtrlCCancelsTheSlurmJobsAndExits130) {
+TEST_F(Slurm, CtrlCCancelsTheSlurmJobsAndExits130) {
   test::TempDir dir;
   const std::string job = dir.file("job");
   const std::string script =
@@ -177,8 +195,9 @@ TEST(Slurm, CtrlCCancelsTheSlurmJobsAndExits130) {
   EXPECT_EQ(records(job), 4) << "frames 0-3 kept, nothing after";
 }
 
-TEST(Slurm, AJobDirectoryOnTmpfsGetsAWarning) {
-  if (test::run("stat -f -c %T /dev/shm").out != "tmpfs\n") GTEST_SKIP() << "no tmpfs at /dev/shm here";
+TEST_F(Slurm, AJobDirectoryOnTmpfsGetsAWarning) {
+  ASSERT_EQ(test::run("stat -f -c %T /dev/shm").out, "tmpfs\n")
+      << "the test needs /dev/shm on tmpfs, as Debian has it";
   char dir[] = "/dev/shm/bf-slurm-job-XXXXXX";
   ASSERT_NE(::mkdtemp(dir), nullptr);
   const std::string job = std::string(dir) + "/job";
@@ -191,7 +210,7 @@ TEST(Slurm, AJobDirectoryOnTmpfsGetsAWarning) {
   fs::remove_all(dir, ec);
 }
 
-TEST(Slurm, BadInputsExitWithTheirCodesAndMessages) {
+TEST_F(Slurm, BadInputsExitWithTheirCodesAndMessages) {
   test::TempDir dir;
   const std::string job = " --job " + quote(dir.file("job"));
   auto expect = [&](const std::string& command, int code, const std::string& says) {
