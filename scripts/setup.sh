@@ -14,7 +14,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   ffmpeg python3 python3-jsonschema
   clang
-  slurm-wlm munge
+  slurm-wlm munge iproute2  # iproute2: ss, for scripts/slurm-cluster.sh's free ports
 )
 
 missing=()
