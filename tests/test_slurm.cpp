@@ -184,9 +184,9 @@ TEST_F(Slurm, CtrlCCancelsTheSlurmJobsAndExits130) {
   const std::string script =
       "BULBFARM_FAULT=slow-frame=4:seconds=120 " + quote(BULBFARM_EXE) + " run " + quote(kTimeline) +
       " --job " + quote(job) +
-      " --backend slurm --chunk 1 --max-running 1 --no-video >/dev/null 2>&1 & pid=$!; " + "while [ ! -e " +
-      quote(job + "/records/small.0003.json") + " ]; do sleep 0.2; done; sleep 1; " +
-      "kill -INT $pid; wait $pid; echo $?";
+      " --backend slurm --chunk 1 --max-running 1 --no-video >/dev/null 2>&1 & pid=$!; " +
+      "for i in $(seq 600); do [ -e " + quote(job + "/records/small.0003.json") +
+      " ] && break; sleep 0.2; done; " + "sleep 1; " + "kill -INT $pid; wait $pid; echo $?";
   const auto r = test::run("bash -c " + quote(script));
   EXPECT_EQ(r.out, "130\n") << r.err;
   std::this_thread::sleep_for(std::chrono::seconds(2));
