@@ -2,13 +2,12 @@
 // `bulbfarm look` (render a timeline's frames small and say what they look like, renderer/image/look.h).
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 
 #include "app/commands.h"
+#include "farm/files.h"
 #include "renderer/core/error.h"
-#include "renderer/core/temp_path.h"
 #include "renderer/image/look.h"
 #include "renderer/render/renderer.h"
 #include "renderer/scene/timeline.h"
@@ -26,26 +25,6 @@ struct FindZoomArgs {
   bool force = false;
 };
 
-void write_text_atomically(const std::string& path, const std::string& text) {
-  const std::string temp = temp_path_for(path);
-  {
-    std::ofstream f(temp, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.close();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(temp, ec);
-      throw failure("cannot write " + path, "check that its directory exists and has space");
-    }
-  }
-  std::error_code ec;
-  fs::rename(temp, path, ec);
-  if (ec) {
-    fs::remove(temp, ec);
-    throw failure("cannot publish " + path + ": " + ec.message());
-  }
-}
-
 void run_find_zoom(FindZoomArgs a) {
   if (a.out.empty()) throw bad_input("find-zoom needs --out TIMELINE.json");
   if (fs::exists(a.out) && !a.force)
@@ -62,7 +41,7 @@ void run_find_zoom(FindZoomArgs a) {
     throw failure("the planned timeline does not pass its own check: " + std::string(e.what()),
                   "please report this with the scene and options");
   }
-  write_text_atomically(a.out, text);
+  farm::publish_file(a.out, text);  // temporary name, then rename: never half a timeline
   std::printf("wrote %s: %d frames, zoom %g, seed %llu\n", a.out.c_str(), a.plan.frames, a.plan.depth,
               static_cast<unsigned long long>(a.plan.seed));
 }

@@ -198,6 +198,7 @@ Submission submit_to_slurm(const RunRequest& request, const SlurmOptions& option
   for (const char c : utc_timestamp().substr(0, 19))
     if (c != '-' && c != ':') stamp += c;
   const std::string token = "submission-" + stamp + "Z-" + std::to_string(::getpid());
+  s.token = token;
   const std::string exe = self_exe();
   const SchedulerOptions& sched = request.scheduler;
 
@@ -272,9 +273,7 @@ void run_on_slurm(const RunRequest& request, const SlurmOptions& options) {
   const Submission s = submit_to_slurm(request, options);
   const Job job = Job::open(request.job_dir);
   const std::vector<int> frames = job.frames();
-  std::string token;
-  for (const Json& sub : submissions(job.dir()))
-    if (sub.value("finish_id", "") == s.finish_id) token = sub["token"].get<std::string>();
+  const std::string& token = s.token;
   std::fprintf(stdout,
                "bulbfarm: submitted %s to Slurm: array job %s (%zu task(s)), finishing job %s; %d of %zu "
                "frames already done\n",

@@ -31,6 +31,7 @@ struct SlurmOptions {
 };
 
 struct Submission {
+  std::string token;      // names its files: DIR/slurm/TOKEN.json, TOKEN.finished.json
   std::string id;         // the array job's id ("" when nothing was left to render)
   std::string finish_id;  // the finishing job's id
   std::vector<std::vector<int>> chunks;
