@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <tuple>
 
 #include "renderer/image/image_io.h"
 #include "renderer/render/kernels.h"
@@ -241,6 +242,48 @@ TEST(Render, ManyObjectsRenderTheirAnalyticSilhouettesOnEveryPath) {
     for (const std::string& target : available_simd_targets())
       EXPECT_EQ(film_pixel_hash(render_frame(s, 0, RenderOptions{2, target})), ref) << target;
   }
+}
+
+// Found by the render fuzzer (fuzz/render_input.h). Every pass of every pixel must be a value: no NaN, Z a
+// distance >= 0 or +inf, colour >= 0, on every path.
+void expect_a_picture(const Scene& s) {
+  for (const std::string& target : available_simd_targets()) {
+    const Film film = render_frame(s, 0, RenderOptions{1, target});
+    for (int c = 0; c < Film::kChannelCount; ++c)
+      for (int y = 0; y < film.height; ++y)
+        for (int x = 0; x < film.width; ++x) {
+          const float v = film.at(static_cast<Film::Channel>(c), x, y);
+          ASSERT_TRUE(c == Film::kZ ? v >= 0 : std::isfinite(v) && (c > Film::kB || v >= 0))
+              << Film::kChannels[c] << " = " << v << " at (" << x << ", " << y << ") on " << target;
+        }
+  }
+}
+
+// At power 33.7 the escaping iterate, (just under the bailout 4.2)^33.7, squares past float's range: the DE
+// was inf / inf = NaN there, and the normals and colours of the pixels around it NaN too.
+TEST(Render, HighPowerBulbsWhoseLastIterateOverflowsStayFinite) {
+  for (const auto& [power, bailout, form] :
+       {std::tuple{33.7, 4.2, BulbForm::kTrig}, std::tuple{64.0, 2.0, BulbForm::kPolynomial},
+        std::tuple{8.0, 1e6, BulbForm::kPolynomial}, std::tuple{12.5, 1e3, BulbForm::kTrig}}) {
+    Scene s = small(sphere_scene(), 24, 16);
+    Mandelbulb b;
+    b.power = power;
+    b.bailout = bailout;
+    b.form = form;
+    b.iterations = 6;
+    s.objects[0].node = ShapeParams{b};
+    s.render.precision = Precision::kFloat;
+    SCOPED_TRACE("power " + std::to_string(power) + ", bailout " + std::to_string(bailout));
+    expect_a_picture(s);
+  }
+}
+
+// From a camera inside a surface the march hits at t = 0 and the refinement stepped backwards: Z was < 0.
+TEST(Render, ACameraInsideASurfaceSeesItAtDistanceZeroNotBehindIt) {
+  Scene s = small(sphere_scene(), 16, 12);
+  s.camera.position = s.camera.target;  // the centre of the sphere
+  s.camera.position.z -= 0.01;
+  expect_a_picture(s);
 }
 
 // The golden frame. If a deliberate change to rendering alters it, re-pin the hash in the same commit and

@@ -338,6 +338,16 @@ TEST(Timeline, OrbitHelperOverThePolesNeverFlips) {
   EXPECT_NEAR(c240.position.z, -4, 1e-9);
 }
 
+// An orbit turns the whole rig, so however far it turns per frame the camera does not flip; the check once
+// compared right vectors frame to frame and refused 720 degrees in 3 frames (found by the render fuzzer).
+TEST(Timeline, AFastOrbitIsNotAFlip) {
+  for (int last : {1, 2, 3, 5}) {
+    SCOPED_TRACE(last);
+    const Timeline t = make(R"("orbit": {"axis": [0, 1, 0], "end_angle": -720})", last);
+    EXPECT_NEAR(dot(right_vector(t.evaluate(0).camera), right_vector(t.evaluate(last).camera)), 1, 1e-9);
+  }
+}
+
 TEST(Timeline, ExampleOrbitNeverFlips) {
   const Timeline t = Timeline::load(kTimelines + "/orbit.json");
   expect_no_flip(t, std::cos(10 * M_PI / 180));

@@ -256,11 +256,12 @@ struct Tracer {
     const Vec3<F>& d = primary.d;
     const M hit = m.hit;
 
-    // Refinement: a few steps onto the epsilon surface, so hits do not band at step boundaries.
+    // Refinement: a few steps onto the epsilon surface, so hits do not band at step boundaries. Never
+    // behind the camera: from a camera inside a surface (DE < 0 at t = 0) the steps would walk backwards.
     for (int i = 0; i < set.refine_steps && any(hit); ++i) {
       const DeSample<F> s = de(along(o, d, m.t), hit);
       const F eps = epsilon(m.t);
-      m.t = select(hit, max(m.t + (s.d - eps), m.t - eps), m.t);
+      m.t = select(hit, max(max(m.t + (s.d - eps), m.t - eps), k(0)), m.t);
       m.last = select(hit, s, m.last);
     }
 

@@ -781,7 +781,10 @@ void Timeline::validate_frames(const TimelineOptions& options) const {
   for (int f : frames) {
     const Scene scene = evaluate(f);
     const Vec3d forward = scene.camera.target - scene.camera.position;
-    const Vec3d right = cross(forward, scene.camera.up) * (1 / length(cross(forward, scene.camera.up)));
+    Vec3d right = cross(forward, scene.camera.up) * (1 / length(cross(forward, scene.camera.up)));
+    // An orbit turns the whole rig, up included, so it never flips the camera, however fast it turns:
+    // compare the camera as it was before the orbit's turn (an orbit of 720 degrees in 3 frames is legal).
+    if (rig_ && rig_->orbit) right = rotate(right, rig_->orbit->axis, -rig_->orbit->angle(f));
     if (previous_right && f == previous_frame + 1 && dot(*previous_right, right) < 0) {
       std::string pointer = "/camera";
       for (const auto& t : tracks_)

@@ -93,6 +93,10 @@ namespace bulb_detail {
 template <class F>
 HWY_INLINE F bulb_distance(F r2, F dr) {
   using T = Elem<F>;
+  // The escaping iterate is |z|^power of one below the bailout: at high powers (or large bailouts) its
+  // square overflows, to inf or, through inf * 0 in the step, NaN. Taken as the largest finite value, the
+  // bound stays finite and shrinks (a shorter, safe step); finite values pass bit for bit.
+  r2 = select(r2 <= F(std::numeric_limits<T>::max()), r2, F(std::numeric_limits<T>::max()));
   // (At |z| = 0, the origin, the floors keep the bound negative: a point inside.)
   const F r = max(sqrt(r2), F(T(1e-30)));
   return log(max(r2, F(std::numeric_limits<T>::min()))) * (r / (F(T(4)) * dr));
@@ -214,7 +218,7 @@ HWY_INLINE DeSample<F> bulb8_de(const Mandelbulb& b, const Vec3<F>& p, const Vec
     dr = select(alive, k8 * (r6 * r) * dr + one, dr);
     x2 = z.x * z.x, y2 = z.y * z.y, z2 = z.z * z.z;
     r2 = x2 + y2 + z2;
-    trap = select(alive, min(trap, r2), trap);
+    trap = select(alive & (r2 < trap), r2, trap);  // min, but an overflowed (NaN) iterate is never it
     iterations = iterations + ones_where<F>(alive);
     alive = alive & (r2 <= bail2);
   }
@@ -241,7 +245,7 @@ HWY_INLINE DeSample<F> bulb_de(const Mandelbulb& b, const Vec3<F>& p, const Vec3
     z = select(alive, zn, z);
     dr = select(alive, n * r_pow_n1 * dr + F(T(1)), dr);
     r2 = dot(z, z);
-    trap = select(alive, min(trap, r2), trap);
+    trap = select(alive & (r2 < trap), r2, trap);  // min, but an overflowed (NaN) iterate is never it
     iterations = iterations + ones_where<F>(alive);
     alive = alive & (r2 <= bail2);
   }
