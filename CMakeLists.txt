@@ -20,12 +20,24 @@ add_compile_definitions(HWY_DISABLED_TARGETS=HWY_SSSE3)
 
 option(BULBFARM_TESTS "Build the tests" ON)
 option(BULBFARM_BENCH "Build the benchmark" ON)
+option(BULBFARM_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; every target gets coverage)" OFF)
+# scripts/test.sh --sanitize builds with address,undefined; thread works for the farm (see README: Tests).
+# Every report aborts the process: a sanitizer finding is never a warning.
+set(BULBFARM_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined (empty: none)")
+if(BULBFARM_SANITIZE)
+  add_compile_options(-fsanitize=${BULBFARM_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${BULBFARM_SANITIZE})
+endif()
+if(BULBFARM_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 include(cmake/Dependencies.cmake)
 
 add_subdirectory(renderer)
 add_subdirectory(farm)
 add_subdirectory(app)
+add_subdirectory(fuzz)
 if(BULBFARM_TESTS)
   enable_testing()
   add_subdirectory(tests)

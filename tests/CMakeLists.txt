@@ -10,8 +10,10 @@ foreach(src ${BULBFARM_TEST_SOURCES})
     BULBFARM_EXE="$<TARGET_FILE:bulbfarm>"
     BULBFARM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_dependencies(${name} bulbfarm)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # Labelled by executable, so that a run can leave one out (the sanitizer run skips test_slurm).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 LABELS ${name})
 endforeach()
 # OpenImageIO is an independent reader for checking our files (the product does not link it); OCIO and
 # OpenEXR are called directly by the image tests too.
 target_link_libraries(test_image_io PRIVATE PkgConfig::OIIO PkgConfig::OCIO PkgConfig::OPENEXR)
+target_link_libraries(test_fuzz_render PRIVATE bulbfarm_fuzz_inputs)
