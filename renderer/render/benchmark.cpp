@@ -483,8 +483,12 @@ std::string format_benchmark(const Json& j) {
   std::string out;
   char line[512];
   auto add = [&](const char* fmt, auto... args) {
-    std::snprintf(line, sizeof line, fmt, args...);
-    out += line;
+    if constexpr (sizeof...(args) == 0) {
+      out += fmt;  // no conversions: not a format at all (and Clang's -Wformat-security agrees)
+    } else {
+      std::snprintf(line, sizeof line, fmt, args...);
+      out += line;
+    }
   };
   add("bulbfarm bench %s: %s, frame %d\n", j["version"].get<std::string>().c_str(),
       j["scene"].get<std::string>().c_str(), j["frame"].get<int>());
