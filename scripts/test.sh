@@ -28,7 +28,6 @@ logs="$build/sanitizer-reports"
 rm -rf "$logs" && mkdir -p "$logs"
 export ASAN_OPTIONS="log_path=$logs/report:detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1"
 export UBSAN_OPTIONS="log_path=$logs/report:print_stacktrace=1:halt_on_error=1"
-export LSAN_OPTIONS="suppressions=$here/tests/sanitizer/lsan.supp:print_suppressions=0"
 cd "$build"
 status=0
 ctest --output-on-failure -j "$jobs" -LE '^test_slurm$' "$@" || status=$?
