@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <regex>
 #include <string>
+#include <utility>
 
 #include "renderer/scene/json_doc.h"
 #include "renderer/scene/scene_json.h"
@@ -66,11 +67,44 @@ TEST(Cli, BadScenesExitTwoNamingFileLineColumnAndField) {
 TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(bulbfarm("").exit_code, 2);
   EXPECT_EQ(bulbfarm("render").exit_code, 2);
-  EXPECT_EQ(bulbfarm("render x.json --threads -3").exit_code, 2);
   EXPECT_EQ(bulbfarm("frobnicate").exit_code, 2);
   const CommandResult missing = bulbfarm("check /nonexistent/scene.json");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("/nonexistent/scene.json"), std::string::npos) << missing.err;
+}
+
+// Every bad value comes with a valid scene or timeline and a writable output, so the exit code can only come
+// from the option, and the message must name it. (A missing scene file once stood in for the option's own
+// check: `render x.json --threads -3` exited 2 for the file.)
+TEST(Cli, BadOptionValuesExitTwoNamingTheOption) {
+  TempDir dir;
+  const std::string still = quote(kTimelines + "/still.json");
+  const std::string small = quote(std::string(BULBFARM_TEST_DATA) + "/farm/small.json");
+  // Small enough that a render slipping through costs little; the test still fails on its exit code.
+  const std::string render = "render " + still + " --out " + quote(dir.file("x.png")) + " ";
+  const std::string tiny = " --width 16 --height 8";
+  const std::string run = "run " + small + " --job " + quote(dir.file("job")) + " --no-video ";
+  const std::pair<std::string, std::string> cases[] = {
+      {render + "--threads -3" + tiny, "--threads"},
+      {render + "--frame -1" + tiny, "--frame"},
+      {render + "--width 0 --height 8", "--width"},
+      {render + "--samples 0" + tiny, "--samples"},
+      {run + "--workers 0", "--workers"},
+      {run + "--threads-per-worker 0", "--threads-per-worker"},
+      {run + "--retries -1", "--retries"},
+      {run + "--frame-timeout -5", "--frame-timeout"},
+      {run + "--stall-timeout -1", "--stall-timeout"},
+      {run + "--frames 0-1x0", "--frames"},
+      {"bench --quick --width 16 --height 8 --repetitions 0", "--repetitions"},
+  };
+  for (const auto& [args, option] : cases) {
+    SCOPED_TRACE(args);
+    const CommandResult r = bulbfarm(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(option), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.png"))) << "a bad option rendered nothing";
+  EXPECT_FALSE(std::filesystem::exists(dir.file("job"))) << "a bad option started no job";
 }
 
 TEST(Cli, RenderWritesPngAndExrWithPasses) {
