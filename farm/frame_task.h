@@ -31,7 +31,8 @@ FrameRecord render_and_publish_frame(const Job& job, int frame, int attempt, con
 //   slow-frame   sleeps S seconds (default 30) before rendering, heartbeats continue
 //   hang-frame   stops the heartbeat and sleeps forever
 //   stall-frame  sleeps forever, heartbeats continue (a render that never returns)
-// Without ":attempt=K" the fault hits every attempt of the frame.
+// Without ":attempt=K" the fault hits every attempt of the frame. The scheduler's side of it,
+// $BULBFARM_FAULT_CLOCK, runs the clock its limits are measured on ahead (scheduler.cpp).
 struct Fault {
   enum Kind { kNone, kFail, kCrash, kSlow, kHang, kStall } kind = kNone;
   double seconds = 30;

@@ -10,8 +10,10 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
+#include <fstream>
 #include <map>
 #include <optional>
 #include <thread>
@@ -46,6 +48,31 @@ struct WorkerSlot {
 
   bool alive() const { return pid > 0; }
   bool busy() const { return alive() && frame >= 0; }
+};
+
+// The clock the limits are measured on (dispatch, heartbeats, progress). Test-only fault switch: with
+// $BULBFARM_FAULT_CLOCK naming a file, it runs as many seconds ahead of the real one as the file says (read
+// at every look; absent or unreadable: none), so a test can let a limit pass once a worker is inside the
+// fault it set up, and not before, however busy the machine. It never runs backwards.
+class LimitClock {
+ public:
+  LimitClock() {
+    if (const char* path = std::getenv("BULBFARM_FAULT_CLOCK")) path_ = path;
+  }
+  Clock::time_point now() {
+    Clock::time_point t = Clock::now();
+    if (!path_.empty()) {
+      double ahead = 0;
+      std::ifstream(path_) >> ahead;
+      t += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(ahead));
+    }
+    last_ = std::max(last_, t);
+    return last_;
+  }
+
+ private:
+  std::string path_;
+  Clock::time_point last_{};
 };
 
 // Waits for `pid` up to `seconds`, then SIGKILLs it; returns the wait status.
@@ -107,9 +134,9 @@ class Scheduler {
     return std::any_of(slots_.begin(), slots_.end(), [](const WorkerSlot& s) { return s.busy(); });
   }
 
-  std::vector<WorkerView> views() const {
+  std::vector<WorkerView> views() {
     std::vector<WorkerView> out;
-    const auto now = Clock::now();
+    const auto now = clock_.now();
     for (const WorkerSlot& s : slots_) {
       if (!s.alive()) continue;
       WorkerView v;
@@ -165,7 +192,7 @@ class Scheduler {
     slot.ready = false;
     slot.input = LineBuffer();
     slot.frame = -1;
-    slot.last_heard = Clock::now();
+    slot.last_heard = clock_.now();
   }
 
   void dispatch() {
@@ -178,7 +205,7 @@ class Scheduler {
       slot.frame = frame;
       slot.attempt = next_attempt_[frame]++;
       slot.fraction = 0;
-      slot.dispatched = slot.last_heard = slot.last_progress = Clock::now();
+      slot.dispatched = slot.last_heard = slot.last_progress = clock_.now();
       Message m{Message::kFrame};
       m.frame = frame;
       m.attempt = slot.attempt;
@@ -225,7 +252,7 @@ class Scheduler {
   }
 
   void handle(WorkerSlot& slot, const Message& m) {
-    slot.last_heard = Clock::now();
+    slot.last_heard = clock_.now();
     switch (m.kind) {
       case Message::kReady:
         slot.ready = true;
@@ -348,7 +375,7 @@ class Scheduler {
   }
 
   void check_timeouts() {
-    const auto now = Clock::now();
+    const auto now = clock_.now();
     const double timeout = frame_timeout();
     for (WorkerSlot& slot : slots_) {
       if (!slot.alive()) continue;
@@ -400,6 +427,7 @@ class Scheduler {
   std::optional<Error> stop_error_;
   double slowest_ = 0;
   int startup_failures_ = 0;
+  LimitClock clock_;
 };
 
 }  // namespace

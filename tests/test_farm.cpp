@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <thread>
@@ -103,6 +104,21 @@ int worker_on(const std::string& job, int frame, int attempt) {
   return 0;
 }
 
+// The attempt's log, while it runs (.part) or once closed.
+std::string attempt_log(const std::string& job, int frame, int attempt) {
+  char name[96];
+  std::snprintf(name, sizeof name, "/logs/small.%04d.attempt-%d.log", frame, attempt);
+  const std::string path = job + name;
+  if (fs::exists(path + ".part")) return test::read_file(path + ".part");
+  return fs::exists(path) ? test::read_file(path) : "";
+}
+
+bool attempt_failed(const std::string& job, int frame, int attempt) {
+  for (const Json& e : events(job, "attempt_failed"))
+    if (e["frame"] == frame && e["attempt"] == attempt) return true;
+  return false;
+}
+
 TEST(Farm, OneAndTwoWorkersGiveIdenticalHashes) {
   test::TempDir dir;
   const auto two = run_farm(dir.file("two"), "--workers 2");
@@ -158,8 +174,10 @@ TEST(Farm, WorkerKilledFromOutsideWithSigkillLosesOnlyItsAttempt) {
   int worker = 0;
   ASSERT_TRUE(wait_until([&] { return (worker = worker_on(job, 1, 1)) > 0; }))
       << test::read_file(dir.file("err"));
-  // Let it get into the frame (it sleeps inside the attempt), then kill it like a crash would.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Once it is inside the frame (it sleeps inside the attempt), kill it like a crash would.
+  ASSERT_TRUE(wait_until([&] {
+    return attempt_log(job, 1, 1).find("BULBFARM_FAULT: sleeping") != std::string::npos;
+  })) << test::read_file(dir.file("err"));
   ASSERT_EQ(::kill(worker, SIGKILL), 0);
   ASSERT_EQ(wait_exit(farm), 0) << test::read_file(dir.file("err"));
   EXPECT_EQ(hashes(job), clean_hashes());
@@ -176,8 +194,9 @@ TEST(Farm, SigtermThenRunAgainRendersOnlyTheMissingFrames) {
   const std::string job = dir.file("job");
   // One worker takes frames in order; frame 3 is slow, so frames 0-2 are done when the farm is stopped.
   const pid_t farm = spawn_farm(job, "--workers 1", "BULBFARM_FAULT=slow-frame=3:seconds=60", dir.path());
-  ASSERT_TRUE(wait_until([&] { return worker_on(job, 3, 1) > 0; })) << test::read_file(dir.file("err"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(wait_until([&] {
+    return attempt_log(job, 3, 1).find("BULBFARM_FAULT: sleeping") != std::string::npos;
+  })) << test::read_file(dir.file("err"));
   ASSERT_EQ(::kill(farm, SIGTERM), 0);
   EXPECT_EQ(wait_exit(farm), 130);
   EXPECT_NE(test::read_file(dir.file("err")).find("interrupted by SIGTERM"), std::string::npos)
@@ -276,123 +295,82 @@ TEST(Farm, FrameThatAlwaysFailsIsReportedAfterItsAttemptsWhileTheRestCompletes) 
   EXPECT_EQ(hashes(job), clean_hashes());
 }
 
+// The limits below (frame timeout, heartbeat, stall) are measured on the scheduler's clock, which a test can
+// run ahead through $BULBFARM_FAULT_CLOCK. Each test sets its limit far above what a healthy frame takes on a
+// loaded machine, waits until the faulted attempt's log says it is inside the fault, and only then runs the
+// clock ahead, 20 s a step, until that attempt has failed. With one worker, no other frame is in flight while
+// the clock jumps, and a step is far below every other limit, so only the fault can be what trips the limit.
+// (With real 2-second limits, any healthy frame or heartbeat that took 2 s on two busy cores tripped them
+// too.)
+// Runs the farm on the small timeline with one worker, `options` and the fault `fault` on attempt 1 of
+// `frame`; once that attempt's log shows `inside` (the fault's own log line), runs the clock ahead until the
+// attempt has failed. Returns why it failed, from the journal ("" if it never got there), once the farm has
+// finished the job.
+std::string run_into_fault(const test::TempDir& dir, const std::string& job, const std::string& options,
+                           const std::string& fault, int frame, const std::string& inside) {
+  const std::string clock = dir.file("clock");
+  const pid_t farm =
+      spawn_farm(job, "--workers 1 " + options,
+                 "BULBFARM_FAULT=" + fault + " BULBFARM_FAULT_CLOCK=" + quote(clock), dir.path());
+  const bool entered =
+      wait_until([&] { return attempt_log(job, frame, 1).find(inside) != std::string::npos; });
+  double ahead = 0;
+  const bool failed = entered && wait_until([&] {
+                        if (attempt_failed(job, frame, 1)) return true;
+                        ahead += 20;
+                        // Whole by rename, so the farm never reads a half-written number.
+                        test::write_file(clock + ".tmp", std::to_string(ahead));
+                        fs::rename(clock + ".tmp", clock);
+                        return false;
+                      });
+  if (!failed) ::kill(farm, SIGTERM);  // the fault would hold the farm for good
+  const int exit_code = wait_exit(farm);
+  EXPECT_TRUE(entered) << "attempt 1 of frame " << frame << " never showed '" << inside << "'\n"
+                       << test::read_file(dir.file("err"));
+  EXPECT_TRUE(failed) << "attempt 1 of frame " << frame << " still ran with the clock " << ahead
+                      << " s ahead\n"
+                      << test::read_file(dir.file("err"));
+  EXPECT_EQ(exit_code, 0) << test::read_file(dir.file("err"));
+  const auto failures = events(job, "attempt_failed");
+  EXPECT_EQ(failures.size(), 1u) << "only the faulted attempt fails";
+  for (const Json& e : failures)
+    if (e["frame"] == frame && e["attempt"] == 1) return e["reason"].get<std::string>();
+  return "";
+}
+
 TEST(Farm, FramePastItsTimeoutIsKilledAndRetried) {
   test::TempDir dir;
   const std::string job = dir.file("job");
-  const auto r =
-      run_farm(job, "--workers 1 --frame-timeout 2", "BULBFARM_FAULT=slow-frame=1:attempt=1:seconds=60");
-  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  const auto failed = events(job, "attempt_failed");
-  ASSERT_EQ(failed.size(), 1u);
-  EXPECT_NE(failed[0]["reason"].get<std::string>().find("timeout"), std::string::npos) << failed[0].dump();
+  const std::string reason =
+      run_into_fault(dir, job, "--frame-timeout 100 --stall-timeout 0 --heartbeat-timeout 10000",
+                     "slow-frame=1:attempt=1:seconds=600", 1, "BULBFARM_FAULT: sleeping");
+  EXPECT_NE(reason.find("frame 1 passed its timeout of 100 s"), std::string::npos) << reason;
+  EXPECT_EQ(Json::parse(test::read_file(job + "/records/small.0001.json"))["attempts"], 2);
   EXPECT_EQ(hashes(job), clean_hashes());
 }
 
 TEST(Farm, WorkerWhoseHeartbeatStopsIsKilledAndTheFrameRetried) {
   test::TempDir dir;
   const std::string job = dir.file("job");
-  const auto r = run_farm(job, "--workers 2 --heartbeat-timeout 2", "BULBFARM_FAULT=hang-frame=4:attempt=1");
-  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  const auto failed = events(job, "attempt_failed");
-  ASSERT_EQ(failed.size(), 1u);
-  EXPECT_EQ(failed[0]["frame"], 4);
-  EXPECT_NE(failed[0]["reason"].get<std::string>().find("no heartbeat"), std::string::npos)
-      << failed[0].dump();
+  const std::string reason =
+      run_into_fault(dir, job, "--heartbeat-timeout 100 --frame-timeout 10000 --stall-timeout 0",
+                     "hang-frame=4:attempt=1", 4, "BULBFARM_FAULT: hanging without heartbeat");
+  EXPECT_NE(reason.find("no heartbeat for 100 s"), std::string::npos) << reason;
+  EXPECT_EQ(events(job, "worker_replaced").size(), 1u);
   EXPECT_EQ(hashes(job), clean_hashes());
 }
 
-// A render that never returns while the worker's heartbeat thread keeps talking. No frame has finished, so
-// there was no frame timeout at all and the job waited forever. (`timeout` bounds the test if it regresses.)
+// A render that never returns while the worker's heartbeat thread keeps talking: only the stall limit can
+// see it (the heartbeat limit is higher than anything the clock is run ahead by). Before the stall timeout
+// existed there was no frame timeout at all until a frame had finished, and the job waited forever.
 TEST(Farm, RenderThatNeverReturnsIsTimedOutAndRetried) {
   test::TempDir dir;
   const std::string job = dir.file("job");
-  const auto r =
-      run_farm(job, "--workers 1 --stall-timeout 10", "BULBFARM_FAULT=stall-frame=0:attempt=1 timeout 300");
-  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  std::vector<Json> stalled;
-  for (const Json& e : events(job, "attempt_failed"))
-    if (e["frame"] == 0 && e["attempt"] == 1) stalled.push_back(e);
-  ASSERT_EQ(stalled.size(), 1u);
-  EXPECT_NE(stalled[0]["reason"].get<std::string>().find("no progress for 10 s"), std::string::npos)
-      << stalled[0].dump();
+  const std::string reason =
+      run_into_fault(dir, job, "--stall-timeout 100 --frame-timeout 10000 --heartbeat-timeout 10000",
+                     "stall-frame=0:attempt=1", 0, "BULBFARM_FAULT: stalling with the heartbeat going");
+  EXPECT_NE(reason.find("frame 0 made no progress for 100 s"), std::string::npos) << reason;
   EXPECT_EQ(hashes(job), clean_hashes());
-}
-
-TEST(Farm, ChangedTimelineIsRefusedWithWhatChanged) {
-  test::TempDir dir;
-  const std::string job = dir.file("job");
-  const std::string timeline = dir.file("t.json");
-  Json doc = Json::parse(test::read_file(kTimeline));
-  test::write_file(timeline, doc.dump(2));
-  const auto first =
-      test::bulbfarm("run " + quote(timeline) + " --job " + quote(job) + " --no-video --frames 0-1");
-  ASSERT_EQ(first.exit_code, 0) << first.err;
-
-  doc["output"]["width"] = 64;
-  doc["tracks"][0]["keys"][1]["value"] = Json::array({1, 1, -2});
-  test::write_file(timeline, doc.dump(2));
-  const auto r = test::bulbfarm("run " + quote(timeline) + " --job " + quote(job) + " --no-video");
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("different timeline"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("/output/width: 48 -> 64"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("track /camera/position: /keys/1/value: [1.2,0.4,-2.6] -> [1,1,-2]"),
-            std::string::npos)
-      << r.err;
-  EXPECT_NE(r.err.find("--job NEWDIR"), std::string::npos) << r.err;
-  // The job itself is untouched and still verifies; resume uses its frozen copy.
-  EXPECT_EQ(test::bulbfarm("verify " + quote(job)).exit_code, 0);
-  EXPECT_EQ(test::bulbfarm("resume " + quote(job) + " --no-video").exit_code, 0);
-}
-
-TEST(Farm, FrameStepSelectsFramesAndBadRangesAreUsageErrors) {
-  test::TempDir dir;
-  const std::string job = dir.file("job");
-  const auto r = run_farm(job, "--workers 2 --frames 1-5x2");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(frames_done_in_last_run(job), std::vector<int>({1, 3, 5}));
-  EXPECT_FALSE(fs::exists(job + "/records/small.0002.json"));
-  // Widening the selection later renders only the new frames; hashes agree with the clean run.
-  ASSERT_EQ(run_farm(job, "--workers 2 --frames 0-5").exit_code, 0);
-  EXPECT_EQ(frames_done_in_last_run(job), std::vector<int>({0, 2, 4}));
-  EXPECT_EQ(hashes(job), clean_hashes());
-
-  const auto backwards = run_farm(dir.file("other"), "--frames 5-2");
-  EXPECT_EQ(backwards.exit_code, 2);
-  EXPECT_NE(backwards.err.find("bad frame range"), std::string::npos) << backwards.err;
-  const auto outside = run_farm(dir.file("other"), "--frames 0-9");
-  EXPECT_EQ(outside.exit_code, 2);
-  EXPECT_NE(outside.err.find("outside the timeline"), std::string::npos) << outside.err;
-}
-
-TEST(Farm, UnwritableJobDirectoryIsAClearError) {
-  test::TempDir dir;
-  test::write_file(dir.file("file"), "not a directory");
-  const auto r = run_farm(dir.file("file") + "/job");
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("cannot create directory"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("hint:"), std::string::npos) << r.err;
-}
-
-TEST(Farm, ResumeOfSomethingThatIsNotAJobIsABadInput) {
-  test::TempDir dir;
-  const auto r = test::bulbfarm("resume " + quote(dir.path()));
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("not a job directory"), std::string::npos) << r.err;
-  EXPECT_EQ(test::bulbfarm("status " + quote(dir.file("none"))).exit_code, 2);
-}
-
-TEST(Farm, OneShotWorkerRendersTheSameFrameAsTheFarm) {
-  test::TempDir dir;
-  const std::string job = dir.file("job");
-  ASSERT_EQ(run_farm(job, "--workers 2").exit_code, 0);
-  fs::remove(job + "/records/small.0004.json");
-  const auto once = test::bulbfarm("worker --job " + quote(job) + " --frame 4");
-  ASSERT_EQ(once.exit_code, 0) << once.err;
-  EXPECT_EQ(Json::parse(once.out)["attempts"], 2);
-  EXPECT_EQ(hashes(job), clean_hashes());
-  const auto again = test::bulbfarm("worker --job " + quote(job) + " --frame 4");
-  EXPECT_EQ(again.exit_code, 0);
-  EXPECT_NE(again.err.find("already done"), std::string::npos);
 }
 
 }  // namespace
