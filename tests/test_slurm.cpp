@@ -140,7 +140,11 @@ TEST_F(Slurm, ACancelledJobResumesRenderingOnlyWhatIsMissing) {
   while (records(job) < 3 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   ASSERT_EQ(records(job), 3);
-  std::this_thread::sleep_for(std::chrono::seconds(2));  // frame 3's task is running
+  // Frame 3's task is running once its attempt is inside the fault (not after a guessed 2 s).
+  const std::string log3 = job + "/logs/small.0003.attempt-1.log.part";
+  while (!(fs::exists(log3) && test::read_file(log3).find("BULBFARM_FAULT: sleeping") != std::string::npos) &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const auto status = test::bulbfarm("status " + quote(job));
   EXPECT_NE(status.out.find("slurm:    frame 3 running on"), std::string::npos) << status.out;
   const auto cancelled = test::bulbfarm("cancel " + quote(job));
