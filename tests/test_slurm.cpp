@@ -97,6 +97,18 @@ int records(const std::string& job) {
   return n;
 }
 
+// What squeue lists of the small timeline's jobs once it lists nothing, or after `seconds`: a cancelled
+// task leaves the queue only once slurmd has stopped it, which takes longer on a busy machine than the
+// fixed 2-3 s these tests once waited.
+std::string queue_once_drained(int seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  std::string queue;
+  while (!(queue = test::run("squeue -h -n bulbfarm:small").out).empty() &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  return queue;
+}
+
 TEST_F(Slurm, ARunGivesTheLocalHashesAndTheVideo) {
   test::TempDir dir;
   const std::string job = dir.file("job");
@@ -150,10 +162,9 @@ TEST_F(Slurm, ACancelledJobResumesRenderingOnlyWhatIsMissing) {
   const auto cancelled = test::bulbfarm("cancel " + quote(job));
   ASSERT_EQ(cancelled.exit_code, 0) << cancelled.err;
   EXPECT_NE(cancelled.out.find("cancelled"), std::string::npos);
-  std::this_thread::sleep_for(std::chrono::seconds(3));
+  // Frame 3 sleeps 60 s in its task: a task still queued or running 30 s on was not cancelled.
+  EXPECT_EQ(queue_once_drained(30), "") << "no task of the job is left queued or running";
   EXPECT_EQ(records(job), 3) << "nothing is rendered after the cancel";
-  EXPECT_EQ(test::run("squeue -h -n bulbfarm:small").out, "")
-      << "no task of the job is left queued or running";
 
   const auto resumed = test::bulbfarm("resume " + quote(job) + " --backend slurm --no-video");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
@@ -185,17 +196,17 @@ TEST_F(Slurm, ATaskStoppedAtItsTimeLimitReportsItsFramesTimedOutWithTheLog) {
 TEST_F(Slurm, CtrlCCancelsTheSlurmJobsAndExits130) {
   test::TempDir dir;
   const std::string job = dir.file("job");
-  const std::string script =
-      "BULBFARM_FAULT=slow-frame=4:seconds=120 " + quote(BULBFARM_EXE) + " run " + quote(kTimeline) +
-      " --job " + quote(job) +
-      " --backend slurm --chunk 1 --max-running 1 --no-video >/dev/null 2>&1 & pid=$!; " +
-      "for i in $(seq 600); do [ -e " + quote(job + "/records/small.0003.json") +
-      " ] && break; sleep 0.2; done; " + "sleep 1; " + "kill -INT $pid; wait $pid; echo $?";
+  const std::string script = "BULBFARM_FAULT=slow-frame=4:seconds=120 " + quote(BULBFARM_EXE) + " run " +
+                             quote(kTimeline) + " --job " + quote(job) +
+                             " --backend slurm --chunk 1 --max-running 1 --no-video >/dev/null 2>" +
+                             quote(dir.file("err")) + " & pid=$!; " + "for i in $(seq 600); do [ -e " +
+                             quote(job + "/records/small.0003.json") + " ] && break; sleep 0.2; done; " +
+                             "sleep 1; " + "kill -INT $pid; wait $pid; echo $?";
   const auto r = test::run("bash -c " + quote(script));
-  EXPECT_EQ(r.out, "130\n") << r.err;
-  std::this_thread::sleep_for(std::chrono::seconds(2));
-  const auto queue = test::run("squeue -h -n bulbfarm:small");
-  EXPECT_EQ(queue.out, "") << "no task of the job is left queued or running";
+  EXPECT_EQ(r.out, "130\n") << r.err << test::read_file(dir.file("err"));
+  // Frame 4 sleeps 120 s in its task: a task still queued or running 30 s on was not cancelled.
+  EXPECT_EQ(queue_once_drained(30), "") << "no task of the job is left queued or running\n"
+                                        << test::read_file(dir.file("err"));
   EXPECT_EQ(records(job), 4) << "frames 0-3 kept, nothing after";
 }
 
