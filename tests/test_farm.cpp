@@ -298,16 +298,17 @@ TEST(Farm, FrameThatAlwaysFailsIsReportedAfterItsAttemptsWhileTheRestCompletes) 
 // The limits below (frame timeout, heartbeat, stall) are measured on the scheduler's clock, which a test can
 // run ahead through $BULBFARM_FAULT_CLOCK. Each test sets its limit far above what a healthy frame takes on a
 // loaded machine, waits until the faulted attempt's log says it is inside the fault, and only then runs the
-// clock ahead, 20 s a step, until that attempt has failed. With one worker, no other frame is in flight while
-// the clock jumps, and a step is far below every other limit, so only the fault can be what trips the limit.
-// (With real 2-second limits, any healthy frame or heartbeat that took 2 s on two busy cores tripped them
-// too.)
+// clock ahead a step every 50 ms until that attempt has failed. With one worker, no other frame is in flight
+// while the clock jumps, and a step is far below every other limit, so only the fault can be what trips the
+// limit. (With real 2-second limits, any healthy frame or heartbeat that took 2 s on two busy cores tripped
+// them too.)
+
 // Runs the farm on the small timeline with one worker, `options` and the fault `fault` on attempt 1 of
-// `frame`; once that attempt's log shows `inside` (the fault's own log line), runs the clock ahead until the
-// attempt has failed. Returns why it failed, from the journal ("" if it never got there), once the farm has
-// finished the job.
+// `frame`; once that attempt's log shows `inside` (the fault's own log line), runs the clock ahead `step`
+// seconds at a time until the attempt has failed. Returns why it failed, from the journal ("" if it never got
+// there), once the farm has finished the job.
 std::string run_into_fault(const test::TempDir& dir, const std::string& job, const std::string& options,
-                           const std::string& fault, int frame, const std::string& inside) {
+                           const std::string& fault, int frame, const std::string& inside, double step = 20) {
   const std::string clock = dir.file("clock");
   const pid_t farm =
       spawn_farm(job, "--workers 1 " + options,
@@ -317,7 +318,7 @@ std::string run_into_fault(const test::TempDir& dir, const std::string& job, con
   double ahead = 0;
   const bool failed = entered && wait_until([&] {
                         if (attempt_failed(job, frame, 1)) return true;
-                        ahead += 20;
+                        ahead += step;
                         // Whole by rename, so the farm never reads a half-written number.
                         test::write_file(clock + ".tmp", std::to_string(ahead));
                         fs::rename(clock + ".tmp", clock);
@@ -349,26 +350,32 @@ TEST(Farm, FramePastItsTimeoutIsKilledAndRetried) {
   EXPECT_EQ(hashes(job), clean_hashes());
 }
 
+// Where heartbeats matter, the clock goes 25 s per second of real time, so that a worker whose heartbeat
+// (once a second) flows never looks silent for a limit of 100 s. At 20 s a step, a worker in stall-frame,
+// heartbeat going, was killed for silence as if it had hung.
+constexpr double kHeartbeatSafeStep = 1.25;
+
 TEST(Farm, WorkerWhoseHeartbeatStopsIsKilledAndTheFrameRetried) {
   test::TempDir dir;
   const std::string job = dir.file("job");
-  const std::string reason =
-      run_into_fault(dir, job, "--heartbeat-timeout 100 --frame-timeout 10000 --stall-timeout 0",
-                     "hang-frame=4:attempt=1", 4, "BULBFARM_FAULT: hanging without heartbeat");
+  const std::string reason = run_into_fault(
+      dir, job, "--heartbeat-timeout 100 --frame-timeout 10000 --stall-timeout 0", "hang-frame=4:attempt=1",
+      4, "BULBFARM_FAULT: hanging without heartbeat", kHeartbeatSafeStep);
   EXPECT_NE(reason.find("no heartbeat for 100 s"), std::string::npos) << reason;
   EXPECT_EQ(events(job, "worker_replaced").size(), 1u);
   EXPECT_EQ(hashes(job), clean_hashes());
 }
 
 // A render that never returns while the worker's heartbeat thread keeps talking: only the stall limit can
-// see it (the heartbeat limit is higher than anything the clock is run ahead by). Before the stall timeout
+// see it (the heartbeat limit is higher than anything the clock is run ahead by), and in slow steps, so that
+// it trips for want of progress and could not for want of heartbeats. Before the stall timeout
 // existed there was no frame timeout at all until a frame had finished, and the job waited forever.
 TEST(Farm, RenderThatNeverReturnsIsTimedOutAndRetried) {
   test::TempDir dir;
   const std::string job = dir.file("job");
-  const std::string reason =
-      run_into_fault(dir, job, "--stall-timeout 100 --frame-timeout 10000 --heartbeat-timeout 10000",
-                     "stall-frame=0:attempt=1", 0, "BULBFARM_FAULT: stalling with the heartbeat going");
+  const std::string reason = run_into_fault(
+      dir, job, "--stall-timeout 100 --frame-timeout 10000 --heartbeat-timeout 10000",
+      "stall-frame=0:attempt=1", 0, "BULBFARM_FAULT: stalling with the heartbeat going", kHeartbeatSafeStep);
   EXPECT_NE(reason.find("frame 0 made no progress for 100 s"), std::string::npos) << reason;
   EXPECT_EQ(hashes(job), clean_hashes());
 }
