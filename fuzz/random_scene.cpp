@@ -332,10 +332,42 @@ class Generator {
                         {"interp", interp()},
                         {"keys", Json::array({key(first, c_.uniform(0, 3)), key(last, c_.uniform(0, 3))})}});
     }
+    // Shape parameters, the morphs a film animates: a top-level fractal's power, Julia constant or Mandelbox
+    // scale, keyed within their legal ranges (a Mandelbox scale keeps its sign, so |scale| > 1 between keys).
+    for (size_t o = 0; o < objects.size() && tracks.size() < 6; ++o) {
+      if (!c_.percent(15)) continue;
+      const Json& object = objects[o];
+      const std::string at = "/objects/" + std::to_string(o) + "/";
+      const std::string type = object["type"];
+      if ((type == "mandelbulb" || type == "julia") && object.value("form", "auto") != "polynomial") {
+        tracks.push_back(
+            {{"path", at + "power"},
+             {"interp", interp()},
+             {"keys", Json::array({key(first, c_.uniform(2, 64)), key(last, c_.uniform(2, 64))})}});
+        root["objects"][o]["power"] = 8;
+      } else if (type == "julia") {
+        tracks.push_back({{"path", at + "c"},
+                          {"interp", interp()},
+                          {"keys", Json::array({key(first, vec(-1, 1)), key(last, vec(-1, 1))})}});
+        root["objects"][o]["c"] = Json::array({0, 0, 0});
+      } else if (type == "mandelbox") {
+        const double sign = object["scale"].get<double>() < 0 ? -1 : 1;
+        tracks.push_back({{"path", at + "scale"},
+                          {"interp", interp()},
+                          {"keys", Json::array({key(first, sign * c_.uniform(1.1, 4)),
+                                                key(last, sign * c_.uniform(1.1, 4))})}});
+      }
+    }
+    if (c_.percent(20))
+      tracks.push_back(
+          {{"path", "/camera/exposure"},
+           {"interp", interp()},
+           {"keys", Json::array({key(first, c_.uniform(-4, 4)), key(last, c_.uniform(-4, 4))})}});
     // A track's value replaces the file's, but the path must exist: give the tracked fields a base value.
     for (const Json& t : tracks) {
       const std::string path = t["path"];
       if (path == "/camera/fov") root["camera"]["fov"] = 40;
+      if (path == "/camera/exposure") root["camera"]["exposure"] = 0;
       if (path.rfind("/lights/", 0) == 0) root[Json::json_pointer(path)] = 1;
     }
     if (!tracks.empty()) root["tracks"] = tracks;

@@ -87,6 +87,10 @@ TEST(RenderFuzz, TheGeneratorReachesEveryPartOfTheGrammar) {
       seen["light " + l["type"].get<std::string>()] += 1;
     for (const char* key : {"tracks", "zoom", "orbit", "fog", "background"})
       if (root.contains(key)) seen[key] += 1;
+    for (const Json& track : root.value("tracks", Json::array())) {
+      const std::string path = track["path"];
+      seen["track of " + path.substr(path.rfind('/') + 1)] += 1;
+    }
     const Json& render = root["render"];
     seen["precision " + render.value("precision", std::string("unset"))] += 1;
     for (const char* key : {"max_distance", "ao_radius", "shadow_reach"})
@@ -117,6 +121,12 @@ TEST(RenderFuzz, TheGeneratorReachesEveryPartOfTheGrammar) {
                            "orbit",
                            "fog",
                            "background",
+                           "track of power",
+                           "track of c",
+                           "track of scale",
+                           "track of exposure",
+                           "track of fov",
+                           "track of intensity",
                            "precision float",
                            "precision double",
                            "precision auto",
