@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "farm/files.h"
+#include "farm/json_text.h"
 #include "renderer/core/build_info.h"
 
 namespace bulbfarm::farm {
@@ -156,32 +157,61 @@ Job Job::from_json(const std::string& dir, const Json& j) {
     return bad_input(where + " is not a bulbfarm job file: " + what,
                      "it was edited or written by something else; start a new job with --job NEWDIR");
   };
-  if (!j.is_object() || j.value("format", "") != kFormat) throw broken("no \"format\": \"bulbfarm-job\"");
-  if (j.value("format_version", 0) == 1)
+  // Every field is checked for its type here: a hand-edited file must end in this message naming the
+  // field, not in a JSON library's type_error that names neither the file nor the field.
+  const auto text_at = [&](const Json& object, const std::string& key, const std::string& name,
+                           bool required) {
+    if (!object.contains(key)) {
+      if (required) throw broken("missing \"" + name + "\"");
+      return std::string();
+    }
+    const Json& value = object.at(key);
+    if (!value.is_string())
+      throw broken("\"" + name + "\" must be a string, not " + std::string(value.type_name()));
+    return value.get<std::string>();
+  };
+  if (!j.is_object() || !j.contains("format") || !j.at("format").is_string() ||
+      j.at("format").get<std::string>() != kFormat)
+    throw broken("no \"format\": \"bulbfarm-job\"");
+  const Json version = j.value("format_version", Json());
+  if (version == 1)
     throw bad_input(
         where + " was written by bulbfarm 0.1, whose frame records hold an older pixel hash",
         "finish that job with bulbfarm 0.1, or render it again into a new job directory with --job NEWDIR");
-  if (j.value("format_version", 0) != kFormatVersion)
-    throw broken("format_version " + j.value("format_version", Json()).dump() + " (this bulbfarm reads " +
+  if (version != kFormatVersion)
+    throw broken("format_version " + version.dump() + " (this bulbfarm reads " +
                  std::to_string(kFormatVersion) + ")");
   for (const char* key : {"timeline", "timeline_hash", "settings", "source"})
     if (!j.contains(key)) throw broken(std::string("missing \"") + key + "\"");
+  const Json& s = j.at("settings");
+  if (!s.is_object()) throw broken("\"settings\" must be an object, not " + std::string(s.type_name()));
   Job job;
   job.dir_ = dir;
   job.frozen_timeline_ = j.at("timeline");
-  job.timeline_hash_ = j.at("timeline_hash").get<std::string>();
-  job.source_ = j.at("source").get<std::string>();
-  job.created_ = j.value("created", "");
-  job.created_by_version_ = j.value("bulbfarm_version", "");
-  const Json& s = j.at("settings");
-  job.settings_.frames = FrameSelection::parse(s.value("frames", "0"));
-  job.settings_.display = s.value("display", "");
-  job.settings_.view = s.value("view", "");
+  job.timeline_hash_ = text_at(j, "timeline_hash", "timeline_hash", true);
+  job.source_ = text_at(j, "source", "source", true);
+  job.created_ = text_at(j, "created", "created", false);
+  job.created_by_version_ = text_at(j, "bulbfarm_version", "bulbfarm_version", false);
+  const std::string frames = text_at(s, "frames", "settings.frames", false);
+  try {
+    job.settings_.frames = FrameSelection::parse(frames.empty() ? "0" : frames);
+  } catch (const Error& e) {
+    throw broken("settings.frames: " + std::string(e.what()));
+  }
+  job.settings_.display = text_at(s, "display", "settings.display", false);
+  job.settings_.view = text_at(s, "view", "settings.view", false);
   auto timeline = std::make_shared<Timeline>(
       Timeline::from_text(job.frozen_timeline_.dump(2), where + " (the job's frozen timeline)"));
   if (timeline->content_hash() != job.timeline_hash_)
     throw broken("the frozen timeline's hash " + timeline->content_hash() + " is not the recorded " +
                  job.timeline_hash_);
+  // Frames outside output.frames are frames the timeline never had (create_or_open refuses them too).
+  if (job.settings_.frames.first < timeline->first_frame() ||
+      job.settings_.frames.last > timeline->last_frame())
+    throw broken("settings.frames " + job.settings_.frames.to_string() +
+                 " is outside the frozen timeline's output.frames [" +
+                 std::to_string(timeline->first_frame()) + ", " + std::to_string(timeline->last_frame()) +
+                 "]");
   const Scene first = timeline->evaluate(timeline->first_frame());
   job.name_ = first.output.name;
   job.width_ = first.output.width;
@@ -204,7 +234,7 @@ Job Job::open(const std::string& dir) {
   try {
     j = Json::parse(read_file(path));
   } catch (const Json::exception& e) {
-    throw bad_input(path + " is not valid JSON: " + e.what(), "start a new job with --job NEWDIR");
+    throw bad_input(path + " is not valid JSON: " + json_error_text(e), "start a new job with --job NEWDIR");
   }
   Job job = from_json(dir, j);
   job.make_directories();
