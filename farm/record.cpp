@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <limits>
 #include <thread>
 
 #include "farm/files.h"
+#include "farm/json_text.h"
 #include "renderer/image/image_io.h"
 #include "renderer/scene/scene_json.h"
 
@@ -33,31 +35,74 @@ Json FrameRecord::to_json() const {
   return j;
 }
 
-FrameRecord FrameRecord::from_json(const Json& j) {
-  try {
-    FrameRecord r;
-    r.frame = j.at("frame").get<int>();
-    r.exr = j.at("exr").get<std::string>();
-    r.png = j.at("png").get<std::string>();
-    r.pixel_sha1 = j.at("pixel_sha1").get<std::string>();
-    r.png_sha1 = j.at("png_sha1").get<std::string>();
-    r.scene_hash = j.at("scene_hash").get<std::string>();
-    r.build = j.at("build").get<std::string>();
-    r.simd_target = j.value("simd_target", "");
-    r.precision = j.value("precision", "");
-    r.render_seconds = j.at("render_seconds").get<double>();
-    r.total_seconds = j.value("total_seconds", 0.0);
-    r.de_evaluations = j.value("de_evaluations", uint64_t{0});
-    r.peak_rss_kb = j.value("peak_rss_kb", uint64_t{0});
-    r.attempts = j.at("attempts").get<int>();
-    r.threads = j.value("threads", 0);
-    r.worker_pid = j.value("worker_pid", 0);
-    r.host = j.value("host", "");
-    r.finished = j.value("finished", "");
-    return r;
-  } catch (const Json::exception& e) {
-    throw failure(std::string("bad frame record: ") + e.what());
+namespace {
+
+// Typed reads that name the field. nlohmann's get<int>() of 1e300 is a float-to-int cast out of range
+// (undefined behaviour), and its type_error names no field: a record is untrusted input.
+const Json* field(const Json& j, const char* key, bool required) {
+  if (j.contains(key)) return &j.at(key);
+  if (required) throw failure(std::string("missing \"") + key + "\"");
+  return nullptr;
+}
+
+Error wrong_type(const char* key, const char* want, const Json& value) {
+  return failure(std::string("\"") + key + "\" must be " + want + ", not " + value.dump().substr(0, 40));
+}
+
+std::string text_field(const Json& j, const char* key, bool required) {
+  const Json* v = field(j, key, required);
+  if (!v) return {};
+  if (!v->is_string()) throw wrong_type(key, "a string", *v);
+  return v->get<std::string>();
+}
+
+template <class Int>
+Int integer_field(const Json& j, const char* key, bool required) {
+  const Json* v = field(j, key, required);
+  if (!v) return Int{0};
+  bool fits = false;
+  if (v->is_number_unsigned()) {
+    fits = v->get<uint64_t>() <= uint64_t{std::numeric_limits<Int>::max()};
+  } else if (v->is_number_integer()) {
+    const int64_t i = v->get<int64_t>();
+    fits = i >= int64_t{std::numeric_limits<Int>::min()} &&
+           (i < 0 || static_cast<uint64_t>(i) <= uint64_t{std::numeric_limits<Int>::max()});
   }
+  if (!fits) throw wrong_type(key, "an integer in range", *v);
+  return v->is_number_unsigned() ? static_cast<Int>(v->get<uint64_t>()) : static_cast<Int>(v->get<int64_t>());
+}
+
+double number_field(const Json& j, const char* key, bool required) {
+  const Json* v = field(j, key, required);
+  if (!v) return 0;
+  if (!v->is_number()) throw wrong_type(key, "a number", *v);
+  return v->get<double>();
+}
+
+}  // namespace
+
+FrameRecord FrameRecord::from_json(const Json& j) {
+  if (!j.is_object()) throw failure("not a JSON object");
+  FrameRecord r;
+  r.frame = integer_field<int>(j, "frame", true);
+  r.exr = text_field(j, "exr", true);
+  r.png = text_field(j, "png", true);
+  r.pixel_sha1 = text_field(j, "pixel_sha1", true);
+  r.png_sha1 = text_field(j, "png_sha1", true);
+  r.scene_hash = text_field(j, "scene_hash", true);
+  r.build = text_field(j, "build", true);
+  r.simd_target = text_field(j, "simd_target", false);
+  r.precision = text_field(j, "precision", false);
+  r.render_seconds = number_field(j, "render_seconds", true);
+  r.total_seconds = number_field(j, "total_seconds", false);
+  r.de_evaluations = integer_field<uint64_t>(j, "de_evaluations", false);
+  r.peak_rss_kb = integer_field<uint64_t>(j, "peak_rss_kb", false);
+  r.attempts = integer_field<int>(j, "attempts", true);
+  r.threads = integer_field<int>(j, "threads", false);
+  r.worker_pid = integer_field<int>(j, "worker_pid", false);
+  r.host = text_field(j, "host", false);
+  r.finished = text_field(j, "finished", false);
+  return r;
 }
 
 std::optional<FrameRecord> load_record(const std::string& path, std::string* why) {
@@ -65,52 +110,66 @@ std::optional<FrameRecord> load_record(const std::string& path, std::string* why
     if (why) *why = "no record";
     return std::nullopt;
   }
+  // Every reason names the record: it ends up in verify's and resume's messages about the frame.
+  Json j;
   try {
-    return FrameRecord::from_json(Json::parse(read_file(path)));
-  } catch (const std::exception& e) {
-    if (why) *why = std::string("record unreadable (") + e.what() + ")";
+    j = Json::parse(read_file(path));
+  } catch (const Json::exception& e) {
+    if (why) *why = "record " + path + " unreadable: not valid JSON (" + json_error_text(e) + ")";
+    return std::nullopt;
+  } catch (const Error& e) {
+    if (why) *why = "record " + path + " unreadable: " + e.what();
+    return std::nullopt;
+  }
+  try {
+    return FrameRecord::from_json(j);
+  } catch (const Error& e) {
+    if (why) *why = "record " + path + " unreadable: " + e.what();
     return std::nullopt;
   }
 }
 
 FrameCheck check_frame(const Job& job, int frame, const std::string& scene_hash) {
   FrameCheck check;
-  check.record = load_record(job.record_path(frame), &check.reason);
+  const std::string record_path = job.record_path(frame), exr = job.exr_path(frame),
+                    png = job.png_path(frame);
+  check.record = load_record(record_path, &check.reason);
   if (!check.record) return check;
   const FrameRecord& r = *check.record;
   if (r.frame != frame || r.exr != job.exr_name(frame) || r.png != job.png_name(frame)) {
-    check.reason = "record names another frame";
+    check.reason = "record " + record_path + " names frame " + std::to_string(r.frame) + " (" + r.exr + ")";
     return check;
   }
   if (!scene_hash.empty() && r.scene_hash != scene_hash) {
-    check.reason = "record is for a different scene (scene hash " + r.scene_hash + ")";
+    check.reason = "record " + record_path + " is for a different scene (scene hash " + r.scene_hash + ")";
     return check;
   }
-  if (!file_exists(job.exr_path(frame))) {
-    check.reason = "EXR missing";
+  if (!file_exists(exr)) {
+    check.reason = "EXR missing (" + exr + ")";
     return check;
   }
   try {
-    check.exr_hash = exr_pixel_hash(job.exr_path(frame));
+    check.exr_hash = exr_pixel_hash(exr);
   } catch (const std::exception& e) {
-    check.reason = std::string("EXR unreadable (truncated or corrupted): ") + e.what();
+    check.reason = "EXR " + exr + " unreadable (truncated or corrupted): " + e.what();
     return check;
   }
   if (check.exr_hash != r.pixel_sha1) {
-    check.reason = "EXR pixel hash " + check.exr_hash + " differs from the record's " + r.pixel_sha1;
+    check.reason = "EXR pixel hash " + check.exr_hash + " differs from the record's " +
+                   r.pixel_sha1.substr(0, 64) + " (" + record_path + ")";
     return check;
   }
-  if (!file_exists(job.png_path(frame))) {
-    check.reason = "PNG missing";
+  if (!file_exists(png)) {
+    check.reason = "PNG missing (" + png + ")";
     return check;
   }
   try {
-    if (file_sha1(job.png_path(frame)) != r.png_sha1) {
-      check.reason = "PNG differs from the one recorded";
+    if (file_sha1(png) != r.png_sha1) {
+      check.reason = "PNG " + png + " differs from the one recorded in " + record_path;
       return check;
     }
   } catch (const std::exception& e) {
-    check.reason = std::string("PNG unreadable: ") + e.what();
+    check.reason = "PNG " + png + " unreadable: " + e.what();
     return check;
   }
   check.done = true;
