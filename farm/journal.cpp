@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -11,6 +12,8 @@
 #include <sstream>
 
 #include "farm/files.h"
+#include "farm/json_text.h"
+#include "renderer/scene/limits.h"
 
 namespace bulbfarm::farm {
 
@@ -21,13 +24,19 @@ void Journal::append(const std::string& event, Json fields) const {
   for (auto& [key, value] : fields.items()) line[key] = value;
   // Paths and worker messages are bytes from outside, not necessarily UTF-8: replace what is invalid
   // (U+FFFD) rather than throw, which would end the scheduler's loop in the middle of a job.
-  const std::string text = line.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n";
+  std::string text = line.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n";
   const auto fail = [&](int err) {
     return OutputError("cannot append to the journal " + path_ + ": " + std::strerror(err),
                        "check that the job directory is writable and the disk is not full");
   };
-  const int fd = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  const int fd = ::open(path_.c_str(), O_RDWR | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) throw fail(errno);
+  // A crash mid-write leaves a torn last line without its newline: start on a fresh line, or this event
+  // would be glued to the torn one and lost with it.
+  struct stat st;
+  char last = '\n';
+  if (::fstat(fd, &st) == 0 && st.st_size > 0 && ::pread(fd, &last, 1, st.st_size - 1) == 1 && last != '\n')
+    text.insert(text.begin(), '\n');
   ssize_t n;
   do n = ::write(fd, text.data(), text.size());
   while (n < 0 && errno == EINTR);
@@ -40,24 +49,53 @@ void Journal::append(const std::string& event, Json fields) const {
   ::close(fd);
 }
 
-std::vector<Json> read_journal(const std::string& path) {
+namespace {
+
+// What is wrong with a parsed journal line, or "" if it is an event: an object with a string "event" and
+// "time" (the merge sorts by it) and, where it names a frame, a frame number status can use.
+std::string event_problem(const Json& e) {
+  if (!e.is_object()) return "not a JSON object";
+  for (const char* key : {"event", "time"})
+    if (!e.contains(key) || !e.at(key).is_string()) return std::string("no string \"") + key + "\"";
+  if (e.contains("frame")) {
+    const Json& f = e.at("frame");
+    if (!f.is_number_integer() || f.get<int64_t>() < 0 || f.get<int64_t>() > kMaxFrameNumber)
+      return "\"frame\" is not a frame number";
+  }
+  return {};
+}
+
+}  // namespace
+
+std::vector<Json> read_journal(const std::string& path, std::vector<std::string>* problems) {
   std::vector<Json> events;
   if (!file_exists(path)) return events;
   std::istringstream in(read_file(path));
   std::string line;
-  while (std::getline(in, line)) {
+  for (int number = 1; std::getline(in, line); ++number) {
     if (line.empty()) continue;
+    std::string problem;
     try {
-      events.push_back(Json::parse(line));
-    } catch (const Json::exception&) {
-      // a torn line from a crash: skip it
+      Json e = Json::parse(line);
+      problem = event_problem(e);
+      if (problem.empty()) {
+        events.push_back(std::move(e));
+        continue;
+      }
+    } catch (const Json::parse_error& e) {
+      // An object only cut short (the parser ran out of input) is what a crash leaves mid-write; after a
+      // resume it is no longer the last line. Nothing to warn about.
+      if (line[0] == '{' && e.byte > line.size()) continue;
+      problem = "not JSON (" + json_error_text(e) + ")";
     }
+    if (problems)
+      problems->push_back(path + ":" + std::to_string(number) + ": " + problem + "; line skipped");
   }
   return events;
 }
 
-std::vector<Json> read_job_journals(const std::string& job_dir) {
-  std::vector<Json> events = read_journal(job_dir + "/journal.jsonl");
+std::vector<Json> read_job_journals(const std::string& job_dir, std::vector<std::string>* problems) {
+  std::vector<Json> events = read_journal(job_dir + "/journal.jsonl", problems);
   std::vector<std::string> tasks;
   std::error_code ec;
   for (std::filesystem::directory_iterator it(job_dir + "/slurm", ec), end; !ec && it != end;
@@ -67,10 +105,11 @@ std::vector<Json> read_job_journals(const std::string& job_dir) {
   }
   std::sort(tasks.begin(), tasks.end());
   for (const std::string& t : tasks)
-    for (Json& e : read_journal(t)) events.push_back(std::move(e));
+    for (Json& e : read_journal(t, problems)) events.push_back(std::move(e));
   // ISO 8601 UTC times sort as strings.
-  std::stable_sort(events.begin(), events.end(),
-                   [](const Json& a, const Json& b) { return a.value("time", "") < b.value("time", ""); });
+  std::stable_sort(events.begin(), events.end(), [](const Json& a, const Json& b) {
+    return a.at("time").get_ref<const std::string&>() < b.at("time").get_ref<const std::string&>();
+  });
   return events;
 }
 

@@ -23,11 +23,13 @@ class Journal {
   std::string path_;
 };
 
-// Every complete line that parses; a torn last line (crash while writing) is skipped.
-std::vector<Json> read_journal(const std::string& path);
+// Every line that is an event (a JSON object with a string "event" and "time", and an integer "frame"
+// where it has one). A line only cut short (a crash while writing it) is skipped silently; any other bad
+// line is skipped and, with `problems`, reported there as "PATH:LINE: what is wrong; line skipped".
+std::vector<Json> read_journal(const std::string& path, std::vector<std::string>* problems = nullptr);
 
 // A job's whole story: DIR/journal.jsonl and the journals of its Slurm tasks (DIR/slurm/journal-*.jsonl,
 // one per task so that nodes never append to one file), merged in time order (stable for equal times).
-std::vector<Json> read_job_journals(const std::string& job_dir);
+std::vector<Json> read_job_journals(const std::string& job_dir, std::vector<std::string>* problems = nullptr);
 
 }  // namespace bulbfarm::farm
