@@ -30,33 +30,41 @@ bool same_hex(const std::string& a, const std::string& b) {
 
 }  // namespace
 
-void print_status(const std::string& job_dir, std::FILE* out) {
+void print_status(const std::string& job_dir, std::FILE* out, std::FILE* warnings) {
   const Job job = Job::open(job_dir);
   const std::vector<int> frames = job.frames();
 
   // The journal says which frames ran out of attempts; the files say which are done.
+  std::vector<std::string> journal_problems;
   std::map<int, std::string> last_outcome;
-  for (const Json& e : read_job_journals(job.dir())) {
-    const std::string event = e.value("event", "");
+  for (const Json& e : read_job_journals(job.dir(), &journal_problems)) {
+    const std::string& event = e.at("event").get_ref<const std::string&>();
     if ((event == "frame_done" || event == "frame_failed") && e.contains("frame"))
-      last_outcome[e["frame"].get<int>()] = event;
+      last_outcome[e.at("frame").get<int>()] = event;
   }
+  for (const std::string& problem : journal_problems)
+    std::fprintf(warnings, "bulbfarm: warning: %s\n", problem.c_str());
 
+  // Done means what it means for verify and resume: the EXR re-hashed to its record. A record alone
+  // proves nothing (it may be truncated, edited, or another frame's).
+  const std::vector<FrameCheck> checks = check_frames(job, frames);
   std::vector<int> done, failed, not_done;
+  std::vector<std::string> why_not_done;
   double total_seconds = 0, max_seconds = 0;
   uint64_t max_rss = 0;
-  for (int frame : frames) {
-    const auto record = load_record(job.record_path(frame));
-    if (record && file_exists(job.exr_path(frame)) && file_exists(job.png_path(frame))) {
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const int frame = frames[i];
+    const FrameCheck& check = checks[i];
+    if (check.done) {
       done.push_back(frame);
-      total_seconds += record->render_seconds;
-      max_seconds = std::max(max_seconds, record->render_seconds);
-      max_rss = std::max(max_rss, record->peak_rss_kb);
-    } else if (last_outcome[frame] == "frame_failed") {
-      failed.push_back(frame);
-    } else {
-      not_done.push_back(frame);
+      total_seconds += check.record->render_seconds;
+      max_seconds = std::max(max_seconds, check.record->render_seconds);
+      max_rss = std::max(max_rss, check.record->peak_rss_kb);
+      continue;
     }
+    (last_outcome[frame] == "frame_failed" ? failed : not_done).push_back(frame);
+    if (check.reason != "no record")
+      why_not_done.push_back("frame " + std::to_string(frame) + ": " + check.reason);
   }
 
   std::fprintf(out, "job:      %s\n", job.dir().c_str());
@@ -64,15 +72,15 @@ void print_status(const std::string& job_dir, std::FILE* out) {
   std::fprintf(out, "frames:   %s (%zu), %dx%d at %g fps, files %s/%s.####.{exr,png}\n",
                job.settings().frames.to_string().c_str(), frames.size(), job.width(), job.height(), job.fps(),
                job.frames_dir().c_str(), job.name().c_str());
-  std::fprintf(
-      out, "state:    %zu done, %zu failed, %zu not done (from the records; 'bulbfarm verify' re-hashes)\n",
-      done.size(), failed.size(), not_done.size());
+  std::fprintf(out, "state:    %zu done, %zu failed, %zu not done (each EXR re-hashed against its record)\n",
+               done.size(), failed.size(), not_done.size());
   for (int frame : failed) {
     const auto logs = job.attempt_logs(frame);
     std::fprintf(out, "failed:   frame %d after %zu attempt(s), last log %s\n", frame, logs.size(),
                  logs.empty() ? "(none)" : logs.back().c_str());
   }
   if (!not_done.empty()) std::fprintf(out, "not done: %s\n", describe_frames(not_done).c_str());
+  for (const std::string& why : why_not_done) std::fprintf(out, "          %s\n", why.c_str());
   if (!done.empty())
     std::fprintf(out, "render:   %.2f s in all, %.3f s mean, %.3f s slowest; peak RSS up to %.1f MiB\n",
                  total_seconds, total_seconds / done.size(), max_seconds, max_rss / 1024.0);
@@ -94,20 +102,28 @@ void print_status(const std::string& job_dir, std::FILE* out) {
 
 std::map<std::string, std::string> parse_golden(const std::string& text, const std::string& file_name) {
   std::map<std::string, std::string> entries;
+  std::map<std::string, int> line_of;
   std::istringstream in(text);
   std::string line;
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
-    if (line.empty() || line[0] == '#') continue;
+    // Blank, whitespace-only and '#' lines, CRLF ends and tabs are what editors and other platforms leave
+    // in a hand-kept file; none of them makes an entry ambiguous.
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream words(line);
     std::string name, hash, extra;
     words >> name >> hash;
-    if (name.empty() || !is_sha1(hash) || (words >> extra)) {
-      Error e = Error::at({file_name, number, 1}, "", "bad golden line '" + line + "'",
-                          "each line is 'NAME.####.exr SHA1' (as written by 'bulbfarm hashes')");
-      throw e;
-    }
+    if (name.empty() || name[0] == '#') continue;
+    const auto bad = [&](const std::string& what) {
+      const std::string shown = line.size() > 100 ? line.substr(0, 97) + "..." : line;
+      return Error::at({file_name, number, 1}, "", what + " '" + shown + "'",
+                       "each line is 'NAME.####.exr SHA1' (as written by 'bulbfarm hashes')");
+    };
+    if (!is_sha1(hash) || (words >> extra)) throw bad("bad golden line");
+    // A frame named twice (a merged or hand-edited file) would pass or fail on whichever line came last.
+    const auto [seen, first] = line_of.emplace(name, number);
+    if (!first) throw bad(name + " is already on line " + std::to_string(seen->second) + ":");
     entries[name] = hash;
   }
   return entries;
@@ -116,7 +132,13 @@ std::map<std::string, std::string> parse_golden(const std::string& text, const s
 void verify_job(const std::string& job_dir, const std::string& golden_path, std::FILE* out) {
   const Job job = Job::open(job_dir);
   std::map<std::string, std::string> golden;
-  if (!golden_path.empty()) golden = parse_golden(read_file(golden_path), golden_path);
+  if (!golden_path.empty()) {
+    // The golden file is the user's input, like a timeline: a wrong path is a usage error, not an I/O one.
+    if (!file_exists(golden_path))
+      throw bad_input("golden file " + golden_path + " does not exist",
+                      "write one with 'bulbfarm hashes DIR --out FILE' from a job you trust");
+    golden = parse_golden(read_file(golden_path), golden_path);
+  }
 
   std::vector<int> bad;
   std::vector<std::string> golden_seen;
