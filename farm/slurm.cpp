@@ -21,6 +21,7 @@
 #include "farm/progress.h"
 #include "farm/record.h"
 #include "farm/video.h"
+#include "renderer/scene/limits.h"
 
 namespace bulbfarm::farm {
 
@@ -140,6 +141,22 @@ std::vector<Json> submissions(const std::string& job_dir) {
     }
   }
   return out;
+}
+
+// Whether a parsed submission file has what status reads from it (a string array_id and token, chunks of
+// frame numbers). A hand-edited or foreign one threw nlohmann's type_error out of status: skip it, like a
+// file that does not parse.
+bool is_submission(const Json& sub) {
+  const auto is_text = [&](const char* key) { return sub.contains(key) && sub.at(key).is_string(); };
+  if (!sub.is_object() || !is_text("array_id") || !is_text("token") || !sub.contains("chunks") ||
+      !sub.at("chunks").is_array())
+    return false;
+  for (const Json& chunk : sub.at("chunks")) {
+    if (!chunk.is_array()) return false;
+    for (const Json& f : chunk)
+      if (!f.is_number_integer() || f.get<int64_t>() < 0 || f.get<int64_t>() > kMaxFrameNumber) return false;
+  }
+  return true;
 }
 
 // Job ids among `ids` that Slurm still has queued or running.
@@ -486,8 +503,9 @@ std::vector<std::pair<int, std::string>> slurm_frame_states(const std::string& j
   std::vector<std::pair<int, std::string>> out;
   if (find_on_path("squeue").empty()) return out;
   for (const Json& sub : submissions(job_dir)) {
-    const std::string id = sub.value("array_id", "");
-    if (id.empty() || file_exists(finished_path(job_dir, sub.value("token", "")))) continue;
+    if (!is_submission(sub)) continue;
+    const std::string id = sub.at("array_id").get<std::string>();
+    if (id.empty() || file_exists(finished_path(job_dir, sub.at("token").get<std::string>()))) continue;
     const ProcessResult r = run_tool(find_on_path("squeue"), {"-h", "-r", "-j", id, "-o", "%K %T %N"});
     std::istringstream lines(r.out);
     std::string line;

@@ -283,6 +283,23 @@ TEST(JobDirJournal, GarbageInASlurmTaskJournalIsNamedToo) {
   EXPECT_NE(status.err.find("warning: " + task + ":2:"), std::string::npos) << status.err;
 }
 
+// A submission file that is not what `submit` writes (hand-edited, from another version) is skipped like
+// one that does not parse. Before: status threw nlohmann's type_error on it and exited 1 (where squeue is on
+// PATH, as on the project's machine: only then does status read the submissions).
+TEST(JobDirSlurm, AMalformedSubmissionFileIsSkippedByStatus) {
+  for (const std::string submission : {R"({"array_id": 5, "token": "submission-1", "chunks": [[0, 1]]})",
+                                       R"({"array_id": "", "token": 7, "chunks": [[0, 1]]})", "[1, 2]"}) {
+    SCOPED_TRACE(submission);
+    test::TempDir dir;
+    const std::string job = copy_of_reference(dir);
+    fs::create_directories(job + "/slurm");
+    test::write_file(job + "/slurm/submission-1.json", submission);
+    const auto status = test::bulbfarm("status " + quote(job));
+    EXPECT_EQ(status.exit_code, 0) << status.err;
+    EXPECT_NE(status.out.find("2 done, 0 failed, 0 not done"), std::string::npos) << status.out;
+  }
+}
+
 // `verify --golden FILE` on a copy of the reference job, FILE holding `text`.
 test::CommandResult verify_with_golden(const test::TempDir& dir, const std::string& text) {
   const std::string job = copy_of_reference(dir);
