@@ -87,6 +87,8 @@ std::vector<Json> read_journal(const std::string& path, std::vector<std::string>
       // resume it is no longer the last line. Nothing to warn about.
       if (line[0] == '{' && e.byte > line.size()) continue;
       problem = "not JSON (" + json_error_text(e) + ")";
+    } catch (const Json::exception& e) {  // out_of_range: a number like 1e400 that no double holds
+      problem = "not JSON (" + json_error_text(e) + ")";
     }
     if (problems)
       problems->push_back(path + ":" + std::to_string(number) + ": " + problem + "; line skipped");

@@ -250,7 +250,10 @@ TEST(JobDirJournal, GarbageInTheMiddleIsSkippedWithAWarningNamingTheLine) {
         std::string(R"({"time": "2999-01-01T00:00:00.500Z", "event": "frame_failed", "frame": "one"})"),
         std::string(R"({"time": 7, "event": "frame_failed", "frame": 1})"),
         std::string(R"({"time": "2999-01-01T00:00:00.500Z", "event": ["frame_failed"], "frame": 1})"),
-        std::string(R"({"time": "2999-01-01T00:00:00.500Z", "event": "frame_failed", "frame": 1e300})")}) {
+        std::string(R"({"time": "2999-01-01T00:00:00.500Z", "event": "frame_failed", "frame": 1e300})"),
+        // The parser throws out_of_range, not parse_error, for a number no double holds (found by the
+        // fuzzer).
+        std::string(R"({"time": "2999-01-01T00:00:00.500Z", "event": "frame_failed", "frame": 1e343})")}) {
     SCOPED_TRACE(garbage);
     test::TempDir dir;
     const std::string job = job_with_frame_one_failed(dir);
