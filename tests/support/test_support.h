@@ -1,7 +1,11 @@
 // Helpers shared by the tests: run a command and capture its output, make scratch directories.
 #pragma once
 
+#include <sys/types.h>
+
+#include <map>
 #include <string>
+#include <vector>
 
 namespace bulbfarm::test {
 
@@ -35,5 +39,16 @@ class TempDir {
 
 void write_file(const std::string& path, const std::string& contents);
 std::string read_file(const std::string& path);
+
+// Starts `args` (args[0] is the executable's path) in the background with stdin from /dev/null and stdout
+// and stderr to the files named, for a test that signals it while it runs. The process is killed if the
+// test process dies first, so that a killed test leaves no farm behind. Returns its pid.
+pid_t spawn(const std::vector<std::string>& args, const std::string& out, const std::string& err);
+
+// A process's arguments from /proc; empty once it has ended (or while it is a zombie).
+std::vector<std::string> process_args(pid_t pid);
+
+// The live children of `pid` (those of any of its threads), each with its arguments.
+std::map<pid_t, std::vector<std::string>> children_of(pid_t pid);
 
 }  // namespace bulbfarm::test
