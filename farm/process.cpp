@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -49,6 +50,7 @@ ProcessResult run_tool(const std::string& program, const std::vector<std::string
     command += "\n";
     [[maybe_unused]] ssize_t n = ::write(log_fd, command.data(), command.size());
   }
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int err = errno;
@@ -59,6 +61,10 @@ ProcessResult run_tool(const std::string& program, const std::vector<std::string
     throw failure(std::string("cannot start ") + program + ": " + std::strerror(err));
   }
   if (pid == 0) {
+    // A tool is killed when bulbfarm is interrupted (below); when bulbfarm is killed, the kernel does it.
+    // Otherwise an ffmpeg outlives a killed farm and goes on writing into the job directory.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) _exit(127);
     const int null_fd = ::open("/dev/null", O_RDONLY);
     if (null_fd >= 0) ::dup2(null_fd, 0);
     ::dup2(out_pipe[1], 1);

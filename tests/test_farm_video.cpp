@@ -1,10 +1,17 @@
 // Assembly and golden files: the H.264 MP4 and the ProRes master (checked with ffprobe: frame count, size,
-// pixel format, colour tags), ffmpeg missing from PATH, and golden hash files through hashes/verify.
+// pixel format, colour tags), ffmpeg missing from PATH, a farm killed while ffmpeg runs, and golden hash
+// files through hashes/verify.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 #include "farm/journal.h"
 #include "renderer/scene/json_doc.h"
@@ -109,6 +116,73 @@ TEST(FarmVideo, VideoThatCannotBePublishedIsAnErrorThatKeepsTheFrames) {
   for (const auto& e : fs::directory_iterator(job + "/video"))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
   EXPECT_EQ(test::bulbfarm("verify " + quote(job)).exit_code, 0);
+}
+
+std::vector<std::string> temporaries_in(const std::string& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp-") != std::string::npos) names.push_back(e.path().string());
+  return names;
+}
+
+struct FrozenTool {
+  pid_t farm = -1;
+  pid_t tool = -1;  // stopped with SIGSTOP
+};
+
+// Renders the small job's frames, then starts `bulbfarm resume` on it, which goes straight to the video,
+// and waits until one of the farm's tools (ffmpeg, or ffprobe after it) runs while the encoded temporary
+// file is on disk. That tool is frozen with SIGSTOP, so that the farm waits for it in the middle of the
+// video for as long as the test needs, whatever the machine's speed.
+FrozenTool farm_frozen_in_video(const test::TempDir& dir) {
+  const std::string job = dir.file("job");
+  const auto frames =
+      test::bulbfarm("run " + quote(kSmall) + " --job " + quote(job) + " --workers 2 --no-video");
+  EXPECT_EQ(frames.exit_code, 0) << frames.err;
+  FrozenTool f;
+  f.farm = test::spawn({BULBFARM_EXE, "resume", job}, dir.file("out"), dir.file("err"));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (!temporaries_in(job + "/video").empty())
+      for (const auto& [child, args] : test::children_of(f.farm)) {
+        ::kill(child, SIGSTOP);
+        f.tool = child;
+        return f;
+      }
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  ADD_FAILURE() << "the farm never ran ffmpeg: " << test::read_file(dir.file("err"));
+  return f;
+}
+
+int wait_status(pid_t pid) {
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return status;
+}
+
+// A farm killed by SIGKILL while ffmpeg ran: ffmpeg went on encoding into the job directory for a farm
+// that was gone (the workers died with it, the tools did not). The test process is made the subreaper of
+// what it starts, so that the orphan comes back to it and its end can be seen.
+TEST(FarmVideo, VideoToolsDieWithAFarmKilledBySigkill) {
+  ASSERT_EQ(::prctl(PR_SET_CHILD_SUBREAPER, 1), 0);
+  test::TempDir dir;
+  const FrozenTool f = farm_frozen_in_video(dir);
+  ASSERT_GT(f.tool, 0);
+  ASSERT_EQ(::kill(f.farm, SIGKILL), 0);
+  const int farm_status = wait_status(f.farm);
+  EXPECT_TRUE(WIFSIGNALED(farm_status) && WTERMSIG(farm_status) == SIGKILL) << farm_status;
+  ::kill(f.tool, SIGCONT);  // an orphan would now finish its work
+  const int tool_status = wait_status(f.tool);
+  EXPECT_TRUE(WIFSIGNALED(tool_status) && WTERMSIG(tool_status) == SIGKILL)
+      << "the tool outlived its farm and ended with status " << tool_status;
+  ::prctl(PR_SET_CHILD_SUBREAPER, 0);
+  // What the killed farm left is swept by the next run, which makes the video.
+  const auto resume = test::bulbfarm("resume " + quote(dir.file("job")));
+  ASSERT_EQ(resume.exit_code, 0) << resume.err;
+  EXPECT_EQ(temporaries_in(dir.file("job") + "/video"), std::vector<std::string>());
+  EXPECT_EQ(probe(dir.file("job") + "/video/small.mp4")["nb_read_frames"], "6");
 }
 
 TEST(FarmVideo, GoldenFileRoundTripsThroughHashesAndVerify) {
