@@ -184,15 +184,14 @@ std::vector<VideoResult> make_videos(const Job& job, bool prores, const Journal&
   };
   std::vector<Kind> kinds = {{".mp4", "h264", &h264_arguments}};
   if (prores) kinds.push_back({".mov", "prores", &prores_arguments});
+  std::string temp;  // the encoding under way: removed on every way out but its publication
   try {
     for (const Kind& kind : kinds) {
       const std::string final_path = job.video_dir() + "/" + job.name() + kind.extension;
-      const std::string temp = temp_path_for(final_path);
+      temp = temp_path_for(final_path);
       const int count = static_cast<int>(frames.size());
       const ProcessResult encoded = run_tool(ffmpeg, kind.arguments(pattern, start, fps, count, temp), log);
       if (encoded.status != 0) {
-        std::error_code ignored;
-        fs::remove(temp, ignored);
         journal.append("video_failed",
                        {{"reason", "ffmpeg " + std::string(kind.codec) + " failed"}, {"log", log}});
         throw failure(
@@ -206,8 +205,6 @@ std::vector<VideoResult> make_videos(const Job& job, bool prores, const Journal&
                    log);
       const int counted = std::atoi(probed.out.c_str());
       if (probed.status != 0 || counted != count) {
-        std::error_code ignored;
-        fs::remove(temp, ignored);
         journal.append("video_failed",
                        {{"reason", "frame count"}, {"expected", count}, {"counted", counted}});
         throw failure("the encoded " + final_path + " has " + std::to_string(counted) + " frames, the job " +
@@ -217,8 +214,6 @@ std::vector<VideoResult> make_videos(const Job& job, bool prores, const Journal&
       std::error_code renamed;
       fs::rename(temp, final_path, renamed);  // the throwing overload's filesystem_error is not an Error
       if (renamed) {
-        std::error_code ignored;
-        fs::remove(temp, ignored);
         journal.append("video_failed",
                        {{"reason", "cannot publish " + final_path + ": " + renamed.message()}});
         throw failure("cannot publish " + final_path + ": " + renamed.message(),
@@ -226,11 +221,14 @@ std::vector<VideoResult> make_videos(const Job& job, bool prores, const Journal&
                           fs::path(final_path).filename().string() + " there, then run 'bulbfarm resume " +
                           job.dir() + "'");
       }
+      temp.clear();
       journal.append("video_written", {{"path", final_path}, {"codec", kind.codec}, {"frames", count}});
       results.push_back({final_path, count});
     }
   } catch (...) {
+    // Also an interruption: SIGTERM kills ffmpeg in the middle of its file (run_tool throws).
     std::error_code ec;
+    if (!temp.empty()) fs::remove(temp, ec);
     fs::remove_all(links, ec);
     throw;
   }

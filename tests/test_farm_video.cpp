@@ -1,6 +1,6 @@
 // Assembly and golden files: the H.264 MP4 and the ProRes master (checked with ffprobe: frame count, size,
-// pixel format, colour tags), ffmpeg missing from PATH, a farm killed while ffmpeg runs, and golden hash
-// files through hashes/verify.
+// pixel format, colour tags), ffmpeg missing from PATH, a farm stopped or killed while ffmpeg runs, and
+// golden hash files through hashes/verify.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -160,6 +160,25 @@ int wait_status(pid_t pid) {
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   return status;
+}
+
+// SIGTERM while ffmpeg wrote the video: run_tool killed ffmpeg and threw, and the half-written
+// video/.small.mp4.tmp-PID stayed behind.
+TEST(FarmVideo, SigtermWhileTheVideoIsEncodedLeavesNoTemporaryFile) {
+  test::TempDir dir;
+  const FrozenTool f = farm_frozen_in_video(dir);
+  ASSERT_GT(f.tool, 0);
+  ASSERT_EQ(::kill(f.farm, SIGTERM), 0);
+  const int status = wait_status(f.farm);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 130) << status << test::read_file(dir.file("err"));
+  EXPECT_NE(test::read_file(dir.file("err")).find("interrupted while"), std::string::npos)
+      << test::read_file(dir.file("err"));
+  EXPECT_EQ(temporaries_in(dir.file("job") + "/video"), std::vector<std::string>());
+  EXPECT_FALSE(fs::exists(dir.file("job") + "/video/small.mp4"));
+  // The interrupted video is made by the next run.
+  const auto resume = test::bulbfarm("resume " + quote(dir.file("job")));
+  ASSERT_EQ(resume.exit_code, 0) << resume.err;
+  EXPECT_EQ(probe(dir.file("job") + "/video/small.mp4")["nb_read_frames"], "6");
 }
 
 // A farm killed by SIGKILL while ffmpeg ran: ffmpeg went on encoding into the job directory for a farm
