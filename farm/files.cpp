@@ -108,17 +108,26 @@ void check_writable(const std::string& dir, uint64_t bytes_needed) {
                       kWritableHint);
 }
 
-std::vector<std::string> sweep_temp_files(const std::string& dir) {
+namespace {
+
+// pid 0: the temporary files of every process.
+std::vector<std::string> sweep(const std::string& dir, int pid) {
   std::vector<std::string> removed;
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
-    if (!is_temp_name(name)) continue;
+    if (pid == 0 ? !is_temp_name(name) : !is_temp_name_of(name, pid)) continue;
     std::error_code rm;
     if (fs::remove(it->path(), rm)) removed.push_back(name);
   }
   return removed;
 }
+
+}  // namespace
+
+std::vector<std::string> sweep_temp_files(const std::string& dir) { return sweep(dir, 0); }
+
+std::vector<std::string> sweep_temp_files_of(const std::string& dir, int pid) { return sweep(dir, pid); }
 
 // Records keep SHA-1s in lower-case hex.
 std::string sha1_hex(const std::string& bytes) { return sha1_digest(bytes, HexCase::kLower); }

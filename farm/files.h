@@ -37,6 +37,8 @@ void check_writable(const std::string& dir, uint64_t bytes_needed);
 // Removes temporary files ("." prefix, ".tmp-" inside) left in `dir` by a killed process; returns their
 // names.
 std::vector<std::string> sweep_temp_files(const std::string& dir);
+// The same for the files of one process that is known to be dead, leaving those of live writers alone.
+std::vector<std::string> sweep_temp_files_of(const std::string& dir, int pid);
 
 // SHA-1 (hex) of a byte string / of a file's bytes (throws Error if unreadable).
 std::string sha1_hex(const std::string& bytes);

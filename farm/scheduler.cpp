@@ -313,6 +313,9 @@ class Scheduler {
     const pid_t pid = slot.pid;
     if (cause) ::kill(pid, SIGKILL);
     const int status = reap(pid, 1.0);
+    // What it was writing when it died would otherwise stay until the next run's sweep, after a run that
+    // ends well. Only its own files: the other workers are writing theirs.
+    for (const std::string& dir : {job_.frames_dir(), job_.records_dir()}) sweep_temp_files_of(dir, pid);
     const std::string what =
         cause ? *cause : "worker " + std::to_string(pid) + " " + describe_wait_status(status);
     const int frame = slot.frame, attempt = slot.attempt;

@@ -150,6 +150,9 @@ TEST(Farm, WorkerThatKillsItselfMidFrameIsReplacedAndTheFrameRetried) {
   EXPECT_NE(test::read_file(job + "/logs/small.0002.attempt-1.log").find("SIGKILL"), std::string::npos);
 }
 
+// A worker killed mid-frame costs that attempt and nothing else, and what it was writing goes with it (its
+// temporary files used to stay behind a run that then ended well, until the next run's sweep). The files of
+// writers that are alive stay.
 TEST(Farm, WorkerKilledFromOutsideWithSigkillLosesOnlyItsAttempt) {
   test::TempDir dir;
   const std::string job = dir.file("job");
@@ -158,8 +161,13 @@ TEST(Farm, WorkerKilledFromOutsideWithSigkillLosesOnlyItsAttempt) {
   int worker = 0;
   ASSERT_TRUE(wait_until([&] { return (worker = worker_on(job, 1, 1)) > 0; }))
       << test::read_file(dir.file("err"));
-  // Let it get into the frame (it sleeps inside the attempt), then kill it like a crash would.
+  // Let it get into the frame (it sleeps inside the attempt), then kill it like a crash would, with what a
+  // worker killed in the middle of writing frame 1 leaves, beside a file that this test is writing.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::string dead_exr = job + "/frames/.small.0001.exr.tmp-" + std::to_string(worker);
+  const std::string dead_record = job + "/records/.small.0001.json.tmp-" + std::to_string(worker);
+  const std::string live = job + "/frames/.small.0001.png.tmp-" + std::to_string(::getpid());
+  for (const std::string& path : {dead_exr, dead_record, live}) test::write_file(path, "half written");
   ASSERT_EQ(::kill(worker, SIGKILL), 0);
   ASSERT_EQ(wait_exit(farm), 0) << test::read_file(dir.file("err"));
   EXPECT_EQ(hashes(job), clean_hashes());
@@ -169,6 +177,9 @@ TEST(Farm, WorkerKilledFromOutsideWithSigkillLosesOnlyItsAttempt) {
   const auto replaced = events(job, "worker_replaced");
   ASSERT_EQ(replaced.size(), 1u);
   EXPECT_EQ(replaced[0]["old_pid"], worker);
+  EXPECT_FALSE(fs::exists(dead_exr));
+  EXPECT_FALSE(fs::exists(dead_record));
+  EXPECT_TRUE(fs::exists(live));
 }
 
 TEST(Farm, SigtermThenRunAgainRendersOnlyTheMissingFrames) {

@@ -20,4 +20,10 @@ bool is_temp_name(const std::string& name) {
   return !name.empty() && name[0] == '.' && name.find(".tmp-") != std::string::npos;
 }
 
+bool is_temp_name_of(const std::string& name, int pid) {
+  const std::string suffix = ".tmp-" + std::to_string(pid);
+  return is_temp_name(name) && name.size() > suffix.size() &&
+         name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
 }  // namespace bulbfarm

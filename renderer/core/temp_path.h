@@ -9,5 +9,7 @@ namespace bulbfarm {
 
 std::string temp_path_for(const std::string& path);
 bool is_temp_name(const std::string& file_name);
+// Whether `file_name` is a temporary name written by process `pid`.
+bool is_temp_name_of(const std::string& file_name, int pid);
 
 }  // namespace bulbfarm
