@@ -15,3 +15,4 @@ endforeach()
 # OpenImageIO is an independent reader for checking our files (the product does not link it); OCIO and
 # OpenEXR are called directly by the image tests too.
 target_link_libraries(test_image_io PRIVATE PkgConfig::OIIO PkgConfig::OCIO PkgConfig::OPENEXR)
+add_subdirectory(chaos)
