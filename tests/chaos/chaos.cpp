@@ -487,8 +487,11 @@ class Chaos {
     std::string outcomes;
     for (const auto& [how, n] : f.outcomes)
       outcomes += (outcomes.empty() ? "" : ", ") + how + " " + std::to_string(n);
-    std::printf("  runs ended: %s (of the deaths by SIGTERM, all %d came while bulbfarm was being loaded)\n",
-                outcomes.c_str(), f.term_before_handler);
+    std::printf("  runs ended: %s\n", outcomes.c_str());
+    if (f.term_before_handler > 0)
+      std::printf(
+          "  (%d SIGTERM(s) came while bulbfarm was still being loaded, before it could handle one)\n",
+          f.term_before_handler);
     std::printf("  %d jobs rendered to the end, each with the clean run's hashes and verified\n", f.cycles);
     std::printf("  cost: %d frame attempts lost and rendered again, %d frames found half-done and redone\n",
                 f.lost_attempts, f.redone);
