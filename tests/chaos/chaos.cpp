@@ -384,8 +384,9 @@ class Chaos {
     const std::vector<std::string> left = leftovers(job_);
     if (killed_by(status, SIGKILL)) {
       figures_.leftovers_after_kill += static_cast<int>(left.size());
-    } else if (!left.empty()) {
-      // A farm that ended by itself (done, or stopped by SIGTERM) had the chance to clean up.
+    } else if (WIFEXITED(status) && !left.empty()) {
+      // A farm that exited (done, or stopped by SIGTERM) swept what killed farms left and cleaned up after
+      // itself. One that a SIGTERM ended while it was being loaded touched nothing, not even the sweep.
       throw Failure("after " + describe(status) + ", left in the job directory: " + joined(left));
     }
     if (finished) {
