@@ -291,7 +291,8 @@ class Chaos {
     ++(resume ? figures_.resumes : figures_.runs);
     std::string line = "round " + std::to_string(round_) + ": " + (resume ? "resume" : "run");
     const auto started = Clock::now();
-    const pid_t farm = test::spawn(farm_command(resume), run_file("out"), run_file("err"));
+    farm_args_ = farm_command(resume);
+    const pid_t farm = test::spawn(farm_args_, run_file("out"), run_file("err"));
     std::optional<int> status;
     int worker_kills = 0;
     Action last = Action::kLetFinish;
@@ -406,10 +407,13 @@ class Chaos {
       const pid_t child = ::waitpid(-1, &status, WNOHANG);
       if (child > 0) {
         ++figures_.outlived_farm;
-        // Unknown: born after the snapshot, a worker replacing one. No arguments: a zombie already, it had
-        // ended before its farm (an ffmpeg that the farm had not yet waited for).
+        // Excused from dying by the signal: a child born after the snapshot (a worker replacing one); one
+        // with no arguments, a zombie already that had ended before its farm (an ffmpeg the farm had not
+        // yet waited for); and those that run bulbfarm's own code, which checks for its parent: a worker,
+        // and a fork not yet exec'd (the farm's own arguments).
         const auto known = children_.find(child);
-        const bool excused = known == children_.end() || known->second.empty() || is_worker(known->second);
+        const bool excused = known == children_.end() || known->second.empty() || is_worker(known->second) ||
+                             known->second == farm_args_;
         if (!WIFSIGNALED(status) && !excused)
           throw Failure("pid " + std::to_string(child) + " (" + joined(known->second) +
                         ") outlived its farm and ended by itself (" + describe(status) + ")");
@@ -509,6 +513,7 @@ class Chaos {
   double clean_seconds_ = 0;
   int frames_ = 0;
   int round_ = 0;
+  std::vector<std::string> farm_args_;                  // the round's farm command
   std::map<pid_t, std::vector<std::string>> children_;  // the farm's, just before it was signalled
   Figures figures_;
 };

@@ -1,4 +1,5 @@
-// Helpers shared by the tests: run a command and capture its output, make scratch directories.
+// Helpers shared by the tests: run a command and capture its output, make scratch directories, start a
+// process in the background and see what it has started.
 #pragma once
 
 #include <sys/types.h>
