@@ -28,6 +28,7 @@
 #include <map>
 #include <optional>
 #include <random>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -131,6 +132,13 @@ std::string joined(const std::vector<std::string>& args) {
 }
 
 bool is_worker(const std::vector<std::string>& args) { return args.size() > 1 && args[1] == "worker"; }
+
+// A process that has ended and waits for its parent to collect its status.
+bool is_zombie(pid_t pid) {
+  const std::string stat = test::read_file("/proc/" + std::to_string(pid) + "/stat");
+  const size_t comm_end = stat.rfind(')');  // "PID (COMM) STATE ...", COMM may hold anything
+  return comm_end != std::string::npos && stat.compare(comm_end, 3, ") Z") == 0;
+}
 
 std::vector<pid_t> workers_of(pid_t farm) {
   std::vector<pid_t> workers;
@@ -340,6 +348,9 @@ class Chaos {
       // SIGTERM must stop the farm promptly; 60 s is a hang, not a slow machine.
       status = wait_for(farm, 60);
       if (!status) fail_stuck(farm, "did not stop within 60 s of " + std::string(kActionNames[int(last)]));
+      ended_before_farm_.clear();
+      for (const auto& [child, args] : children_)
+        if (is_zombie(child)) ended_before_farm_.insert(child);
     }
     const std::string how = describe(*status);
     line += " -> " + how;
@@ -408,12 +419,12 @@ class Chaos {
       if (child > 0) {
         ++figures_.outlived_farm;
         // Excused from dying by the signal: a child born after the snapshot (a worker replacing one); one
-        // with no arguments, a zombie already that had ended before its farm (an ffmpeg the farm had not
-        // yet waited for); and those that run bulbfarm's own code, which checks for its parent: a worker,
-        // and a fork not yet exec'd (the farm's own arguments).
+        // that was a zombie when its farm died, so it had ended before (an ffmpeg that the farm had not yet
+        // waited for); and those that run bulbfarm's own code, which checks for its parent: a worker, and a
+        // fork not yet exec'd (the farm's own arguments).
         const auto known = children_.find(child);
-        const bool excused = known == children_.end() || known->second.empty() || is_worker(known->second) ||
-                             known->second == farm_args_;
+        const bool excused = known == children_.end() || ended_before_farm_.count(child) ||
+                             is_worker(known->second) || known->second == farm_args_;
         if (!WIFSIGNALED(status) && !excused)
           throw Failure("pid " + std::to_string(child) + " (" + joined(known->second) +
                         ") outlived its farm and ended by itself (" + describe(status) + ")");
@@ -515,6 +526,7 @@ class Chaos {
   int round_ = 0;
   std::vector<std::string> farm_args_;                  // the round's farm command
   std::map<pid_t, std::vector<std::string>> children_;  // the farm's, just before it was signalled
+  std::set<pid_t> ended_before_farm_;                   // of those, the zombies when the farm was gone
   Figures figures_;
 };
 
