@@ -17,3 +17,4 @@ endforeach()
 # OpenEXR are called directly by the image tests too.
 target_link_libraries(test_image_io PRIVATE PkgConfig::OIIO PkgConfig::OCIO PkgConfig::OPENEXR)
 target_link_libraries(test_fuzz_render PRIVATE bulbfarm_fuzz_inputs)
+add_subdirectory(chaos)
