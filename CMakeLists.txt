@@ -36,6 +36,7 @@ include(cmake/Dependencies.cmake)
 
 add_subdirectory(renderer)
 add_subdirectory(farm)
+add_subdirectory(compare)
 add_subdirectory(app)
 add_subdirectory(fuzz)
 if(BULBFARM_TESTS)

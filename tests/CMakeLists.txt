@@ -17,3 +17,5 @@ endforeach()
 # OpenEXR are called directly by the image tests too.
 target_link_libraries(test_image_io PRIVATE PkgConfig::OIIO PkgConfig::OCIO PkgConfig::OPENEXR)
 target_link_libraries(test_fuzz_render PRIVATE bulbfarm_fuzz_inputs)
+# The comparison is the one part of the product on OpenImageIO; its tests write their images with it.
+target_link_libraries(test_compare PRIVATE bulbfarm_compare PkgConfig::OIIO)
