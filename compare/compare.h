@@ -40,7 +40,9 @@ const char* verdict_name(Verdict v);  // "pass", "warn", "fail"
 struct ImageStats {
   int width = 0, height = 0;
   double max_error = 0, mean_error = 0, rms_error = 0;
-  double psnr = std::numeric_limits<double>::infinity();  // OIIO's: 20 log10(1 / rms); inf if identical
+  // OIIO's PSNR: 20 log10(peak / rms), the peak being the images' largest value (1 when they are darker:
+  // measured, not documented); inf if identical.
+  double psnr = std::numeric_limits<double>::infinity();
   int max_x = 0, max_y = 0;
   std::string max_channel;
   uint64_t pixels = 0, over_fail = 0, over_warn = 0;  // pixels with some channel over --fail / --warn

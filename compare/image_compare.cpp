@@ -90,17 +90,22 @@ void write_heat_map(const ImageBuf& a, const ImageBuf& b, double max_error, cons
   if (max_error > 0) error = IBA::mul(error, static_cast<float>(1.0 / max_error), {}, 1);
   ImageBuf heat = IBA::color_map(error, 0, "inferno", {}, 1);
   if (heat.has_error()) throw failure("cannot make the heat map " + path + ": " + heat.geterror());
+  // The caption says what the top of the map is worth: without it, heat maps of two frames cannot be
+  // read against each other.
+  char scale[64];
+  std::snprintf(scale, sizeof scale, "  (top of the map: error %.3g)", max_error);
+  const std::string caption = title + scale;
   const int width = heat.spec().width;
-  if (width >= 256 && !title.empty()) {
+  if (width >= 256) {
     const int size = std::clamp(width / 60, 12, 32);
     const float white[3] = {1, 1, 1};
     // No font (a machine without DejaVu) costs the caption only: the file name and description still
     // carry the title.
-    if (!IBA::render_text(heat, size / 2, size + size / 2, title, size, "DejaVuSans", white,
+    if (!IBA::render_text(heat, size / 2, size + size / 2, caption, size, "DejaVuSans", white,
                           IBA::TextAlignX::Left, IBA::TextAlignY::Baseline, 1))
       (void)heat.geterror();
   }
-  heat.specmod().attribute("ImageDescription", title);
+  heat.specmod().attribute("ImageDescription", caption);
   const std::string tmp = temp_path_for(path);
   if (!heat.write(tmp, TypeDesc::UINT8, "png") || std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());

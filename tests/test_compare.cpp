@@ -152,6 +152,8 @@ TEST(CompareImages, KnownChangeGivesItsLargestErrorShareAndPosition) {
   ASSERT_TRUE(in) << OIIO::geterror();
   EXPECT_EQ(in->spec().width, kWidth);
   EXPECT_EQ(in->spec().height, kHeight);
+  EXPECT_EQ(in->spec().get_string_attribute("ImageDescription"),
+            "a.0001.exr  (top of the map: error 0.00977)");
   std::vector<float> heat(size_t(kWidth) * kHeight * in->spec().nchannels);
   ASSERT_TRUE(in->read_image(0, 0, 0, in->spec().nchannels, OIIO::TypeDesc::FLOAT, heat.data()));
   const int n = in->spec().nchannels;
@@ -246,8 +248,11 @@ TEST(CompareCommand, UntouchedFramesPassOnHashesAndTheChangedOneFailsWithItsNumb
   // The text form says the same for people.
   const auto text = test::bulbfarm("compare " + quote(f.job) + " " + quote(f.golden));
   EXPECT_EQ(text.exit_code, 3);
-  EXPECT_NE(text.out.find("small.0002.exr: FAIL: R,G,B,A: max error 0.00976562 at (20, 10) R"),
-            std::string::npos)
+  EXPECT_NE(
+      text.out.find("small.0002.exr: FAIL: R,G,B,A: max error 0.00976562 at (20, 10) R, mean 0.000476837, "
+                    "6.51042% of pixels over --fail 1e-06 (100 of 1536), 6.51042% over --warn 1e-06, "
+                    "PSNR 58.8199 dB\n"),
+      std::string::npos)
       << text.out;
   EXPECT_NE(text.out.find("small.0001.exr: pass (identical pixel hash)"), std::string::npos) << text.out;
 }
