@@ -6,7 +6,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 
 packages=(
   build-essential cmake pkg-config git
-  libopenimageio-dev openimageio-tools  # the tests' independent reader of our EXR/PNG (bulbfarm does not link it)
+  libopenimageio-dev openimageio-tools  # bulbfarm-compare, and the tests' independent reader (bulbfarm does not link it)
   libopencolorio-dev opencolorio-tools
   libopenexr-dev openexr libpng-dev libssl-dev
   libembree-dev libhwy-dev libtbb-dev

@@ -366,6 +366,18 @@ TEST(CompareCommand, JobsAndPngSequencesCompare) {
   EXPECT_NE(jobs.out.find("6 pass (6 with identical hashes)"), std::string::npos) << jobs.out;
 }
 
+// The reason bulbfarm-compare is an executable of its own: the bulbfarm executable, which every render
+// worker runs, must not load OpenImageIO, while the comparison does.
+TEST(CompareCommand, OnlyTheCompareExecutableLoadsOpenImageIO) {
+  const std::string compare_exe = fs::path(BULBFARM_EXE).parent_path().string() + "/bulbfarm-compare";
+  const auto bulbfarm_libs = test::run("ldd " + quote(BULBFARM_EXE));
+  const auto compare_libs = test::run("ldd " + quote(compare_exe));
+  ASSERT_EQ(bulbfarm_libs.exit_code, 0) << bulbfarm_libs.err;
+  ASSERT_EQ(compare_libs.exit_code, 0) << compare_libs.err;
+  EXPECT_EQ(bulbfarm_libs.out.find("libOpenImageIO"), std::string::npos) << bulbfarm_libs.out;
+  EXPECT_NE(compare_libs.out.find("libOpenImageIO"), std::string::npos) << compare_libs.out;
+}
+
 TEST(CompareCommand, BadInputsExit2NamingThem) {
   Fixture f;
   test::TempDir empty;
