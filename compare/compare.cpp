@@ -322,9 +322,9 @@ std::vector<FrameResult> compare_sides(const Side& a, const Side& b, const Optio
 
   // Frames are independent and each is one decode, one hash and maybe one comparison: one thread per
   // frame at a time, every core busy.
-  const int threads = std::clamp<int>(
-      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency()), 1,
-      static_cast<int>(frames.size()));
+  const int wanted =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  const int threads = std::max(1, std::min(wanted, static_cast<int>(frames.size())));
   std::atomic<size_t> next{0};
   auto work = [&] {
     for (size_t i = next++; i < frames.size(); i = next++)
