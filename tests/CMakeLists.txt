@@ -17,6 +17,7 @@ endforeach()
 # OpenEXR are called directly by the image tests too.
 target_link_libraries(test_image_io PRIVATE PkgConfig::OIIO PkgConfig::OCIO PkgConfig::OPENEXR)
 target_link_libraries(test_fuzz_render PRIVATE bulbfarm_fuzz_inputs)
+target_link_libraries(test_proxies PRIVATE bulbfarm_fuzz_inputs)
 add_subdirectory(chaos)
 # The comparison is the one part of the product on OpenImageIO; its tests write their images with it.
 target_link_libraries(test_compare PRIVATE bulbfarm_compare PkgConfig::OIIO)

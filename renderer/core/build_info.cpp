@@ -1,5 +1,7 @@
 #include "renderer/core/build_info.h"
 
+#include <embree3/rtcore_config.h>
+
 namespace bulbfarm {
 
 std::string version() { return BULBFARM_VERSION; }
@@ -12,7 +14,7 @@ std::string build_fingerprint(const std::string& simd_target, const std::string&
   compiler = "gcc-" + std::to_string(__GNUC__) + "." + std::to_string(__GNUC_MINOR__);
 #endif
   return "bulbfarm-" + version() + " commit=" + kGitCommit + " " + compiler +
-         " fp-contract=off simd=" + simd_target + " precision=" + precision;
+         " fp-contract=off simd=" + simd_target + " precision=" + precision + " embree=" RTC_VERSION_STRING;
 }
 
 }  // namespace bulbfarm

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "renderer/scene/limits.h"
@@ -52,6 +53,21 @@ struct BoundSphere {
   double radius;
 };
 
+// One operand of the scene's top-level union: a top-level object, or a child of a top-level union (unions
+// are flattened, which leaves every distance as it was), with its slice of the program and its proxy, a
+// sphere that holds its surface.
+struct KernelRoot {
+  uint32_t begin = 0, end = 0;  // program[begin, end)
+  BoundSphere proxy;
+};
+
+// How rays meet the roots (render.proxies, resolved for the frame by build_kernel_scene).
+//   kOff:    every step evaluates the whole program, inside the union of the bounds.
+//   kBounds: a ray marches only inside the intervals where it crosses roots' proxies and jumps the gaps; a
+//            step evaluates only the roots whose interval holds it; a shading point evaluates the roots
+//            whose proxy holds it, and those nearer than the nearest value found so far.
+enum class KernelProxies : uint8_t { kOff, kBounds };
+
 struct KernelLight {
   bool directional = true;
   double to_light[3] = {0, 1, 0};  // directional: unit vector toward the light
@@ -61,6 +77,7 @@ struct KernelLight {
 };
 
 struct MarchRecord;  // renderer/kernel/march_record.h
+class ProxyBvh;      // renderer/proxies/proxy_bvh.h
 
 struct KernelSettings {
   double eps_per_t = 1e-3;  // epsilon = max(eps_per_t * t, eps_floor): detail x pixel angle
@@ -84,7 +101,11 @@ struct KernelSettings {
 
 struct KernelScene {
   std::vector<KernelNode> program;  // at most kMaxCsgNesting - 1 nodes open at once (see KernelNode)
-  std::vector<BoundSphere> bounds;  // world bounding sphere of each root
+  std::vector<KernelRoot> roots;    // the program's top-level operands, in program order
+  std::vector<BoundSphere> bounds;  // world bounding spheres whose union holds the scene (rays start there)
+  KernelProxies proxies = KernelProxies::kOff;
+  // With proxies in a scene of many roots: which roots a ray can meet (built by render_frame; may be null).
+  std::shared_ptr<const ProxyBvh> bvh;
   std::vector<KernelLight> lights;
   KernelSettings settings;
 };
@@ -118,13 +139,15 @@ struct GBuffer {
 };
 
 struct KernelCounters {
-  uint64_t de_evaluations = 0;  // active lanes per DE call
+  uint64_t de_evaluations = 0;      // active lanes per DE call (a march step, a shading sample)
+  uint64_t object_evaluations = 0;  // active lanes per root evaluated (with proxies off, all of them)
   uint64_t de_iterations = 0;
   uint64_t primary_de_iterations = 0;
   uint64_t lane_slots = 0;        // lanes per DE call, active or not
   uint64_t primary_march_ns = 0;  // thread time inside the primary-ray march, summed over threads
   void add(const KernelCounters& o) {
     de_evaluations += o.de_evaluations;
+    object_evaluations += o.object_evaluations;
     de_iterations += o.de_iterations;
     primary_de_iterations += o.primary_de_iterations;
     lane_slots += o.lane_slots;

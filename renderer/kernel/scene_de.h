@@ -8,6 +8,7 @@
 #define BULBFARM_KERNEL_SCENE_DE_H_
 #endif
 
+#include <limits>
 #include <variant>
 
 #include "renderer/kernel/kernel_scene.h"
@@ -86,29 +87,51 @@ HWY_INLINE void csg_fold(DeSample<F>& acc, const DeSample<F>& b, const KernelNod
   }
 }
 
+// The value "nothing here": an operand that a union of operands ignores.
 template <class F>
-HWY_INLINE DeSample<F> scene_de(const KernelScene& scene, const Vec3<F>& p) {
+HWY_INLINE DeSample<F> nothing() {
   using T = Elem<F>;
-  // [0]: the union of the roots so far; [i]: the running value of the i-th open CSG node. Sized by the
-  // nesting limit, which build_kernel_scene enforces; the program is never empty, so [0] is always set.
+  const F zero(T(0));
+  return {F(std::numeric_limits<T>::infinity()), zero, zero, zero};
+}
+
+// Runs the program slice [begin, end), the union of its top-level operands. iterations: the sum over
+// every leaf evaluated.
+template <class F>
+HWY_INLINE DeSample<F> program_de(const KernelNode* begin, const KernelNode* end, const Vec3<F>& p) {
+  using T = Elem<F>;
+  // [0]: the union of the top-level operands so far; [i]: the running value of the i-th open CSG node.
+  // Sized by the nesting limit, which build_kernel_scene enforces. A slice's first operand may join [0]
+  // by union (a root other than the scene's first), so [0] starts as nothing.
   DeSample<F> open[kMaxCsgNesting];
+  open[0] = nothing<F>();
   int top = 0;
   F iterations(T(0));
-  for (const KernelNode& node : scene.program) {
-    if (node.kind == KernelNode::kShape) {
-      const DeSample<F> s = de_leaf(node, p);
+  for (const KernelNode* node = begin; node != end; ++node) {
+    if (node->kind == KernelNode::kShape) {
+      const DeSample<F> s = de_leaf(*node, p);
       iterations = iterations + s.iterations;
-      csg_fold(open[top], s, node);
-    } else if (node.kind == KernelNode::kOpen) {
+      csg_fold(open[top], s, *node);
+    } else if (node->kind == KernelNode::kOpen) {
       ++top;
     } else {
       --top;
-      csg_fold(open[top], open[top + 1], node);
+      csg_fold(open[top], open[top + 1], *node);
     }
   }
   DeSample<F> result = open[0];
   result.iterations = iterations;
   return result;
+}
+
+template <class F>
+HWY_INLINE DeSample<F> scene_de(const KernelScene& scene, const Vec3<F>& p) {
+  return program_de(scene.program.data(), scene.program.data() + scene.program.size(), p);
+}
+
+template <class F>
+HWY_INLINE DeSample<F> root_de(const KernelScene& scene, const KernelRoot& root, const Vec3<F>& p) {
+  return program_de(scene.program.data() + root.begin, scene.program.data() + root.end, p);
 }
 
 }  // namespace bulbfarm::HWY_NAMESPACE

@@ -9,11 +9,13 @@
 #define BULBFARM_KERNEL_TRACE_H_
 #endif
 
+#include <algorithm>
 #include <chrono>
 
 #include "renderer/kernel/kernel_scene.h"
 #include "renderer/kernel/march_record.h"
 #include "renderer/kernel/scene_de.h"
+#include "renderer/proxies/proxy_bvh.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace bulbfarm::HWY_NAMESPACE {
@@ -45,12 +47,15 @@ struct Tracer {
   HWY_INLINE DeSample<F> de_inline(const Vec3<F>& p, M active) {
     const DeSample<F> s = scene_de(scene, p);
     counters.de_evaluations += count_true(active);
+    counters.object_evaluations += count_true(active) * scene.roots.size();
     counters.lane_slots += kLanes;
     last_iterations = select(active, s.iterations, k(0));
     iterations_pending = iterations_pending + last_iterations;
     return s;
   }
-  HWY_NOINLINE DeSample<F> de(const Vec3<F>& p, M active) { return de_inline(p, active); }
+  HWY_NOINLINE DeSample<F> de(const Vec3<F>& p, M active) {
+    return scene.proxies == KernelProxies::kOff ? de_inline(p, active) : de_near(p, active);
+  }
   static HWY_INLINE uint64_t lane_sum(F v) {  // of integer-valued lanes
     T lanes[kLanes];
     LaneTraits<F>::store(v, lanes);
@@ -67,24 +72,126 @@ struct Tracer {
   F iterations_pending = k(0);
   F last_iterations = k(0);
 
-  // [t_enter, t_exit] of the ray against the union of the roots' bounding spheres; empty where missed.
+  // Where the ray meets the sphere b: [t0, t1], clipped to t >= 0, in the lanes of `useful`.
+  HWY_INLINE void sphere_interval(const BoundSphere& b, const Vec3<F>& o, const Vec3<F>& d, F* t0, F* t1,
+                                  M* useful) const {
+    const Vec3<F> oc = o - Vec3<F>(k(b.center[0]), k(b.center[1]), k(b.center[2]));
+    const F half_b = dot(oc, d);
+    const F c = dot(oc, oc) - k(b.radius * b.radius);
+    const F disc = half_b * half_b - c;
+    const M hit = disc >= k(0);
+    const F root = sqrt(max(disc, k(0)));
+    *t0 = max(-half_b - root, k(0));
+    *t1 = -half_b + root;
+    *useful = hit & (*t1 > k(0));
+  }
+
+  // [t_enter, t_exit] of the ray against the union of the scene's bounds; empty where missed.
   HWY_INLINE void interval(const Vec3<F>& o, const Vec3<F>& d, F* t_enter, F* t_exit) const {
     F enter = k(1e30), exit = k(-1e30);
     for (const BoundSphere& b : scene.bounds) {
-      const Vec3<F> oc = o - Vec3<F>(k(b.center[0]), k(b.center[1]), k(b.center[2]));
-      const F half_b = dot(oc, d);
-      const F c = dot(oc, oc) - k(b.radius * b.radius);
-      const F disc = half_b * half_b - c;
-      const M hit = disc >= k(0);
-      const F root = sqrt(max(disc, k(0)));
-      const F t0 = max(-half_b - root, k(0));
-      const F t1 = -half_b + root;
-      const M useful = hit & (t1 > k(0));
+      F t0, t1;
+      M useful;
+      sphere_interval(b, o, d, &t0, &t1, &useful);
       enter = select(useful, min(enter, t0), enter);
       exit = select(useful, max(exit, t1), exit);
     }
     *t_enter = enter;
     *t_exit = min(exit, k(scene.settings.max_distance));
+  }
+
+  // ---- Proxies (KernelProxies::kBounds) ----
+  // A root that some lane of a packet's rays meets, with each lane's interval on it (empty, enter > exit,
+  // where the lane misses it). A packet's candidates are a slice of `candidates`, in root order.
+  struct Candidate {
+    uint32_t root;
+    T enter[kLanes], exit[kLanes];
+  };
+  std::vector<Candidate> candidates;
+
+  // Appends the candidates of the rays (o, d) in the lanes of `active`; [t_enter, t_exit]: from the first
+  // entry to the last exit of each lane, as interval() gives for the union. With a BVH only the roots it
+  // returns are tested, in root order as without it; each test is exact, so the result is the same.
+  HWY_INLINE void gather(const Vec3<F>& o, const Vec3<F>& d, M active, F* t_enter, F* t_exit) {
+    F enter = k(1e30), exit = k(-1e30);
+    const auto consider = [&](size_t j) HWY_ATTR {
+      F t0, t1;
+      M useful;
+      sphere_interval(scene.roots[j].proxy, o, d, &t0, &t1, &useful);
+      useful = useful & active;
+      if (!any(useful)) return;
+      Candidate& c = candidates.emplace_back();
+      c.root = static_cast<uint32_t>(j);
+      LaneTraits<F>::store(select(useful, t0, k(1e30)), c.enter);
+      LaneTraits<F>::store(select(useful, t1, k(-1e30)), c.exit);
+      enter = select(useful, min(enter, t0), enter);
+      exit = select(useful, max(exit, t1), exit);
+    };
+    if (scene.bvh) {
+      query_bvh(o, d, active);
+      for (const uint32_t j : met) consider(j);
+    } else {
+      for (size_t j = 0; j < scene.roots.size(); ++j) consider(j);
+    }
+    *t_enter = enter;
+    *t_exit = min(exit, k(scene.settings.max_distance));
+  }
+
+  // The roots whose boxes the BVH says some lane's ray crosses, sorted and unique, in `met`.
+  std::vector<uint32_t> met;
+  HWY_NOINLINE void query_bvh(const Vec3<F>& o, const Vec3<F>& d, M active) {
+    T v[7][kLanes];
+    LaneTraits<F>::store(o.x, v[0]);
+    LaneTraits<F>::store(o.y, v[1]);
+    LaneTraits<F>::store(o.z, v[2]);
+    LaneTraits<F>::store(d.x, v[3]);
+    LaneTraits<F>::store(d.y, v[4]);
+    LaneTraits<F>::store(d.z, v[5]);
+    LaneTraits<F>::store(ones_where<F>(active), v[6]);
+    met.clear();
+    const float t_max = static_cast<float>(scene.settings.max_distance);
+    for (size_t i = 0; i < kLanes; ++i) {
+      if (!(v[6][i] > T(0))) continue;
+      const float origin[3] = {static_cast<float>(v[0][i]), static_cast<float>(v[1][i]),
+                               static_cast<float>(v[2][i])};
+      const float dir[3] = {static_cast<float>(v[3][i]), static_cast<float>(v[4][i]),
+                            static_cast<float>(v[5][i])};
+      scene.bvh->query(origin, dir, t_max, &met);
+    }
+    std::sort(met.begin(), met.end());
+    met.erase(std::unique(met.begin(), met.end()), met.end());
+  }
+
+  // Folds root j's value into `acc` in the lanes of `in` (a union: the nearer wins, the earlier on a tie).
+  HWY_INLINE void fold_root(DeSample<F>& acc, F& iterations, size_t j, const Vec3<F>& p, M in) {
+    DeSample<F> s = root_de(scene, scene.roots[j], p);
+    counters.object_evaluations += count_true(in);
+    s.d = select(in, s.d, k(std::numeric_limits<double>::infinity()));
+    iterations = iterations + select(in, s.iterations, k(0));
+    acc = csg_union(acc, s);
+  }
+
+  // The scene DE at shading points (normals, refinement, AO, soft shadows): the union of the roots whose
+  // proxy holds the point, then of those whose proxy is nearer than that value. A root left out is
+  // farther than the value returned, so this is the scene's DE, not an approximation of it.
+  HWY_INLINE DeSample<F> de_near(const Vec3<F>& p, M active) {
+    DeSample<F> acc = nothing<F>();
+    F iterations = k(0);
+    const size_t n = scene.roots.size();
+    for (int pass = 0; pass < 2; ++pass) {
+      for (size_t j = 0; j < n; ++j) {
+        const BoundSphere& b = scene.roots[j].proxy;
+        const F gap = length(p - Vec3<F>(k(b.center[0]), k(b.center[1]), k(b.center[2]))) - k(b.radius);
+        const M in = active & (pass == 0 ? gap <= k(0) : (gap > k(0)) & (gap < acc.d));
+        if (any(in)) fold_root(acc, iterations, j, p, in);
+      }
+    }
+    acc.iterations = iterations;
+    counters.de_evaluations += count_true(active);
+    counters.lane_slots += kLanes;
+    last_iterations = select(active, iterations, k(0));
+    iterations_pending = iterations_pending + last_iterations;
+    return acc;
   }
 
   struct March {
@@ -104,6 +211,7 @@ struct Tracer {
     March r;
     M done;
     F omega, prev_radius, step;
+    size_t first_candidate = 0, end_candidate = 0;  // with proxies: this packet's slice of `candidates`
 
     // Declared (not compiler-generated) so that the Vec3 constructors run inside this target's attributes.
     HWY_INLINE Marcher() : Marcher(Vec3<F>(), Vec3<F>(), k(0), k(0), k(0) > k(0), k(0), 1) {}
@@ -120,8 +228,63 @@ struct Tracer {
           step(k(0)) {}
   };
 
-  // One DE step of every lane of m that is still marching.
+  // One step of every lane of m that is still marching.
   HWY_INLINE void march_step(Marcher& m) {
+    if (scene.proxies == KernelProxies::kOff)
+      march_step_whole(m);
+    else
+      march_step_proxied(m);
+  }
+
+  // With proxies: a lane between intervals first moves to the next entry (or is done if none is left);
+  // then the roots whose interval holds t are evaluated, and the step goes no farther than the next entry,
+  // so that no root's surface is passed before its value counts. Over-relaxation is not used here
+  // (build_kernel_scene turns proxies off for it).
+  HWY_INLINE void march_step_proxied(Marcher& m) {
+    March& r = m.r;
+    const Candidate* const first = candidates.data() + m.first_candidate;
+    const Candidate* const end = candidates.data() + m.end_candidate;
+    F next = k(1e30);
+    M inside = k(0) > k(0);
+    for (const Candidate* c = first; c != end; ++c) {
+      const F e = LaneTraits<F>::load(c->enter), x = LaneTraits<F>::load(c->exit);
+      inside = inside | ((e <= r.t) & (r.t <= x));
+      next = select(e > r.t, min(next, e), next);
+    }
+    const M gap = !m.done & !inside;
+    r.t = select(gap, next, r.t);
+    m.done = m.done | (gap & (r.t > m.t_exit));
+    const M live = !m.done;
+    if (!any(live)) return;
+
+    const Vec3<F> p = along(m.o, m.d, r.t);
+    DeSample<F> acc = nothing<F>();
+    F iterations = k(0);
+    next = k(1e30);
+    for (const Candidate* c = first; c != end; ++c) {
+      const F e = LaneTraits<F>::load(c->enter), x = LaneTraits<F>::load(c->exit);
+      const M in = live & (e <= r.t) & (r.t <= x);
+      next = select(e > r.t, min(next, e), next);
+      if (any(in)) fold_root(acc, iterations, c->root, p, in);
+    }
+    acc.iterations = iterations;
+    counters.de_evaluations += count_true(live);
+    counters.lane_slots += kLanes;
+    last_iterations = iterations;
+    iterations_pending = iterations_pending + iterations;
+    r.steps = r.steps + ones_where<F>(live);
+    r.iterations = r.iterations + iterations;
+    const F eps = select(m.fixed_eps > k(0), m.fixed_eps, epsilon(r.t));
+    const M now_hit = live & (acc.d < eps);
+    r.hit = r.hit | now_hit;
+    r.last = select(now_hit, acc, r.last);
+    m.done = m.done | now_hit;
+    r.t = select(m.done, r.t, min(r.t + acc.d, next));
+    m.done = m.done | (r.t > m.t_exit);
+  }
+
+  // One DE step of the whole scene, for every lane of m that is still marching.
+  HWY_INLINE void march_step_whole(Marcher& m) {
     March& r = m.r;
     const M live = !m.done;
     const DeSample<F> s = de_inline(along(m.o, m.d, r.t), live);
@@ -155,10 +318,21 @@ struct Tracer {
   // (Keinert et al. 2014) when relaxation > 1: a step of omega*d is taken and, if the unbounding spheres of
   // two steps do not overlap, taken back and replaced by a plain step. fixed_eps > 0 uses that epsilon
   // everywhere (shadow rays).
+  // With proxies, the rays meet only the roots' proxies inside [t_enter, t_exit].
   HWY_NOINLINE March march(const Vec3<F>& o, const Vec3<F>& d, F t_enter, F t_exit, M active, int max_steps,
                            F fixed_eps) {
+    const size_t mark = candidates.size();
+    if (scene.proxies != KernelProxies::kOff) {
+      F first_entry, last_exit;
+      gather(o, d, active, &first_entry, &last_exit);
+      t_enter = max(t_enter, first_entry);
+      t_exit = min(t_exit, last_exit);
+    }
     Marcher m(o, d, t_enter, t_exit, active, fixed_eps, scene.settings.relaxation);
+    m.first_candidate = mark;
+    m.end_candidate = candidates.size();
     for (int i = 0; i < max_steps && !all(m.done); ++i) march_step(m);
+    candidates.resize(mark);
     return m.r;
   }
   // march() for n packets at once, stepped in turn; each gets exactly what march() alone would give.
@@ -198,7 +372,7 @@ struct Tracer {
 
   // The primary march of the packet of rays from `first` (at most kLanes; missing lanes repeat the last ray
   // and are inactive), not yet stepped: its rays and their interval against the scene's bounds.
-  HWY_INLINE Marcher load_packet(const RayBatch<T>& rays, size_t first) const {
+  HWY_INLINE Marcher load_packet(const RayBatch<T>& rays, size_t first) {
     T buf[6][kLanes];
     T active_f[kLanes];
     for (size_t i = 0; i < kLanes; ++i) {
@@ -213,10 +387,17 @@ struct Tracer {
     }
     const Vec3<F> o(LaneTraits<F>::load(buf[0]), LaneTraits<F>::load(buf[1]), LaneTraits<F>::load(buf[2]));
     const Vec3<F> d(LaneTraits<F>::load(buf[3]), LaneTraits<F>::load(buf[4]), LaneTraits<F>::load(buf[5]));
+    const M active = LaneTraits<F>::load(active_f) > k(0);
     F t_enter, t_exit;
-    interval(o, d, &t_enter, &t_exit);
-    return Marcher(o, d, t_enter, t_exit, LaneTraits<F>::load(active_f) > k(0), k(-1),
-                   scene.settings.relaxation);
+    const size_t mark = candidates.size();
+    if (scene.proxies == KernelProxies::kOff)
+      interval(o, d, &t_enter, &t_exit);
+    else
+      gather(o, d, active, &t_enter, &t_exit);
+    Marcher m(o, d, t_enter, t_exit, active, k(-1), scene.settings.relaxation);
+    m.first_candidate = mark;
+    m.end_candidate = candidates.size();
+    return m;
   }
 
   // How many packets march together (see Marcher). On the AVX-512 machine, primary march of the still,
@@ -227,6 +408,7 @@ struct Tracer {
   HWY_NOINLINE void trace_packets(const RayBatch<T>& rays, size_t first, GBuffer<T>& g) {
     const KernelSettings& set = scene.settings;
     Marcher m[kInFlight];
+    candidates.clear();
     int n = 0;
     for (; n < kInFlight && first + n * kLanes < rays.count; ++n)
       m[n] = load_packet(rays, first + n * kLanes);

@@ -15,6 +15,7 @@
 #include <tbb/task_arena.h>
 
 #include "renderer/core/error.h"
+#include "renderer/proxies/proxy_bvh.h"
 #include "renderer/render/kernels.h"
 
 namespace bulbfarm {
@@ -184,6 +185,26 @@ struct SceneBuilder {
     }
     return enclosing(child_bounds);
   }
+
+  // Emits a top-level object as roots (KernelRoot): the object itself, or each child of a union, whose
+  // distances are the same either way. Returns its world bound, as emit does.
+  BoundSphere emit_root(const Object& obj, const Similarity& parent, int depth) {
+    const auto* csg = std::get_if<Csg>(&obj.node);
+    if (csg && csg->op == CsgOp::kUnion) {
+      if (depth >= kMaxCsgNesting)
+        throw failure("the scene nests objects deeper than " + std::to_string(kMaxCsgNesting) + " levels");
+      const Similarity world = parent.then(to_similarity(obj.transform));
+      std::vector<BoundSphere> child_bounds;
+      for (const Object& child : csg->children) child_bounds.push_back(emit_root(child, world, depth + 1));
+      return enclosing(child_bounds);
+    }
+    KernelRoot root;
+    root.begin = static_cast<uint32_t>(ks.program.size());
+    root.proxy = emit(obj, parent, depth, ks.program.empty() ? KernelNode::kFirst : KernelNode::kUnion, 0);
+    root.end = static_cast<uint32_t>(ks.program.size());
+    ks.roots.push_back(root);
+    return root.proxy;
+  }
 };
 
 // The camera's axes: forward into the view, right, and up (orthonormal).
@@ -230,6 +251,21 @@ double measure_view_distance(const KernelScene& ks, const Vec3d& eye) {
   return std::max(std::abs(d), ks.settings.eps_floor);
 }
 
+// render.proxies for a scene of `roots` roots. auto: proxies pay where a step would otherwise evaluate
+// several roots; a single root's proxy is the bound every ray already starts from. Over-relaxation takes
+// steps the proxies' entries would have to cut, so it keeps them off.
+KernelProxies resolve_proxies(const RenderSettings& rs, size_t roots) {
+  switch (rs.proxies) {
+    case Proxies::kOff:
+      return KernelProxies::kOff;
+    case Proxies::kBounds:
+      return KernelProxies::kBounds;
+    case Proxies::kAuto:
+      break;
+  }
+  return roots >= 2 && rs.relaxation == 1 ? KernelProxies::kBounds : KernelProxies::kOff;
+}
+
 }  // namespace
 
 KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>* materials) {
@@ -237,9 +273,7 @@ KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>*
   KernelScene ks_out;
   std::vector<const Material*> local;
   SceneBuilder builder{ks_out, materials ? *materials : local};
-  for (size_t i = 0; i < scene.objects.size(); ++i)
-    ks_out.bounds.push_back(
-        builder.emit(scene.objects[i], Similarity{}, 0, i == 0 ? KernelNode::kFirst : KernelNode::kUnion, 0));
+  for (const Object& obj : scene.objects) ks_out.bounds.push_back(builder.emit_root(obj, Similarity{}, 0));
   const double pixel_angle = pixel_angle_of(scene);
   const RenderSettings& rs = scene.render;
   KernelSettings& ks = ks_out.settings;
@@ -262,6 +296,25 @@ KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>*
     const ResolvedLength reach = resolve(*rs.shadow_reach, view, pixel_angle);
     ks.shadow_world = reach.world;
     ks.shadow_per_t = reach.per_t;
+  }
+  ks_out.proxies = resolve_proxies(rs, ks_out.roots.size());
+  if (ks_out.proxies != KernelProxies::kOff) {
+    // A ray hits where the DE is below epsilon, which reaches past a surface by epsilon times how much the
+    // DE underestimates there (up to 3x seen outside a Mandelbox's corners): each proxy grows by
+    // kHaloEpsilons times the largest epsilon a primary ray can have inside it,
+    // R' = R + h (eps_per_t (distance + R') + floor), and never by more than that at max_distance, where
+    // every march ends.
+    constexpr double kHaloEpsilons = 4;
+    const double e = kHaloEpsilons * ks.eps_per_t, floor = kHaloEpsilons * ks.eps_floor;
+    for (KernelRoot& root : ks_out.roots) {
+      BoundSphere& b = root.proxy;
+      const Vec3d centre{b.center[0], b.center[1], b.center[2]};
+      const double at_the_end = b.radius + e * ks.max_distance + floor;
+      const double distance = norm(sub(centre, scene.camera.position));
+      b.radius = e < 1 ? std::min(at_the_end, (b.radius + e * distance + floor) / (1 - e)) : at_the_end;
+    }
+    ks_out.bounds.clear();  // rays start at the first proxy they meet
+    for (const KernelRoot& root : ks_out.roots) ks_out.bounds.push_back(root.proxy);
   }
   const CameraBasis camera = camera_basis(scene.camera);
   for (const Light& l : scene.lights) {
@@ -581,7 +634,15 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
     throw failure("recording the primary march needs one render thread (asked for " +
                   std::to_string(threads) + ")");
   tbb::task_arena arena(threads);
+  double proxy_build_seconds = 0;
   arena.execute([&] {
+    // Built in the arena, so that Embree's (TBB) threads are the render's.
+    if (f.kernel.proxies != KernelProxies::kOff && f.kernel.roots.size() >= options.proxy_bvh_min_roots) {
+      const auto build_start = std::chrono::steady_clock::now();
+      f.kernel.bvh = std::make_shared<const ProxyBvh>(f.kernel.roots);
+      proxy_build_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start).count();
+    }
     tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const tbb::blocked_range<int>& range) {
       KernelCounters local;
       for (int tile = range.begin(); tile != range.end(); ++tile) {
@@ -601,6 +662,7 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
   if (stats) {
     stats->rays = static_cast<uint64_t>(w) * h * scene.output.samples;
     stats->de_evaluations = total.de_evaluations;
+    stats->object_evaluations = total.object_evaluations;
     stats->de_iterations = total.de_iterations;
     stats->primary_de_iterations = total.primary_de_iterations;
     stats->lane_slots = total.lane_slots;
@@ -608,6 +670,10 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
     stats->simd_target = kernel.name;
     stats->precision = f.use_double ? "double" : "float";
     stats->view_distance = f.kernel.settings.view_distance;
+    stats->proxies = f.kernel.proxies == KernelProxies::kOff ? "off" : "bounds";
+    stats->proxy_roots = f.kernel.proxies == KernelProxies::kOff ? 0 : f.kernel.roots.size();
+    stats->proxy_bvh = f.kernel.bvh != nullptr;
+    stats->proxy_build_seconds = proxy_build_seconds;
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return film;

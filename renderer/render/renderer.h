@@ -31,11 +31,16 @@ struct RenderOptions {
   // If set, receives the points of the primary march's DE calls (see MarchRecord), for the benchmark's
   // replay of them through the DE alone. Needs threads == 1.
   MarchRecord* record_primary_march = nullptr;
+  // With proxies, scenes of at least this many roots get Embree's BVH over them (proxies/proxy_bvh.h);
+  // below it a packet tests every root, which is cheaper than a query per ray. Never affects pixels: tests
+  // and the benchmark move it to compare the two ways.
+  size_t proxy_bvh_min_roots = 64;
 };
 
 struct RenderStats {
   uint64_t rays = 0;                   // primary samples traced
   uint64_t de_evaluations = 0;         // calls of the scene distance estimator, all ray kinds, per lane
+  uint64_t object_evaluations = 0;     // roots evaluated by those calls, per lane (all of them, proxies off)
   uint64_t de_iterations = 0;          // fractal iterations inside those calls, per lane
   uint64_t primary_de_iterations = 0;  // of which spent marching primary rays
   uint64_t lane_slots = 0;  // lanes offered to SIMD DE calls (active or not): utilisation = evals / slots
@@ -44,6 +49,10 @@ struct RenderStats {
   std::string simd_target;   // what actually ran: "scalar", "AVX2", ...
   std::string precision;     // "float" or "double"
   double view_distance = 0;  // what relative lengths multiplied (scene.h: Length)
+  std::string proxies;       // what render.proxies resolved to: "off" or "bounds"
+  size_t proxy_roots = 0;    // roots with a proxy (0: proxies off)
+  bool proxy_bvh = false;    // whether rays found their roots through Embree's BVH
+  double proxy_build_seconds = 0;
 };
 
 // Throws Error(kBadInput) for an unknown --simd name or one this CPU cannot run.

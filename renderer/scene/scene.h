@@ -121,6 +121,10 @@ struct Fog {
 
 enum class Precision { kAuto, kFloat, kDouble };
 
+// render.proxies: how rays meet the objects (kernel_scene.h: KernelProxies). kAuto decides from the scene
+// alone, never from timing, so that a frame stays a pure function of its input.
+enum class Proxies { kAuto, kOff, kBounds };
+
 struct RenderSettings {
   double detail = 1.0;           // epsilon = detail * t * pixel angle (in pixel footprints)
   double epsilon_floor = 1e-12;  // epsilon never goes below this
@@ -137,6 +141,7 @@ struct RenderSettings {
   // How far shadow rays look for occluders; unset: to the edge of the scene's bounds.
   std::optional<Length> shadow_reach;
   Precision precision = Precision::kAuto;
+  Proxies proxies = Proxies::kAuto;
 };
 
 struct Scene {

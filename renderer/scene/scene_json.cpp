@@ -360,6 +360,13 @@ RenderSettings parse_render(JsonReader& top) {
   s.precision = precision == "float"    ? Precision::kFloat
                 : precision == "double" ? Precision::kDouble
                                         : Precision::kAuto;
+  const std::string proxies = r->choice("proxies", "auto", {"auto", "off", "bounds"});
+  s.proxies = proxies == "off" ? Proxies::kOff : proxies == "bounds" ? Proxies::kBounds : Proxies::kAuto;
+  if (s.proxies == Proxies::kBounds && s.relaxation > 1)
+    throw r->error(
+        "proxies",
+        "proxies \"bounds\" cannot be used with over-relaxation (relaxation " + num(s.relaxation) + ")",
+        "set render.relaxation to 1, or render.proxies to \"auto\" or \"off\"");
   r->finish();
   return s;
 }
@@ -548,6 +555,10 @@ std::string describe_scene(const Scene& scene) {
       << length_text(r.max_distance) << ", refine_steps " << r.refine_steps << ", relaxation "
       << num(r.relaxation) << ", shadow_steps " << r.shadow_steps << ", shadow_reach "
       << (r.shadow_reach ? length_text(*r.shadow_reach) : "the scene's bounds") << ", precision " << precision
+      << ", proxies "
+      << (r.proxies == Proxies::kOff      ? "off"
+          : r.proxies == Proxies::kBounds ? "bounds"
+                                          : "auto")
       << "\n";
   out << "ambient occlusion: ";
   if (r.ao_samples == 0)

@@ -1,0 +1,128 @@
+#include "renderer/proxies/proxy_bvh.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+
+#include "renderer/core/error.h"
+
+namespace bulbfarm {
+namespace {
+
+// The one Embree device of the process. Its error callback keeps the first error of a call; the code that
+// made the call turns it into bulbfarm's Error (throwing through Embree's C frames would be undefined).
+struct Device {
+  RTCDevice device = nullptr;
+  std::mutex mutex;
+  std::string error;
+};
+
+void on_error(void* user, RTCError code, const char* message) {
+  auto* d = static_cast<Device*>(user);
+  std::lock_guard lock(d->mutex);
+  if (d->error.empty())
+    d->error = "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : "");
+}
+
+Device& device() {
+  static Device d;
+  static std::once_flag once;
+  std::call_once(once, [] {
+    d.device = rtcNewDevice("verbose=0");
+    if (!d.device)
+      throw failure("Embree could not create a device (error " +
+                    std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
+    rtcSetDeviceErrorFunction(d.device, on_error, &d);
+  });
+  return d;
+}
+
+// Throws the error the callback kept, if any, naming what was being done.
+void check(Device& d, const char* what) {
+  std::lock_guard lock(d.mutex);
+  if (d.error.empty()) return;
+  std::string message = std::move(d.error);
+  d.error.clear();
+  throw failure(std::string(what) + ": " + message);
+}
+
+// A root's box: its sphere's, enlarged by a relative 1e-4 and an absolute margin, so that Embree's float
+// traversal visits every root the kernel's own test would say the ray meets.
+void bounds_of(const struct RTCBoundsFunctionArguments* args) {
+  const auto& roots = *static_cast<const std::vector<KernelRoot>*>(args->geometryUserPtr);
+  const BoundSphere& b = roots[args->primID].proxy;
+  const double centre_size = std::max({std::abs(b.center[0]), std::abs(b.center[1]), std::abs(b.center[2])});
+  const double r = b.radius * (1 + 1e-4) + 1e-6 * (centre_size + b.radius);
+  RTCBounds* out = args->bounds_o;
+  out->lower_x = static_cast<float>(b.center[0] - r);
+  out->lower_y = static_cast<float>(b.center[1] - r);
+  out->lower_z = static_cast<float>(b.center[2] - r);
+  out->upper_x = static_cast<float>(b.center[0] + r);
+  out->upper_y = static_cast<float>(b.center[1] + r);
+  out->upper_z = static_cast<float>(b.center[2] + r);
+}
+
+// The query's context: Embree's, then where the roots met go.
+struct Collect {
+  RTCIntersectContext context;
+  std::vector<uint32_t>* out;
+};
+
+// Records the root and reports no hit, so that traversal goes on to every box the ray crosses.
+void collect(const struct RTCIntersectFunctionNArguments* args) {
+  if (args->valid[0] == 0) return;
+  reinterpret_cast<Collect*>(args->context)->out->push_back(args->primID);
+}
+
+}  // namespace
+
+struct ProxyBvh::Impl {
+  std::vector<KernelRoot> roots;  // the bounds callback's data, alive as long as the scene
+  RTCScene scene = nullptr;
+};
+
+ProxyBvh::ProxyBvh(const std::vector<KernelRoot>& roots) : impl_(std::make_unique<Impl>()) {
+  Device& d = device();
+  impl_->roots = roots;
+  impl_->scene = rtcNewScene(d.device);
+  RTCGeometry geometry = rtcNewGeometry(d.device, RTC_GEOMETRY_TYPE_USER);
+  rtcSetGeometryUserPrimitiveCount(geometry, static_cast<unsigned>(roots.size()));
+  rtcSetGeometryUserData(geometry, &impl_->roots);
+  rtcSetGeometryBoundsFunction(geometry, bounds_of, &impl_->roots);
+  rtcSetGeometryIntersectFunction(geometry, collect);
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(impl_->scene, geometry);
+  rtcReleaseGeometry(geometry);
+  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+  rtcCommitScene(impl_->scene);
+  check(d, "building the proxies' BVH");
+}
+
+ProxyBvh::~ProxyBvh() {
+  if (impl_->scene) rtcReleaseScene(impl_->scene);
+}
+
+void ProxyBvh::query(const float origin[3], const float dir[3], float t_max,
+                     std::vector<uint32_t>* out) const {
+  Collect c;
+  rtcInitIntersectContext(&c.context);
+  c.out = out;
+  RTCRayHit rh{};
+  rh.ray.org_x = origin[0];
+  rh.ray.org_y = origin[1];
+  rh.ray.org_z = origin[2];
+  rh.ray.dir_x = dir[0];
+  rh.ray.dir_y = dir[1];
+  rh.ray.dir_z = dir[2];
+  rh.ray.tnear = 0;
+  rh.ray.tfar = t_max;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene, &c.context, &rh);
+}
+
+std::string embree_version() { return "Embree " RTC_VERSION_STRING; }
+
+}  // namespace bulbfarm

@@ -1,0 +1,36 @@
+// Embree's BVH over the roots' proxies (kernel_scene.h: KernelRoot): which roots a ray can meet, so that
+// in a scene of many roots a packet tests only those, not all of them. A query returns a superset of the
+// roots whose proxy sphere the ray meets (each root's box, a little enlarged, holds its sphere); the kernel
+// then tests each exactly. So pixels do not depend on the BVH, on its build, or on whether it is used.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "renderer/kernel/kernel_scene.h"
+
+namespace bulbfarm {
+
+class ProxyBvh {
+ public:
+  // Builds the BVH (Embree's threads are the caller's TBB arena's). Throws Error on an Embree error.
+  explicit ProxyBvh(const std::vector<KernelRoot>& roots);
+  ~ProxyBvh();
+  ProxyBvh(const ProxyBvh&) = delete;
+  ProxyBvh& operator=(const ProxyBvh&) = delete;
+
+  // Appends to `out` every root whose box the ray from `origin` along the unit vector `dir` crosses in
+  // [0, t_max]. Thread-safe.
+  void query(const float origin[3], const float dir[3], float t_max, std::vector<uint32_t>* out) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// "Embree 3.13.5", for the build fingerprint.
+std::string embree_version();
+
+}  // namespace bulbfarm

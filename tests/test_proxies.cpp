@@ -1,0 +1,266 @@
+// Proxies (render.proxies): conservative (no surface outside a proxy; coverage the same as without them but
+// at silhouettes), a frame still a pure function of its input (threads, SIMD paths, the BVH or not), and
+// scenes of many objects.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "fuzz/random_scene.h"
+#include "renderer/image/image_io.h"
+#include "renderer/render/kernels.h"
+#include "renderer/render/renderer.h"
+#include "renderer/scene/timeline.h"
+#include "tests/support/test_support.h"
+
+namespace bulbfarm {
+namespace {
+
+using test::bulbfarm;
+using test::CommandResult;
+using test::quote;
+using test::TempDir;
+using test::write_file;
+
+const std::string kTimelines = std::string(BULBFARM_SOURCE_DIR) + "/timelines/";
+
+// Every example timeline but the deep zooms, whose frames past the first are what test_zoom looks at.
+const char* const kExamples[] = {"still",          "csg",   "julia-field", "mandelbox-flight",
+                                 "mandelbox-view", "orbit", "power-morph", "bulb-view"};
+
+Scene example(const std::string& name, int frame_index, int width, int height, Proxies proxies) {
+  const Timeline t = Timeline::load(kTimelines + name + ".json");
+  const int frame = t.first_frame() + frame_index * (t.last_frame() - t.first_frame()) / 2;
+  Scene s = t.evaluate(frame);
+  s.output.width = width;
+  s.output.height = height;
+  s.output.samples = 1;
+  s.render.proxies = proxies;
+  return s;
+}
+
+bool covered(const Film& f, int x, int y) {
+  return f.planes[Film::kA][static_cast<size_t>(y) * f.width + x] > 0;
+}
+
+// Whether (x, y) is at a silhouette of f: a pixel of its 5x5 neighbourhood has the other coverage.
+bool on_silhouette(const Film& f, int x, int y) {
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx) {
+      const int nx = x + dx, ny = y + dy;
+      if (nx >= 0 && ny >= 0 && nx < f.width && ny < f.height && covered(f, nx, ny) != covered(f, x, y))
+        return true;
+    }
+  return false;
+}
+
+// At the examples' own 1280x720: silhouette pixels are a share of the image that halves as the size doubles.
+TEST(Proxies, CoverageIsTheSameButAtSilhouettes) {
+  for (const char* name : kExamples)
+    for (int frame : {1}) {
+      SCOPED_TRACE(std::string(name) + " frame " + std::to_string(frame));
+      const Scene off = example(name, frame, 1280, 720, Proxies::kOff);
+      const Scene on = example(name, frame, 1280, 720, Proxies::kBounds);
+      const Film a = render_frame(off, 0, RenderOptions{0});
+      const Film b = render_frame(on, 0, RenderOptions{0});
+      int changed = 0, inside = 0;
+      for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x)
+          if (covered(a, x, y) != covered(b, x, y)) {
+            ++changed;
+            if (!on_silhouette(a, x, y) && !on_silhouette(b, x, y)) ++inside;
+          }
+      const double share = static_cast<double>(changed) / (a.width * a.height);
+      std::printf("%s frame %d: %d pixels (%.4f%%) changed coverage\n", name, frame, changed, 100 * share);
+      EXPECT_LE(share, 1e-4);
+      EXPECT_EQ(inside, 0) << "pixels whose coverage changed away from any silhouette";
+    }
+}
+
+// Along probe rays, no point outside every root's proxy is within epsilon of a surface: the proxies hold
+// every surface the march could find, so jumping the gaps between them skips nothing.
+int surface_outside_proxies(const Scene& scene, int rays_x, int rays_y, int samples_per_ray) {
+  const KernelScene ks = build_kernel_scene(scene);
+  const KernelEntry& scalar = kernel_entries().back();
+  const double reach = ks.settings.max_distance;
+  int found = 0;
+  std::vector<double> x, y, z, t_of;
+  for (int j = 0; j < rays_y; ++j)
+    for (int i = 0; i < rays_x; ++i) {
+      const Vec3d d = pixel_direction(scene, (i + 0.5) * scene.output.width / rays_x,
+                                      (j + 0.5) * scene.output.height / rays_y);
+      const Vec3d o = scene.camera.position;
+      for (int s = 0; s < samples_per_ray; ++s) {
+        const double t = reach * (s + 0.5) / samples_per_ray;
+        const Vec3d p{o.x + d.x * t, o.y + d.y * t, o.z + d.z * t};
+        bool in_a_proxy = false;
+        for (const KernelRoot& r : ks.roots) {
+          const double dx = p.x - r.proxy.center[0], dy = p.y - r.proxy.center[1],
+                       dz = p.z - r.proxy.center[2];
+          in_a_proxy = in_a_proxy || std::sqrt(dx * dx + dy * dy + dz * dz) <= r.proxy.radius;
+        }
+        if (in_a_proxy) continue;
+        x.push_back(p.x);
+        y.push_back(p.y);
+        z.push_back(p.z);
+        t_of.push_back(t);
+      }
+    }
+  std::vector<double> de(x.size());
+  scalar.de_f64(ks, x.data(), y.data(), z.data(), x.size(), de.data());
+  for (size_t i = 0; i < de.size(); ++i)
+    if (de[i] < epsilon_at(scene, t_of[i])) ++found;
+  return found;
+}
+
+TEST(Proxies, NoSurfaceOutsideTheProxiesOfTheExamples) {
+  for (const char* name : kExamples)
+    for (int frame : {0, 2}) {
+      SCOPED_TRACE(std::string(name) + " frame " + std::to_string(frame));
+      const Scene s = example(name, frame, 1280, 720, Proxies::kBounds);
+      EXPECT_EQ(surface_outside_proxies(s, 32, 18, 3000), 0);
+    }
+}
+
+Scene random_scene(uint64_t seed, const std::string& dir) {
+  fuzz::Choices choices(seed);
+  const fuzz::RandomTimeline rt = fuzz::random_timeline(choices);
+  const std::string path = dir + "/seed-" + std::to_string(seed) + ".json";
+  write_file(path, rt.text);
+  return Timeline::load(path).evaluate(rt.frame);
+}
+
+TEST(Proxies, NoSurfaceOutsideTheProxiesOfRandomScenes) {
+  const TempDir dir;
+  int tested = 0;
+  for (uint64_t seed = 0; seed < 400 && tested < 60; ++seed) {
+    Scene s;
+    try {
+      s = random_scene(seed, dir.path());
+    } catch (const Error&) {
+      continue;  // a timeline made invalid on purpose
+    }
+    // The generator's objects, transforms and CSG, seen at a sane epsilon: its 1-pixel-high images and
+    // large details make epsilons of a tenth of the distance, where every fractal is its DE's blob, far
+    // outside any bound.
+    s.output.width = 320;
+    s.output.height = 180;
+    s.render.detail = std::min(s.render.detail, 2.0);
+    s.render.relaxation = 1;
+    s.render.proxies = Proxies::kBounds;
+    if (build_kernel_scene(s).roots.size() < 2) continue;
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ++tested;
+    EXPECT_EQ(surface_outside_proxies(s, 16, 9, 1500), 0);
+  }
+  EXPECT_GE(tested, 40);
+}
+
+std::string hash_of(const Scene& s, int threads, const std::string& simd, size_t bvh_min_roots) {
+  RenderOptions o(threads, simd);
+  o.proxy_bvh_min_roots = bvh_min_roots;
+  RenderStats stats;
+  const std::string h = film_pixel_hash(render_frame(s, 0, o, &stats));
+  EXPECT_EQ(stats.proxies, "bounds");
+  EXPECT_EQ(stats.proxy_bvh, s.render.proxies != Proxies::kOff && stats.proxy_roots >= bvh_min_roots);
+  return h;
+}
+
+// With proxies, threads, SIMD paths and the BVH change no pixel (double precision included).
+TEST(Proxies, FrameIsAPureFunctionOfItsInput) {
+  for (const Precision precision : {Precision::kFloat, Precision::kDouble}) {
+    Scene s = example("julia-field", 1, 192, 108, Proxies::kAuto);
+    s.render.precision = precision;
+    const std::string reference = hash_of(s, 1, "scalar", SIZE_MAX);
+    for (const std::string& simd : available_simd_targets())
+      for (int threads : {1, 2, 7})
+        for (size_t bvh : {size_t{1}, SIZE_MAX}) {
+          SCOPED_TRACE(simd + " threads " + std::to_string(threads) + (bvh == 1 ? " bvh" : " no bvh"));
+          EXPECT_EQ(hash_of(s, threads, simd, bvh), reference);
+        }
+  }
+}
+
+// A scene of many objects side by side (once a crash at 17), through the BVH and without it.
+TEST(Proxies, ManyObjectsRenderTheSameWithAndWithoutTheBvh) {
+  Scene s = example("still", 0, 160, 90, Proxies::kBounds);
+  s.objects.clear();
+  for (int i = 0; i < 400; ++i) {
+    Object o;
+    o.type = "sphere";
+    Sphere sphere;
+    sphere.radius = 0.04 + 0.01 * (i % 5);
+    o.node = ShapeParams(sphere);
+    o.transform.position = {(i % 20 - 9.5) * 0.12, (i / 20 - 9.5) * 0.12, 0.1 * std::sin(i)};
+    s.objects.push_back(o);
+  }
+  const std::string brute = hash_of(s, 2, "auto", SIZE_MAX);
+  EXPECT_EQ(hash_of(s, 2, "auto", 1), brute);
+  EXPECT_EQ(hash_of(s, 1, "scalar", 1), brute);
+  Scene off = s;
+  off.render.proxies = Proxies::kOff;
+  RenderStats stats;
+  const Film a = render_frame(off, 0, RenderOptions{2}, &stats);
+  EXPECT_EQ(stats.proxies, "off");
+  // Spheres' bounds are exact, and off clips there the epsilon halo where a ray counts as a hit; the
+  // proxies hold it (see build_kernel_scene), so silhouettes may grow by up to a pixel footprint.
+  const Film b = render_frame(s, 0, RenderOptions{2});
+  int lost = 0, away_from_silhouettes = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      lost += covered(a, x, y) && !covered(b, x, y);
+      away_from_silhouettes += covered(a, x, y) != covered(b, x, y) && !on_silhouette(a, x, y);
+    }
+  EXPECT_EQ(lost, 0);
+  EXPECT_EQ(away_from_silhouettes, 0);
+}
+
+// auto decides from the scene: one root keeps proxies off (its bound is where rays start anyway), several
+// turn them on, and over-relaxation keeps them off.
+TEST(Proxies, AutoDecidesFromTheScene) {
+  RenderStats stats;
+  render_frame(example("still", 0, 32, 18, Proxies::kAuto), 0, RenderOptions{1}, &stats);
+  EXPECT_EQ(stats.proxies, "off");
+  render_frame(example("julia-field", 0, 32, 18, Proxies::kAuto), 0, RenderOptions{1}, &stats);
+  EXPECT_EQ(stats.proxies, "bounds");
+  EXPECT_GE(stats.proxy_roots, 50u);
+  Scene relaxed = example("julia-field", 0, 32, 18, Proxies::kAuto);
+  relaxed.render.relaxation = 1.4;
+  render_frame(relaxed, 0, RenderOptions{1}, &stats);
+  EXPECT_EQ(stats.proxies, "off");
+}
+
+// Proxies cut the work of a scene of many objects: far fewer roots evaluated per sample.
+TEST(Proxies, ManyObjectsEvaluateFewRootsPerStep) {
+  RenderStats off, on;
+  const Scene field = example("julia-field", 0, 160, 90, Proxies::kOff);
+  render_frame(field, 0, RenderOptions{2}, &off);
+  render_frame(example("julia-field", 0, 160, 90, Proxies::kBounds), 0, RenderOptions{2}, &on);
+  const double per_step_off = static_cast<double>(off.object_evaluations) / off.de_evaluations;
+  const double per_step_on = static_cast<double>(on.object_evaluations) / on.de_evaluations;
+  EXPECT_EQ(per_step_off, static_cast<double>(build_kernel_scene(field).roots.size()));
+  EXPECT_LT(per_step_on, 3.0);
+  EXPECT_LT(on.object_evaluations * 5, off.object_evaluations);
+}
+
+TEST(Proxies, CheckNamesTheFieldOfABadChoice) {
+  const TempDir dir;
+  const std::string path = dir.path() + "/relaxed.json";
+  write_file(path, R"({"version": 1, "objects": [{"type": "sphere"}, {"type": "box"}],
+    "render": {"relaxation": 1.3, "proxies": "bounds"}})");
+  const CommandResult relaxed = bulbfarm("check " + quote(path));
+  EXPECT_EQ(relaxed.exit_code, 2);
+  EXPECT_NE(relaxed.err.find("/render/proxies"), std::string::npos) << relaxed.err;
+  write_file(path, R"({"version": 1, "objects": [{"type": "sphere"}], "render": {"proxies": "bound"}})");
+  const CommandResult typo = bulbfarm("check " + quote(path));
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_NE(typo.err.find("bounds"), std::string::npos) << typo.err;
+  const CommandResult ok = bulbfarm("check " + quote(kTimelines + "julia-field.json"));
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("proxies auto"), std::string::npos) << ok.out;
+}
+
+}  // namespace
+}  // namespace bulbfarm
