@@ -18,6 +18,7 @@ struct BenchArgs {
   int frame = -1;
   int width = 0, height = 0;
   int repetitions = 3;
+  bool proxies = false;
 };
 
 void run_bench(const BenchArgs& a) {
@@ -30,6 +31,11 @@ void run_bench(const BenchArgs& a) {
   options.repetitions = a.repetitions;
   options.render_exe = std::filesystem::read_symlink("/proc/self/exe").string();
   options.progress = [](const std::string& line) { std::fprintf(stderr, "bench: %s\n", line.c_str()); };
+  if (a.proxies) {
+    const nlohmann::ordered_json report = run_proxy_benchmark(options);
+    std::fputs(a.json ? (report.dump(2) + "\n").c_str() : format_proxy_benchmark(report).c_str(), stdout);
+    return;
+  }
   const nlohmann::ordered_json report = run_benchmark(options);
   if (a.json)
     std::printf("%s\n", report.dump(2).c_str());
@@ -51,6 +57,8 @@ void add_bench_commands(CLI::App& app) {
   bench->add_option("--height", args->height, "Override the bench height")->check(CLI::Range(1, 16384));
   bench->add_option("--repetitions", args->repetitions, "Runs per configuration (median)")
       ->check(CLI::Range(1, 100));
+  bench->add_flag("--proxies", args->proxies,
+                  "Instead: every example with render.proxies off, bounds and auto, and Embree's BVH");
   bench->add_flag("--quick", args->quick, "One repetition, short ceiling runs, RSS render at the bench size");
   bench->callback([args] { run_bench(*args); });
 }

@@ -21,6 +21,7 @@ struct RenderArgs {
   int threads = 0;
   int width = 0, height = 0, samples = 0;
   std::string simd = "auto";
+  std::string proxies;  // empty: the scene's render.proxies
   std::string display, view;
 };
 
@@ -36,6 +37,7 @@ void run_render(const RenderArgs& a) {
         for (const auto& [key, value] :
              {std::pair{"width", a.width}, std::pair{"height", a.height}, std::pair{"samples", a.samples}})
           if (value > 0) j["output"][key] = value;
+        if (!a.proxies.empty()) j["render"]["proxies"] = a.proxies;
       },
       &scene_json);
   const std::string out = a.out.empty() ? std::filesystem::path(a.file).stem().string() + ".png" : a.out;
@@ -49,9 +51,9 @@ void run_render(const RenderArgs& a) {
   meta.scene_hash = json_sha1(scene_json);
   meta.build_fingerprint = build_fingerprint(stats.simd_target, stats.precision);
   write_image(film, meta, DisplayOptions{a.display, a.view}, out);
-  std::printf("rendered frame %d (%dx%d, %d spp) in %.2f s [%s, %s] -> %s\n", frame, scene.output.width,
-              scene.output.height, scene.output.samples, stats.seconds, stats.simd_target.c_str(),
-              stats.precision.c_str(), out.c_str());
+  std::printf("rendered frame %d (%dx%d, %d spp) in %.2f s [%s, %s, proxies %s] -> %s\n", frame,
+              scene.output.width, scene.output.height, scene.output.samples, stats.seconds,
+              stats.simd_target.c_str(), stats.precision.c_str(), stats.proxies.c_str(), out.c_str());
   std::printf("pixel sha1 %s\n", film_pixel_hash(film).c_str());
 }
 
@@ -70,6 +72,8 @@ void add_render_commands(CLI::App& app) {
   render->add_option("--height", args->height, "Override output.height")->check(CLI::Range(1, 16384));
   render->add_option("--samples", args->samples, "Override output.samples")->check(CLI::Range(1, 1024));
   render->add_option("--simd", args->simd, "SIMD path: auto, scalar, or a target name (see --version)");
+  render->add_option("--proxies", args->proxies, "Override render.proxies: auto, off or bounds")
+      ->check(CLI::IsMember({"auto", "off", "bounds"}));
   render->add_option("--display", args->display, "OCIO display for PNG output (default: sRGB)");
   render->add_option("--view", args->view, "OCIO view for PNG output (default: ACES SDR)");
   render->callback([args] { run_render(*args); });

@@ -185,7 +185,7 @@ TEST(Cli, SimdChoiceIsValidatedAndRecorded) {
       bulbfarm("render " + quote(kTimelines + "/still.json") + " --width 16 --height 8 --simd scalar --out " +
                quote(dir.file("s.png")));
   EXPECT_EQ(scalar.exit_code, 0) << scalar.err;
-  EXPECT_NE(scalar.out.find("[scalar, float]"), std::string::npos) << scalar.out;
+  EXPECT_NE(scalar.out.find("[scalar, float, proxies off]"), std::string::npos) << scalar.out;
 }
 
 // The build fingerprint names the commit (generated at build time by cmake/GitCommit.cmake).

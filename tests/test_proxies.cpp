@@ -217,11 +217,13 @@ TEST(Proxies, ManyObjectsRenderTheSameWithAndWithoutTheBvh) {
   EXPECT_EQ(away_from_silhouettes, 0);
 }
 
-// auto decides from the scene: one root keeps proxies off (its bound is where rays start anyway), several
-// turn them on, and over-relaxation keeps them off.
+// auto decides from the scene: one root keeps proxies off (its bound is where rays start anyway), and
+// two (where they measured even); three and more turn them on; over-relaxation keeps them off.
 TEST(Proxies, AutoDecidesFromTheScene) {
   RenderStats stats;
   render_frame(example("still", 0, 32, 18, Proxies::kAuto), 0, RenderOptions{1}, &stats);
+  EXPECT_EQ(stats.proxies, "off");
+  render_frame(example("csg", 0, 32, 18, Proxies::kAuto), 0, RenderOptions{1}, &stats);
   EXPECT_EQ(stats.proxies, "off");
   render_frame(example("julia-field", 0, 32, 18, Proxies::kAuto), 0, RenderOptions{1}, &stats);
   EXPECT_EQ(stats.proxies, "bounds");

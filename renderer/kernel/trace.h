@@ -173,18 +173,29 @@ struct Tracer {
 
   // The scene DE at shading points (normals, refinement, AO, soft shadows): the union of the roots whose
   // proxy holds the point, then of those whose proxy is nearer than that value. A root left out is
-  // farther than the value returned, so this is the scene's DE, not an approximation of it.
+  // farther than the value returned, so this is the scene's DE, not an approximation of it. Compared as
+  // squared distances, kept from the first pass for the second: a root costs a few operations, which in
+  // a scene of many roots is what the call costs.
+  std::vector<T> squared_distance;  // de_near's scratch: per root, kLanes lanes
   HWY_INLINE DeSample<F> de_near(const Vec3<F>& p, M active) {
     DeSample<F> acc = nothing<F>();
     F iterations = k(0);
     const size_t n = scene.roots.size();
-    for (int pass = 0; pass < 2; ++pass) {
-      for (size_t j = 0; j < n; ++j) {
-        const BoundSphere& b = scene.roots[j].proxy;
-        const F gap = length(p - Vec3<F>(k(b.center[0]), k(b.center[1]), k(b.center[2]))) - k(b.radius);
-        const M in = active & (pass == 0 ? gap <= k(0) : (gap > k(0)) & (gap < acc.d));
-        if (any(in)) fold_root(acc, iterations, j, p, in);
-      }
+    if (squared_distance.size() < n * kLanes) squared_distance.resize(n * kLanes);
+    for (size_t j = 0; j < n; ++j) {
+      const BoundSphere& b = scene.roots[j].proxy;
+      const Vec3<F> to = p - Vec3<F>(k(b.center[0]), k(b.center[1]), k(b.center[2]));
+      const F d2 = dot(to, to);
+      LaneTraits<F>::store(d2, &squared_distance[j * kLanes]);
+      const M in = active & (d2 <= k(b.radius * b.radius));
+      if (any(in)) fold_root(acc, iterations, j, p, in);
+    }
+    for (size_t j = 0; j < n; ++j) {
+      const BoundSphere& b = scene.roots[j].proxy;
+      const F d2 = LaneTraits<F>::load(&squared_distance[j * kLanes]);
+      const F reach = k(b.radius) + acc.d;  // inside this, the root may be nearer than acc
+      const M near = active & (d2 > k(b.radius * b.radius)) & (d2 < reach * reach) & (reach > k(0));
+      if (any(near)) fold_root(acc, iterations, j, p, near);
     }
     acc.iterations = iterations;
     counters.de_evaluations += count_true(active);

@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <mutex>
 
@@ -17,7 +18,13 @@ struct Device {
   RTCDevice device = nullptr;
   std::mutex mutex;
   std::string error;
+  std::atomic<int64_t> bytes{0};  // what Embree holds, from its memory monitor
 };
+
+bool on_memory(void* user, ssize_t bytes, bool /*post*/) {
+  static_cast<Device*>(user)->bytes += bytes;
+  return true;
+}
 
 void on_error(void* user, RTCError code, const char* message) {
   auto* d = static_cast<Device*>(user);
@@ -35,6 +42,7 @@ Device& device() {
       throw failure("Embree could not create a device (error " +
                     std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
     rtcSetDeviceErrorFunction(d.device, on_error, &d);
+    rtcSetDeviceMemoryMonitorFunction(d.device, on_memory, &d);
   });
   return d;
 }
@@ -122,6 +130,8 @@ void ProxyBvh::query(const float origin[3], const float dir[3], float t_max,
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &c.context, &rh);
 }
+
+size_t embree_bytes_in_use() { return static_cast<size_t>(std::max<int64_t>(device().bytes.load(), 0)); }
 
 std::string embree_version() { return "Embree " RTC_VERSION_STRING; }
 

@@ -30,6 +30,9 @@ class ProxyBvh {
   std::unique_ptr<Impl> impl_;
 };
 
+// Bytes Embree holds now (its memory monitor), for the benchmark's BVH memory.
+size_t embree_bytes_in_use();
+
 // "Embree 3.13.5", for the build fingerprint.
 std::string embree_version();
 

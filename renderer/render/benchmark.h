@@ -79,4 +79,10 @@ nlohmann::ordered_json run_benchmark(const BenchOptions& options);
 // Human-readable report of run_benchmark's JSON: one line per figure, targets with PASS/MISS.
 std::string format_benchmark(const nlohmann::ordered_json& report);
 
+// `bench --proxies` (benchmark_proxies.cpp): each example timeline with render.proxies off, bounds and auto,
+// Embree's query time per ray, and the BVH against testing every root as the roots grow. Uses width,
+// height (default 640x360), repetitions, quick and progress of the options.
+nlohmann::ordered_json run_proxy_benchmark(const BenchOptions& options);
+std::string format_proxy_benchmark(const nlohmann::ordered_json& report);
+
 }  // namespace bulbfarm

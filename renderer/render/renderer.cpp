@@ -252,8 +252,10 @@ double measure_view_distance(const KernelScene& ks, const Vec3d& eye) {
 }
 
 // render.proxies for a scene of `roots` roots. auto: proxies pay where a step would otherwise evaluate
-// several roots; a single root's proxy is the bound every ray already starts from. Over-relaxation takes
-// steps the proxies' entries would have to cut, so it keeps them off.
+// several roots; a single root's proxy is the bound every ray already starts from, and two roots measured
+// even (timelines/csg.json, bulbfarm bench --proxies). Over-relaxation takes steps the proxies' entries
+// would have to cut, so it keeps them off.
+constexpr size_t kAutoProxiesMinRoots = 3;
 KernelProxies resolve_proxies(const RenderSettings& rs, size_t roots) {
   switch (rs.proxies) {
     case Proxies::kOff:
@@ -263,7 +265,7 @@ KernelProxies resolve_proxies(const RenderSettings& rs, size_t roots) {
     case Proxies::kAuto:
       break;
   }
-  return roots >= 2 && rs.relaxation == 1 ? KernelProxies::kBounds : KernelProxies::kOff;
+  return roots >= kAutoProxiesMinRoots && rs.relaxation == 1 ? KernelProxies::kBounds : KernelProxies::kOff;
 }
 
 }  // namespace
