@@ -114,4 +114,12 @@ int exit_code_of(int status) {
   return -1;
 }
 
+std::string executable_beside_this(const std::string& name) {
+  std::vector<char> buf(4096);
+  const ssize_t n = ::readlink("/proc/self/exe", buf.data(), buf.size() - 1);
+  if (n <= 0) throw failure(std::string("cannot find this executable's directory: ") + std::strerror(errno));
+  const std::string self(buf.data(), static_cast<size_t>(n));
+  return self.substr(0, self.rfind('/') + 1) + name;
+}
+
 }  // namespace bulbfarm::farm

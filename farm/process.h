@@ -22,4 +22,9 @@ ProcessResult run_tool(const std::string& program, const std::vector<std::string
 // The exit code of a wait status: WEXITSTATUS, or 128 + the signal.
 int exit_code_of(int status);
 
+// The path of the executable `name` in this executable's directory (bulbfarm-compare and bulbfarm-report,
+// the parts that load OpenImageIO, sit beside bulbfarm). Throws Error(kFailure) if /proc/self/exe is
+// unreadable; whether the file exists is the caller's question.
+std::string executable_beside_this(const std::string& name);
+
 }  // namespace bulbfarm::farm
