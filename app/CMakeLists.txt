@@ -2,5 +2,6 @@
 file(GLOB BULBFARM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(bulbfarm ${BULBFARM_APP_SOURCES})
 target_link_libraries(bulbfarm PRIVATE bulbfarm_renderer bulbfarm_farm CLI11::CLI11)
-# `bulbfarm compare` execs bulbfarm-compare from the same directory: build them together.
-add_dependencies(bulbfarm bulbfarm-compare)
+# `bulbfarm compare` and `bulbfarm report` exec bulbfarm-compare and bulbfarm-report from the same
+# directory (and `run` starts bulbfarm-report): build them together.
+add_dependencies(bulbfarm bulbfarm-compare bulbfarm-report)

@@ -4,7 +4,7 @@
 # render worker (README: Regression testing a renderer change).
 add_library(bulbfarm_compare STATIC compare.cpp image_compare.cpp report.cpp)
 target_include_directories(bulbfarm_compare PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(bulbfarm_compare PUBLIC bulbfarm_farm PkgConfig::OIIO PRIVATE Threads::Threads)
+target_link_libraries(bulbfarm_compare PUBLIC bulbfarm_farm PkgConfig::OIIO PRIVATE bulbfarm_report Threads::Threads)
 
 add_executable(bulbfarm-compare main.cpp)
 target_link_libraries(bulbfarm-compare PRIVATE bulbfarm_compare CLI11::CLI11)

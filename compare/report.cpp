@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "compare/compare.h"
+#include "report/html.h"
 
 namespace bulbfarm::compare {
 
@@ -24,35 +25,9 @@ Counts count(const std::vector<FrameResult>& results) {
   return c;
 }
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        // XML 1.0 allows no control characters but tab and newlines; file names could hold them.
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r')
-          out += '?';
-        else
-          out += c;
-    }
-  }
-  return out;
-}
+// The report's markup escape serves XML too: &#39; and U+FFFD (for control characters, which XML 1.0
+// does not allow) are both valid XML.
+std::string xml_escape(const std::string& s) { return report::escape(s); }
 
 // JSON has no infinity: an identical comparison's PSNR is null.
 nlohmann::ordered_json number(double v) {
