@@ -36,6 +36,7 @@ struct RunArgs {
   std::string display, view;
   bool video = true;
   bool prores = false;
+  bool report = true;
   std::string backend = "local";
   farm::SlurmOptions slurm;
   std::string chunk = "auto";
@@ -121,6 +122,9 @@ void add_execution_options(CLI::App* cmd, RunArgs& a) {
   cmd->add_flag("--video,!--no-video", a.video,
                 "assemble video/NAME.mp4 (H.264) when every frame is done (default: on)");
   cmd->add_flag("--prores", a.prores, "also write a ProRes 422 HQ master, video/NAME.mov");
+  cmd->add_flag("--report,!--no-report", a.report,
+                "keep the job's page, DIR/report/index.html, current while it renders (default: on; "
+                "local backend)");
 }
 
 farm::RunRequest to_request(const RunArgs& a) {
@@ -135,6 +139,7 @@ farm::RunRequest to_request(const RunArgs& a) {
   r.scheduler.stall_timeout = a.stall_timeout;
   r.video = a.video;
   r.prores = a.prores;
+  r.report = a.report;
   r.terminal = ::isatty(1);
   return r;
 }

@@ -15,6 +15,7 @@
 #include "farm/job_lock.h"
 #include "farm/journal.h"
 #include "farm/record.h"
+#include "farm/report_refresh.h"
 #include "farm/video.h"
 #include "farm/worker.h"
 #include "renderer/core/build_info.h"
@@ -97,6 +98,23 @@ std::string failed_summary(const Job& job, const std::vector<int>& failed, int a
     if (logs.size() > 1) text += " (and " + std::to_string(logs.size() - 1) + " earlier)";
   }
   return text;
+}
+
+// The job's last page, with how the run ended. Nothing here may fail the run: the frames are what matter.
+void finish_report(ReportRefresher& report, const std::string& state, std::FILE* out) {
+  // A finished job's page waits for its last thumbnails; an interrupted run should exit promptly.
+  const double seconds = state == "interrupted" || state == "stopped" ? 5 : 60;
+  try {
+    bool ok = false;
+    const std::string text = report.finish(state, seconds, &ok);
+    if (ok)
+      std::fprintf(out, "bulbfarm: report %s\n", text.c_str());
+    else if (!text.empty())
+      std::fprintf(out, "bulbfarm: warning: %s\n", text.c_str());
+    std::fflush(out);
+  } catch (const std::exception& e) {
+    std::fprintf(out, "bulbfarm: warning: no report: %s\n", e.what());
+  }
 }
 
 }  // namespace
@@ -187,15 +205,23 @@ void run_job(const RunRequest& request) {
     std::fprintf(out, "  frame %s is redone: %s\n", frame.c_str(), reason.get<std::string>().c_str());
   std::fflush(out);
 
+  // The job's page: written now (in the background) and refreshed from the run loop as frames finish.
+  ReportRefresher report(job.dir(), request.report);
   SchedulerResult result;
   if (!to_render.empty()) {
     ProgressView progress(out, request.terminal, static_cast<int>(frames.size()), already_done);
+    progress.on_tick([&report, &progress](bool changed) {
+      const std::string warning = report.poll(changed);
+      if (!warning.empty()) progress.event("warning: " + warning);
+    });
+    progress.draw({});  // the first tick: the page at the start
     try {
       result = schedule_frames(job, to_render, sched, journal, progress);
     } catch (const Error& e) {
       progress.finish();
       journal.append("job_stopped", {{"reason", e.what()}});
       clean_up_after_crashes(job);
+      finish_report(report, "stopped", out);
       throw;
     }
     progress.finish();
@@ -214,6 +240,7 @@ void run_job(const RunRequest& request) {
                                        {"rendered", result.done},
                                        {"not_done", not_done},
                                        {"seconds", seconds}});
+    finish_report(report, "interrupted", out);
     throw interrupted_error(job, done, static_cast<int>(frames.size()));
   }
 
@@ -222,6 +249,7 @@ void run_job(const RunRequest& request) {
       {{"done", done}, {"rendered", result.done}, {"failed", result.failed}, {"seconds", seconds}});
   if (!result.failed.empty()) {
     journal.append("video_failed", {{"reason", "frames failed"}, {"missing", result.failed}});
+    finish_report(report, "failed", out);
     throw Error(ExitCode::kFramesFailed,
                 failed_summary(job, result.failed, 1 + sched.retries) + "\n  no video was made: frame(s) " +
                     describe_frames(result.failed) + " missing",
@@ -240,6 +268,7 @@ void run_job(const RunRequest& request) {
         std::fprintf(out, "bulbfarm: video %s (%d frames)\n", v.path.c_str(), v.frames);
     }
   }
+  finish_report(report, "finished", out);
   std::fflush(out);
 }
 

@@ -22,6 +22,7 @@ struct RunRequest {
   SchedulerOptions scheduler;
   bool video = true;
   bool prores = false;
+  bool report = true;     // keep DIR/report/index.html current (report_refresh.h)
   bool terminal = false;  // progress bar instead of log lines
 };
 

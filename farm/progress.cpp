@@ -58,6 +58,7 @@ void ProgressView::clear_bar() {
 }
 
 void ProgressView::event(const std::string& line) {
+  changed_ = true;
   clear_bar();
   if (terminal_)
     std::fprintf(out_, "%s\n", line.c_str());
@@ -68,6 +69,7 @@ void ProgressView::event(const std::string& line) {
 }
 
 void ProgressView::frame_done(int frame, int worker, double seconds) {
+  changed_ = true;
   ++done_;
   ++done_this_run_;
   seconds_this_run_ += seconds;
@@ -82,6 +84,13 @@ void ProgressView::frame_done(int frame, int worker, double seconds) {
 
 void ProgressView::draw(const std::vector<WorkerView>& workers, bool force) {
   last_workers_ = workers;
+  if (tick_ && !in_tick_) {  // the tick may show an event, which draws again
+    in_tick_ = true;
+    const bool changed = changed_;
+    changed_ = false;
+    tick_(changed);
+    in_tick_ = false;
+  }
   if (!terminal_) return;
   const auto now = Clock::now();
   if (!force && now - last_draw_ < std::chrono::milliseconds(200)) return;

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,7 +26,13 @@ class ProgressView {
 
   void event(const std::string& line);  // always shown
   void frame_done(int frame, int worker, double seconds);
-  void frame_failed() { ++failed_; }
+  void frame_failed() {
+    ++failed_;
+    changed_ = true;
+  }
+  // Called from every draw() (the run loop draws after each wait) with whether a frame finished, failed or
+  // an event was shown since the last call: the hook that keeps the job's page current (report_refresh.h).
+  void on_tick(std::function<void(bool changed)> tick) { tick_ = std::move(tick); }
   // Redraws the bar on a terminal (at most ~5 times a second unless `force`); does nothing otherwise.
   void draw(const std::vector<WorkerView>& workers, bool force = false);
   void finish();  // removes the bar
@@ -45,6 +52,8 @@ class ProgressView {
   int drawn_lines_ = 0;
   std::vector<WorkerView> last_workers_;
   std::chrono::steady_clock::time_point start_, last_draw_{};
+  std::function<void(bool)> tick_;
+  bool changed_ = false, in_tick_ = false;
 };
 
 std::string format_duration(double seconds);  // "42s", "3m07s", "1h02m"

@@ -1,0 +1,146 @@
+#include "farm/report_refresh.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <thread>
+#include <vector>
+
+#include "farm/files.h"
+#include "farm/process.h"
+
+namespace bulbfarm::farm {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+}
+
+ReportRefresher::ReportRefresher(std::string job_dir, bool enabled)
+    : job_dir_(std::move(job_dir)), enabled_(enabled) {
+  if (!enabled_) return;
+  try {
+    exe_ = executable_beside_this("bulbfarm-report");
+  } catch (const Error&) {
+    exe_.clear();
+  }
+  if (exe_.empty() || ::access(exe_.c_str(), X_OK) != 0) exe_.clear();
+}
+
+ReportRefresher::~ReportRefresher() {
+  if (child_ > 0) {
+    ::kill(child_, SIGKILL);
+    while (::waitpid(child_, nullptr, 0) < 0 && errno == EINTR) {
+    }
+    for (const std::string& dir : {job_dir_ + "/report", job_dir_ + "/report/thumbs"})
+      sweep_temp_files_of(dir, child_);
+  }
+}
+
+bool ReportRefresher::start(const std::string& state) {
+  std::vector<std::string> args = {exe_, job_dir_, "--run-state", state, "--quiet"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string log = job_dir_ + "/report/refresh.log";
+  try {
+    ensure_directory(job_dir_ + "/report");
+  } catch (const Error&) {
+    return false;  // the refresh itself says why, below, when it cannot write either
+  }
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) return false;
+  if (pid == 0) {
+    // Only async-signal-safe calls until exec. Dies with the farm; its own process group, so that a
+    // Ctrl-C meant for the farm does not cut a page short (the farm ends it); below the workers' priority.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) _exit(127);
+    ::setpgid(0, 0);
+    ::setpriority(PRIO_PROCESS, 0, 10);
+    const int null_fd = ::open("/dev/null", O_RDWR);
+    const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (null_fd >= 0) ::dup2(null_fd, 0);
+    if (null_fd >= 0) ::dup2(null_fd, 1);
+    if (log_fd >= 0) ::dup2(log_fd, 2);
+    ::signal(SIGINT, SIG_DFL);
+    ::signal(SIGTERM, SIG_DFL);
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    ::execv(argv[0], argv.data());
+    _exit(127);
+  }
+  child_ = pid;
+  last_start_ = Clock::now();
+  return true;
+}
+
+std::string ReportRefresher::reap(bool wait, double seconds) {
+  if (child_ <= 0) return {};
+  const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+  int status = 0;
+  for (;;) {
+    const pid_t r = ::waitpid(child_, &status, WNOHANG);
+    if (r == child_) break;
+    if (r < 0 && errno != EINTR) {
+      child_ = -1;
+      return {};
+    }
+    if (!wait) return {};
+    if (Clock::now() >= deadline) {
+      ::kill(child_, SIGKILL);
+      while (::waitpid(child_, &status, 0) < 0 && errno == EINTR) {
+      }
+      for (const std::string& dir : {job_dir_ + "/report", job_dir_ + "/report/thumbs"})
+        sweep_temp_files_of(dir, child_);
+      child_ = -1;
+      return "the report took longer than " + std::to_string(static_cast<int>(seconds)) +
+             " s and was stopped; 'bulbfarm report " + job_dir_ + "' writes it";
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  child_ = -1;
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return {};
+  return "the report could not be written (bulbfarm-report " +
+         std::string(WIFEXITED(status) ? "exited with status " + std::to_string(WEXITSTATUS(status))
+                                       : "was killed") +
+         "; see " + job_dir_ + "/report/refresh.log); the render is not affected";
+}
+
+std::string ReportRefresher::poll(bool changed) {
+  if (!enabled_ || exe_.empty()) return {};
+  pending_ = pending_ || changed;
+  std::string warning = reap(false, 0);
+  if (child_ <= 0 && pending_ &&
+      std::chrono::duration<double>(Clock::now() - last_start_).count() >= kIntervalSeconds) {
+    pending_ = false;
+    start("running");
+  }
+  // One warning per run: a report that cannot be written will not be written on the next try either.
+  if (warning.empty() || warned_) return {};
+  warned_ = true;
+  return warning;
+}
+
+std::string ReportRefresher::finish(const std::string& state, double seconds, bool* ok) {
+  *ok = false;
+  if (!enabled_) return {};
+  if (exe_.empty())
+    return "no report: " + executable_beside_this("bulbfarm-report") +
+           " is missing (it is built with bulbfarm and must sit beside it)";
+  const auto began = Clock::now();
+  reap(true, seconds);  // a refresh in flight shows the running state: let it finish, then overwrite it
+  const double left = seconds - std::chrono::duration<double>(Clock::now() - began).count();
+  if (!start(state)) return "the report could not be started; the render is not affected";
+  std::string warning = reap(true, std::max(1.0, left));
+  *ok = warning.empty();
+  return *ok ? job_dir_ + "/report/index.html" : warning;
+}
+
+}  // namespace bulbfarm::farm
