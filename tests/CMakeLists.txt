@@ -20,3 +20,12 @@ target_link_libraries(test_fuzz_render PRIVATE bulbfarm_fuzz_inputs)
 add_subdirectory(chaos)
 # The comparison is the one part of the product on OpenImageIO; its tests write their images with it.
 target_link_libraries(test_compare PRIVATE bulbfarm_compare PkgConfig::OIIO)
+# The job report: its units link the report library (OpenImageIO); the rest runs the real binaries.
+target_link_libraries(test_report PRIVATE bulbfarm_report)
+# The report in a real browser: headless Chromium through chromedriver's WebDriver API (Python's standard
+# library only), from file://. Labelled like the executables, so a run can leave it out.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME test_report_browser
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_report_browser.py
+                 $<TARGET_FILE:bulbfarm> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set_tests_properties(test_report_browser PROPERTIES TIMEOUT 300 LABELS test_report_browser)
