@@ -6,7 +6,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 
 packages=(
   build-essential cmake pkg-config git
-  libopenimageio-dev openimageio-tools  # bulbfarm-compare, and the tests' independent reader (bulbfarm does not link it)
+  libopenimageio-dev openimageio-tools  # bulbfarm-compare and bulbfarm-report, and the tests' independent reader (bulbfarm does not link it)
   libopencolorio-dev opencolorio-tools
   libopenexr-dev openexr libpng-dev libssl-dev
   libembree-dev libhwy-dev libtbb-dev
@@ -14,6 +14,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   ffmpeg python3 python3-jsonschema
   clang
+  chromium chromium-driver  # the job report's browser tests: headless Chromium driven over WebDriver
   slurm-wlm munge iproute2  # iproute2: ss, for scripts/slurm-cluster.sh's free ports
 )
 
