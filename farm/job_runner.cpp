@@ -103,7 +103,7 @@ std::string failed_summary(const Job& job, const std::vector<int>& failed, int a
 // The job's last page, with how the run ended. Nothing here may fail the run: the frames are what matter.
 void finish_report(ReportRefresher& report, const std::string& state, std::FILE* out) {
   // A finished job's page waits for its last thumbnails; an interrupted run should exit promptly.
-  const double seconds = state == "interrupted" || state == "stopped" ? 5 : 60;
+  const double seconds = state == "interrupted" || state == "stopped" ? 10 : 60;
   try {
     bool ok = false;
     const std::string text = report.finish(state, seconds, &ok);

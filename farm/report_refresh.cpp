@@ -32,14 +32,16 @@ ReportRefresher::ReportRefresher(std::string job_dir, bool enabled)
   if (exe_.empty() || ::access(exe_.c_str(), X_OK) != 0) exe_.clear();
 }
 
-ReportRefresher::~ReportRefresher() {
-  if (child_ > 0) {
-    ::kill(child_, SIGKILL);
-    while (::waitpid(child_, nullptr, 0) < 0 && errno == EINTR) {
-    }
-    for (const std::string& dir : {job_dir_ + "/report", job_dir_ + "/report/thumbs"})
-      sweep_temp_files_of(dir, child_);
+ReportRefresher::~ReportRefresher() { stop_child(); }
+
+void ReportRefresher::stop_child() {
+  if (child_ <= 0) return;
+  ::kill(child_, SIGKILL);
+  while (::waitpid(child_, nullptr, 0) < 0 && errno == EINTR) {
   }
+  for (const std::string& dir : {job_dir_ + "/report", job_dir_ + "/report/thumbs"})
+    sweep_temp_files_of(dir, child_);
+  child_ = -1;
 }
 
 bool ReportRefresher::start(const std::string& state) {
@@ -94,12 +96,7 @@ std::string ReportRefresher::reap(bool wait, double seconds) {
     }
     if (!wait) return {};
     if (Clock::now() >= deadline) {
-      ::kill(child_, SIGKILL);
-      while (::waitpid(child_, &status, 0) < 0 && errno == EINTR) {
-      }
-      for (const std::string& dir : {job_dir_ + "/report", job_dir_ + "/report/thumbs"})
-        sweep_temp_files_of(dir, child_);
-      child_ = -1;
+      stop_child();
       return "the report took longer than " + std::to_string(static_cast<int>(seconds)) +
              " s and was stopped; 'bulbfarm report " + job_dir_ + "' writes it";
     }
@@ -134,11 +131,11 @@ std::string ReportRefresher::finish(const std::string& state, double seconds, bo
   if (exe_.empty())
     return "no report: " + executable_beside_this("bulbfarm-report") +
            " is missing (it is built with bulbfarm and must sit beside it)";
-  const auto began = Clock::now();
-  reap(true, seconds);  // a refresh in flight shows the running state: let it finish, then overwrite it
-  const double left = seconds - std::chrono::duration<double>(Clock::now() - began).count();
+  // A refresh in flight shows the running state and is about to be superseded: stop it, so that the last
+  // page gets the whole time (its thumbnails half made are made again; its temporary files are swept).
+  stop_child();
   if (!start(state)) return "the report could not be started; the render is not affected";
-  std::string warning = reap(true, std::max(1.0, left));
+  std::string warning = reap(true, seconds);
   *ok = warning.empty();
   return *ok ? job_dir_ + "/report/index.html" : warning;
 }

@@ -25,7 +25,7 @@ class ReportRefresher {
   // From the run loop, often: reaps a finished refresh and, if `changed` was seen since the last one
   // started and the interval has passed, starts the next. Returns a warning to show, or empty.
   std::string poll(bool changed);
-  // The last page, with `state` ("finished", "failed", "interrupted", "stopped"): waits for a refresh in
+  // The last page, with `state` ("finished", "failed", "interrupted", "stopped"): stops a refresh in
   // flight, then runs one and waits for it up to `seconds`. Returns the page path written, or a warning.
   std::string finish(const std::string& state, double seconds, bool* ok);
 
@@ -34,6 +34,7 @@ class ReportRefresher {
  private:
   bool start(const std::string& state);
   std::string reap(bool wait, double seconds);
+  void stop_child();  // kills and reaps the refresh in flight, if any, and sweeps its temporary files
 
   std::string job_dir_;
   std::string exe_;
