@@ -457,8 +457,15 @@ ReportSummary write_report(const ReportOptions& options) {
   for (const char* ext : {".mp4", ".mov"}) {
     const std::string video = job.video_dir() + "/" + job.name() + ext;
     if (!farm::file_exists(video)) continue;
+    // The first frame's thumbnail as the poster: a browser that cannot decode the video still shows the shot.
+    std::string poster;
+    for (const auto& [frame, fi] : info)
+      if (!fi.thumb.empty()) {
+        poster = " poster=\"" + link(page_dir, fi.thumb) + "\"";
+        break;
+      }
     p.add("<h2>Video</h2>\n<video id=\"video\" controls preload=\"metadata\" width=\"" +
-          std::to_string(std::min(960, job.width())) + "\" src=\"" + link(page_dir, video) +
+          std::to_string(std::min(960, job.width())) + "\"" + poster + " src=\"" + link(page_dir, video) +
           "\"></video>\n<p><a href=\"" + link(page_dir, video) + "\">" + escape(job.name() + ext) +
           "</a></p>\n");
     break;

@@ -56,7 +56,8 @@ std::string svg_plot(const std::string& id, const std::string& title, const std:
     last = i == 0 ? points[i].frame : std::max(last, points[i].frame);
   }
   const double step = integers ? std::max(1.0, nice_step(max_value)) : nice_step(max_value);
-  const double y_top = std::max(step, std::ceil(max_value / step) * step);
+  // Whole numbers (attempts) get room above the usual 1, so a retry stands out from the line.
+  const double y_top = std::max(integers ? 2 : step, std::ceil(max_value / step) * step);
   const auto x_of = [&](int frame) {
     return last == first ? left + plot_w / 2 : left + plot_w * (frame - first) / double(last - first);
   };
@@ -73,14 +74,13 @@ std::string svg_plot(const std::string& id, const std::string& title, const std:
     s += "<text class=\"tick\" x=\"" + fmt(left - 6) + "\" y=\"" + y +
          "\" dy=\"0.32em\" text-anchor=\"end\">" + escape(number(v, 4)) + "</text>";
   }
-  // X labels: the first and last frame and a few between.
+  // X labels at round frame numbers (about six), or the one frame.
   const int span = last - first;
-  const int x_ticks = span == 0 ? 1 : std::min(span, 6);
-  for (int i = 0; i <= x_ticks && !points.empty(); ++i) {
-    const int frame = span == 0 ? first : first + int(std::lround(double(span) * i / x_ticks));
-    s += "<text class=\"tick\" x=\"" + fmt(x_of(frame)) + "\" y=\"" + fmt(height - bottom + 16) +
-         "\" text-anchor=\"middle\">" + std::to_string(frame) + "</text>";
-    if (span == 0) break;
+  if (!points.empty()) {
+    const int x_step = span == 0 ? 1 : std::max(1, static_cast<int>(nice_step(span * 4.0 / 6)));
+    for (int frame = (first + x_step - 1) / x_step * x_step; frame <= last; frame += x_step)
+      s += "<text class=\"tick\" x=\"" + fmt(x_of(frame)) + "\" y=\"" + fmt(height - bottom + 16) +
+           "\" text-anchor=\"middle\">" + std::to_string(frame) + "</text>";
   }
   s += "<text class=\"unit\" x=\"" + fmt(width - right) + "\" y=\"" + fmt(height - 4) +
        "\" text-anchor=\"end\">frame</text>";
