@@ -262,8 +262,9 @@ ReportSummary write_report(const ReportOptions& options) {
       if (!fi.verify_problem.empty() || !fi.done) ++verify_failures;
     } else {
       fi.record = farm::load_record(job.record_path(fi.frame));
-      fi.done =
-          fi.record && farm::file_exists(job.exr_path(fi.frame)) && farm::file_exists(job.png_path(fi.frame));
+      // A record that names no PNG (a job that writes none) needs none.
+      fi.done = fi.record && farm::file_exists(job.exr_path(fi.frame)) &&
+                (fi.record->png.empty() || farm::file_exists(job.png_path(fi.frame)));
     }
     const bool failed_last = outcome_failed[fi.frame];
     const bool timed_out = std::any_of(fi.failures.begin(), fi.failures.end(), is_timeout);
@@ -397,6 +398,9 @@ ReportSummary write_report(const ReportOptions& options) {
             " (full frame)\"><img src=\"" + link(page_dir, fi.thumb) + "\" width=\"" +
             std::to_string(thumb_w) + "\" height=\"" + std::to_string(thumb_h) + "\" alt=\"" + escape(label) +
             "\"></a>");
+    } else if (fi.done && fi.record->png.empty()) {
+      p.add("<a href=\"" + link(page_dir, job.exr_path(frame)) +
+            "\"><div class=\"nothumb\">no PNG for this frame (its EXR)</div></a>");
     } else if (fi.done) {
       p.add("<a href=\"" + link(page_dir, job.png_path(frame)) +
             "\"><div class=\"nothumb\">no thumbnail: " + escape(fi.thumb_problem) + "</div></a>");
