@@ -185,15 +185,16 @@ class ReportInBrowser(unittest.TestCase):
         cls.tmp = tempfile.mkdtemp(prefix="bulbfarm-browser-")
         cls.profile = os.path.join(cls.tmp, "profile")
         os.mkdir(cls.profile)
-        # A job with a failed frame (the fault switch), from a timeline whose path holds markup.
+        # A job with a failed frame, a retried one and one whose first attempt timed out (the fault switch),
+        # from a timeline whose path holds markup.
         timeline_dir = os.path.join(cls.tmp, SCRIPT_DIR)
         os.mkdir(timeline_dir)
         cls.timeline = os.path.join(timeline_dir, SCRIPT_FILE)
         shutil.copy(os.path.join(TEST_DATA, "farm", "small.json"), cls.timeline)
         cls.job = os.path.join(cls.tmp, "job #1 'a' & \"b\"")
-        env = dict(os.environ, BULBFARM_FAULT="fail-frame=3")
-        run([BULBFARM, "run", cls.timeline, "--job", cls.job, "--no-video", "--workers", "2", "--retries", "1"],
-            env=env, check_codes=(3,))
+        env = dict(os.environ, BULBFARM_FAULT="fail-frame=3,fail-frame=1:attempt=1,slow-frame=2:attempt=1:seconds=60")
+        run([BULBFARM, "run", cls.timeline, "--job", cls.job, "--no-video", "--workers", "2", "--retries", "1",
+             "--frame-timeout", "3"], env=env, check_codes=(3,))
         cls.page = os.path.join(cls.job, "report", "index.html")
         cls.driver = WebDriver(cls.profile)
 
@@ -241,13 +242,15 @@ class ReportInBrowser(unittest.TestCase):
                     " new Promise(r => { const i = new Image(); i.onload = () => r(i.naturalWidth);"
                     " i.onerror = () => r(-1); i.src = a.href; })))")
         self.assertEqual(full, [48] * 5)
-        # The failed frame is marked on its card and in every plot, and its log excerpt is shown.
-        self.assertIn("failed", dict(cards)[3].split())
+        # The failed, retried and timed-out frames are marked on their cards and in every plot, and the
+        # failed frame's log excerpt is shown.
+        expected = {0: "done", 1: "retried", 2: "timed-out", 3: "failed", 4: "done", 5: "done"}
+        self.assertEqual({f: c.split()[1] for f, c in cards}, expected)
         for plot in ("plot-render", "plot-de", "plot-rss", "plot-attempts"):
             marks = d.js("return [...document.querySelectorAll('#%s [data-frame]')].map(e => "
                          "[+e.dataset.frame, e.getAttribute('class')])" % plot)
             self.assertEqual(sorted(m[0] for m in marks), frames, plot)
-            self.assertIn("failed", dict(marks)[3].split(), plot)
+            self.assertEqual({f: c.split()[1] for f, c in marks}, expected, plot)
         attempts = d.js("return document.querySelector('#plot-attempts [data-frame=\"3\"] title').textContent")
         self.assertIn("2 attempts", attempts)
         log = d.js("return document.querySelector('#failed-3 pre.log').textContent")
