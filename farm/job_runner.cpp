@@ -264,8 +264,13 @@ void run_job(const RunRequest& request) {
       std::fprintf(out, "bulbfarm: video %s/%s.mp4 is up to date\n", job.video_dir().c_str(),
                    job.name().c_str());
     } else {
-      for (const VideoResult& v : make_videos(job, request.prores, journal))
-        std::fprintf(out, "bulbfarm: video %s (%d frames)\n", v.path.c_str(), v.frames);
+      try {
+        for (const VideoResult& v : make_videos(job, request.prores, journal))
+          std::fprintf(out, "bulbfarm: video %s (%d frames)\n", v.path.c_str(), v.frames);
+      } catch (const Error&) {
+        finish_report(report, "finished", out);  // every frame is done; the page must not say rendering
+        throw;
+      }
     }
   }
   finish_report(report, "finished", out);
