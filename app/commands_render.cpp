@@ -48,11 +48,16 @@ void run_render(const RenderArgs& a) {
   meta.fps = scene.output.fps;
   meta.scene_hash = json_sha1(scene_json);
   meta.build_fingerprint = build_fingerprint(stats.simd_target, stats.precision);
-  write_image(film, meta, DisplayOptions{a.display, a.view}, out);
+  const std::string stored_hash =
+      write_image(film, meta, DisplayOptions{a.display, a.view}, out, scene.output.exr);
   std::printf("rendered frame %d (%dx%d, %d spp) in %.2f s [%s, %s] -> %s\n", frame, scene.output.width,
               scene.output.height, scene.output.samples, stats.seconds, stats.simd_target.c_str(),
               stats.precision.c_str(), out.c_str());
-  std::printf("pixel sha1 %s\n", film_pixel_hash(film).c_str());
+  // The render's own hash (all ten channels, as golden files and `compare` know it), and, for an EXR written
+  // with other output options, the hash of what that file stores (what a job's record would hold).
+  const std::string render_hash = film_pixel_hash(film);
+  std::printf("pixel sha1 %s\n", render_hash.c_str());
+  if (stored_hash != render_hash) std::printf("file pixel sha1 %s (%s)\n", stored_hash.c_str(), out.c_str());
 }
 
 }  // namespace

@@ -47,6 +47,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 #include <type_traits>
 #include <utility>
@@ -116,14 +117,14 @@ float through_half(float v) { return static_cast<float>(Imath::half(v)); }
 
 bool rounds_through_half(int channel) { return channel <= Film::kA; }
 
-// Hashes `pixels` strip-interleaved canonical pixels (kChannelCount floats each), after rounding R,G,B,A
-// through half in place.
-void hash_canonical_strip(Sha1& sha, float* strip, size_t pixels) {
+// Hashes `pixels` interleaved pixels of `channels` floats each, whose first four are R, G, B, A, after
+// rounding R, G, B, A through half in place (a no-op where they came from half).
+void hash_canonical_strip(Sha1& sha, float* strip, size_t pixels, int channels) {
   for (size_t i = 0; i < pixels; ++i) {
-    float* p = strip + i * Film::kChannelCount;
+    float* p = strip + i * channels;
     for (int c = Film::kR; c <= Film::kA; ++c) p[c] = through_half(p[c]);
   }
-  sha.update(strip, pixels * Film::kChannelCount * sizeof(float));
+  sha.update(strip, pixels * channels * sizeof(float));
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -242,55 +243,101 @@ int exr_threads() {
   return threads;
 }
 
-// OpenEXR's own file stream cannot report a failure while the file is being finished (OutputFile's
-// destructor writes the line offset table and swallows errors; std::ofstream's close is unchecked), so a
-// full disk could publish a truncated EXR. This stream remembers the first failure and close() reports it.
-class ExrFile : public Imf::OStream {
+// The EXR is encoded into memory, then written with one checked write: a full disk is reported (OpenEXR's
+// ~OutputFile writes the line offset table and swallows errors, so its own file stream could publish a
+// truncated file), the bytes can be hashed without reading the file back, and the pixels can be decoded from
+// exactly those bytes before they are published.
+class MemoryOStream : public Imf::OStream {
  public:
-  ExrFile(const std::string& temp, const std::string& final_path)
-      : Imf::OStream(temp.c_str()), final_path_(final_path) {
-    file_ = std::fopen(temp.c_str(), "wbe");
-    if (!file_) fail(errno);
-  }
-  ~ExrFile() override {
-    if (file_) std::fclose(file_);
-  }
-
+  // `expected_bytes`: reserved up front, so that growing the buffer copies nothing in the common case.
+  explicit MemoryOStream(size_t expected_bytes) : Imf::OStream("memory") { bytes_.reserve(expected_bytes); }
   void write(const char c[], int n) override {
-    if (!errno_ && std::fwrite(c, 1, static_cast<size_t>(n), file_) != static_cast<size_t>(n))
-      errno_ = errno ? errno : EIO;
-    if (errno_) fail(errno_);
+    if (position_ + n > bytes_.size()) bytes_.resize(position_ + n);
+    std::memcpy(bytes_.data() + position_, c, static_cast<size_t>(n));
+    position_ += static_cast<size_t>(n);
   }
-  // Never throws: OpenEXR 3.1's ~OutputFile calls tellp() outside its try block. A failure is kept for
-  // close() and the last good position returned.
-  uint64_t tellp() override {
-    const off_t at = ::ftello(file_);
-    if (at < 0) {
-      if (!errno_) errno_ = errno ? errno : EIO;
-      return last_position_;
-    }
-    return last_position_ = static_cast<uint64_t>(at);
-  }
-  void seekp(uint64_t pos) override {
-    if (::fseeko(file_, static_cast<off_t>(pos), SEEK_SET) != 0) fail(errno_ = errno);
-  }
-  // After the OutputFile is gone (it writes the offsets on destruction).
-  void close() {
-    std::FILE* file = std::exchange(file_, nullptr);
-    if (std::fclose(file) != 0 && !errno_) errno_ = errno;
-    if (errno_) fail(errno_);
-  }
+  uint64_t tellp() override { return position_; }
+  void seekp(uint64_t pos) override { position_ = static_cast<size_t>(pos); }
+  const std::vector<char>& bytes() const { return bytes_; }
 
  private:
-  [[noreturn]] void fail(int err) {
-    throw failure("cannot write " + final_path_ + ": " + std::strerror(err), kWriteHint);
-  }
-
-  std::string final_path_;
-  std::FILE* file_ = nullptr;
-  int errno_ = 0;
-  uint64_t last_position_ = 0;
+  std::vector<char> bytes_;
+  size_t position_ = 0;
 };
+
+// Reads an EXR held in memory (the bytes about to be published), without copying it.
+class MemoryIStream : public Imf::IStream {
+ public:
+  explicit MemoryIStream(const std::vector<char>& bytes) : Imf::IStream("memory"), bytes_(bytes) {}
+  bool isMemoryMapped() const override { return true; }
+  bool read(char c[], int n) override {
+    if (n < 0 || position_ + static_cast<size_t>(n) > bytes_.size())
+      throw std::runtime_error("unexpected end of the EXR");
+    std::memcpy(c, bytes_.data() + position_, static_cast<size_t>(n));
+    position_ += static_cast<size_t>(n);
+    return position_ < bytes_.size();
+  }
+  char* readMemoryMapped(int n) override {
+    if (n < 0 || position_ + static_cast<size_t>(n) > bytes_.size())
+      throw std::runtime_error("unexpected end of the EXR");
+    char* at = const_cast<char*>(bytes_.data()) + position_;  // OpenEXR only reads through it
+    position_ += static_cast<size_t>(n);
+    return at;
+  }
+  uint64_t tellg() override { return position_; }
+  void seekg(uint64_t pos) override { position_ = static_cast<size_t>(pos); }
+
+ private:
+  const std::vector<char>& bytes_;
+  size_t position_ = 0;
+};
+
+// Writes `bytes` to `temp`, checking every step (a short write, a full disk at close).
+void write_bytes(const std::string& temp, const std::string& final_path, const std::vector<char>& bytes) {
+  const auto fail = [&](int err) {
+    throw failure("cannot write " + final_path + ": " + std::strerror(err), kWriteHint);
+  };
+  std::FILE* file = std::fopen(temp.c_str(), "wbe");
+  if (!file) fail(errno);
+  const size_t written = std::fwrite(bytes.data(), 1, bytes.size(), file);
+  const int write_errno = written == bytes.size() ? 0 : (errno ? errno : EIO);
+  if (std::fclose(file) != 0 && !write_errno) fail(errno);
+  if (write_errno) fail(write_errno);
+}
+
+Imf::Compression imf_compression(ExrCompression compression) {
+  switch (compression) {
+    case ExrCompression::kNone:
+      return Imf::NO_COMPRESSION;
+    case ExrCompression::kRle:
+      return Imf::RLE_COMPRESSION;
+    case ExrCompression::kZips:
+      return Imf::ZIPS_COMPRESSION;
+    case ExrCompression::kZip:
+      return Imf::ZIP_COMPRESSION;
+    case ExrCompression::kPiz:
+      return Imf::PIZ_COMPRESSION;
+    case ExrCompression::kB44a:
+      return Imf::B44A_COMPRESSION;
+    case ExrCompression::kDwaa:
+      return Imf::DWAA_COMPRESSION;
+    case ExrCompression::kDwab:
+      return Imf::DWAB_COMPRESSION;
+  }
+  return Imf::ZIP_COMPRESSION;
+}
+
+// The passes' channels: Z is one, N three (N.X, N.Y, N.Z), steps and iterations one each.
+Pass pass_of_channel(int channel) {
+  if (channel == Film::kZ) return Pass::kZ;
+  if (channel <= Film::kNZ) return Pass::kN;
+  return channel == Film::kSteps ? Pass::kSteps : Pass::kIterations;
+}
+
+bool plane_exact_in_half(const Film& film, int channel) {
+  const auto& plane = film.planes[channel];
+  return std::all_of(plane.begin(), plane.end(), [](float v) { return through_half(v) == v; });
+}
 
 // ---------------------------------------------------------------------------------------------------------
 // PNG through libpng.
@@ -433,15 +480,114 @@ std::string ocio_config_path() {
   return BULBFARM_SOURCE_DIR "/config/ocio/config.ocio";
 }
 
-void write_exr(const Film& film, const FrameMetadata& meta, const std::string& path) {
+ExrSettings legacy_exr_settings() {
+  ExrSettings legacy;
+  legacy.compression = ExrCompression::kZip;
+  for (PassStorage& storage : legacy.passes) storage = PassStorage::kFloat;
+  return legacy;
+}
+
+bool is_lossy(ExrCompression compression) {
+  return compression == ExrCompression::kB44a || compression == ExrCompression::kDwaa ||
+         compression == ExrCompression::kDwab;
+}
+
+ExrLayout exr_layout(const Film& film, const ExrSettings& settings) {
+  ExrLayout layout{};
+  for (int c = 0; c < Film::kChannelCount; ++c) {
+    if (rounds_through_half(c)) {
+      layout[c] = ChannelType::kHalf;
+      continue;
+    }
+    switch (settings.passes[static_cast<int>(pass_of_channel(c))]) {
+      case PassStorage::kOff:
+        layout[c] = ChannelType::kOmitted;
+        break;
+      case PassStorage::kHalf:
+        layout[c] = ChannelType::kHalf;
+        break;
+      case PassStorage::kFloat:
+        layout[c] = ChannelType::kFloat;
+        break;
+      case PassStorage::kAuto:
+        break;  // decided below, per pass
+    }
+  }
+  // kAuto decides per pass, not per channel: N's three channels share one type.
+  for (int p = 0; p < kPassCount; ++p) {
+    if (settings.passes[p] != PassStorage::kAuto) continue;
+    bool exact = true;
+    for (int c = Film::kZ; c < Film::kChannelCount; ++c)
+      if (static_cast<int>(pass_of_channel(c)) == p) exact = exact && plane_exact_in_half(film, c);
+    for (int c = Film::kZ; c < Film::kChannelCount; ++c)
+      if (static_cast<int>(pass_of_channel(c)) == p)
+        layout[c] = exact ? ChannelType::kHalf : ChannelType::kFloat;
+  }
+  return layout;
+}
+
+namespace {
+
+// Pixel hash of an open EXR (see image_io.h): the stored channels of Film::kChannels, read by name as float
+// into the canonical interleaved layout, one strip of rows at a time (the slices' origin is the strip's first
+// pixel). `name` is for messages.
+std::string hash_exr_pixels(Imf::InputFile& in, const std::string& name, int version) {
+  const Imf::Header& header = in.header();
+  std::vector<int> stored;
+  for (int c = 0; c < Film::kChannelCount; ++c) {
+    if (header.channels().findChannel(Film::kChannels[c])) {
+      stored.push_back(c);
+    } else if (version == 1 || rounds_through_half(c)) {
+      throw bad_input(name + " has no channel '" + std::string(Film::kChannels[c]) + "'",
+                      version == 1 ? "its record holds a version-1 pixel hash, defined over all ten channels"
+                                   : "pixel hashes are defined for EXRs with R, G, B and A");
+    }
+  }
+  const Imath::Box2i window = header.dataWindow();
+  const int64_t width = static_cast<int64_t>(window.max.x) - window.min.x + 1;
+  const int height = window.max.y - window.min.y + 1;
+  if (width <= 0 || height <= 0) throw bad_input(name + " has an empty data window");
+  const int channels = static_cast<int>(stored.size());
+  const int strip = std::min(height, kExrStripRows);
+  const size_t pixel_bytes = channels * sizeof(float);
+  std::vector<float> pixels(static_cast<size_t>(width) * strip * channels);
+  Sha1 sha;
+  for (int y0 = window.min.y; y0 <= window.max.y; y0 += strip) {
+    const int count = std::min(strip, window.max.y - y0 + 1);
+    Imf::FrameBuffer frame_buffer;
+    for (int i = 0; i < channels; ++i)
+      frame_buffer.insert(Film::kChannels[stored[i]],
+                          Imf::Slice::Make(Imf::FLOAT, pixels.data() + i, Imath::V2i(window.min.x, y0), width,
+                                           count, pixel_bytes, pixel_bytes * static_cast<size_t>(width)));
+    in.setFrameBuffer(frame_buffer);
+    in.readPixels(y0, y0 + count - 1);
+    hash_canonical_strip(sha, pixels.data(), static_cast<size_t>(width) * count, channels);
+  }
+  return sha.finish(HexCase::kUpper);
+}
+
+}  // namespace
+
+WrittenExr write_exr(const Film& film, const FrameMetadata& meta, const std::string& path,
+                     const ExrSettings& settings) {
   check_film(film);
   const auto [fps_num, fps_den] = fps_as_rational(meta.fps);
+  WrittenExr written;
+  written.layout = exr_layout(film, settings);
+  const ExrLayout& layout = written.layout;
 
   Imf::Header header(film.width, film.height);
-  header.compression() = Imf::ZIP_COMPRESSION;
+  header.compression() = imf_compression(settings.compression);
+  if (settings.level > 0) {
+    if (settings.compression == ExrCompression::kZip || settings.compression == ExrCompression::kZips)
+      header.zipCompressionLevel() = static_cast<int>(settings.level);
+    else if (settings.compression == ExrCompression::kDwaa || settings.compression == ExrCompression::kDwab)
+      header.dwaCompressionLevel() = static_cast<float>(settings.level);
+  }
   for (int c = 0; c < Film::kChannelCount; ++c)
-    header.channels().insert(Film::kChannels[c],
-                             Imf::Channel(rounds_through_half(c) ? Imf::HALF : Imf::FLOAT));
+    if (layout[c] != ChannelType::kOmitted)
+      header.channels().insert(Film::kChannels[c],
+                               Imf::Channel(layout[c] == ChannelType::kHalf ? Imf::HALF : Imf::FLOAT));
   // Linear Rec.709 / sRGB primaries, D65 white.
   Imf::addChromaticities(header, Imf::Chromaticities(Imath::V2f(0.64f, 0.33f), Imath::V2f(0.30f, 0.60f),
                                                      Imath::V2f(0.15f, 0.06f), Imath::V2f(0.3127f, 0.3290f)));
@@ -450,45 +596,86 @@ void write_exr(const Film& film, const FrameMetadata& meta, const std::string& p
   header.insert("bulbfarm:sceneHash", Imf::StringAttribute(meta.scene_hash));
   header.insert("bulbfarm:build", Imf::StringAttribute(meta.build_fingerprint));
 
-  // OpenEXR does not convert between a slice's type and the file's on output, so R,G,B,A go through a
-  // strip of halves (rounded by Imath::half, the same rounding the pixel hash uses); the float channels
-  // are written straight from the film's planes.
+  // OpenEXR does not convert between a slice's type and the file's on output, so half channels go through
+  // a strip of halves (rounded by Imath::half, the same rounding the pixel hash uses); float channels are
+  // written straight from the film's planes.
+  std::vector<int> halves;
+  for (int c = 0; c < Film::kChannelCount; ++c)
+    if (layout[c] == ChannelType::kHalf) halves.push_back(c);
   const size_t width = static_cast<size_t>(film.width);
   const int strip = std::min(film.height, kExrStripRows);
-  std::vector<Imath::half> rgba(width * strip * 4);
-  const size_t rgba_pixel = 4 * sizeof(Imath::half);
+  const size_t half_count = halves.size();
+  std::vector<Imath::half> strip_halves(width * strip * half_count);
+  const size_t half_pixel = half_count * sizeof(Imath::half);
   Imf::FrameBuffer frame_buffer;
   const Imath::Box2i window = header.dataWindow();
-  for (int c = Film::kZ; c < Film::kChannelCount; ++c)
-    frame_buffer.insert(Film::kChannels[c], Imf::Slice::Make(Imf::FLOAT, film.planes[c].data(), window,
-                                                             sizeof(float), sizeof(float) * width));
+  for (int c = 0; c < Film::kChannelCount; ++c)
+    if (layout[c] == ChannelType::kFloat)
+      frame_buffer.insert(Film::kChannels[c], Imf::Slice::Make(Imf::FLOAT, film.planes[c].data(), window,
+                                                               sizeof(float), sizeof(float) * width));
 
   const int threads = exr_threads();
-  publish_atomically(path, [&](const std::string& temp) {
-    ExrFile file(temp, path);
-    try {
-      Imf::OutputFile out(file, header, threads);
+  // Room for the pixels uncompressed (compressed blocks are stored raw where compression would grow them)
+  // plus the header and the offset table.
+  size_t pixel_bytes = 0;
+  for (ChannelType type : layout)
+    pixel_bytes += type == ChannelType::kHalf ? 2 : type == ChannelType::kFloat ? 4 : 0;
+  MemoryOStream encoded(pixel_bytes * width * film.height + 16 * film.height + 65536);
+  try {
+    {
+      Imf::OutputFile out(encoded, header, threads);
       for (int y0 = 0; y0 < film.height; y0 += strip) {
         const int count = std::min(strip, film.height - y0);
         const size_t first = static_cast<size_t>(y0) * width, n = count * width;
-        for (int c = Film::kR; c <= Film::kA; ++c) {
-          const float* plane = film.planes[c].data() + first;
-          for (size_t i = 0; i < n; ++i) rgba[i * 4 + c] = Imath::half(plane[i]);
+        for (size_t h = 0; h < half_count; ++h) {
+          const float* plane = film.planes[halves[h]].data() + first;
+          for (size_t i = 0; i < n; ++i) strip_halves[i * half_count + h] = Imath::half(plane[i]);
+          frame_buffer.insert(Film::kChannels[halves[h]],
+                              Imf::Slice::Make(Imf::HALF, strip_halves.data() + h, Imath::V2i(0, y0),
+                                               film.width, count, half_pixel, half_pixel * width));
         }
-        for (int c = Film::kR; c <= Film::kA; ++c)
-          frame_buffer.insert(Film::kChannels[c],
-                              Imf::Slice::Make(Imf::HALF, rgba.data() + c, Imath::V2i(0, y0), film.width,
-                                               count, rgba_pixel, rgba_pixel * width));
         out.setFrameBuffer(frame_buffer);
         out.writePixels(count);
       }
-    } catch (const Error&) {
-      throw;                             // from ExrFile: already names the path and the reason
-    } catch (const std::exception& e) {  // Iex::BaseExc is a std::exception
-      throw failure("cannot write " + path + ": " + e.what(), kWriteHint);
+    }  // ~OutputFile writes the line offset table
+    MemoryIStream decode(encoded.bytes());
+    Imf::InputFile in(decode, threads);
+    written.pixel_sha1 = hash_exr_pixels(in, path, kPixelHashVersion);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {  // Iex::BaseExc is a std::exception
+    throw failure("cannot write " + path + ": " + e.what(), kWriteHint);
+  }
+  Sha1 seal;
+  seal.update(encoded.bytes().data(), encoded.bytes().size());
+  seal.update(written.pixel_sha1);
+  written.seal = seal.finish(HexCase::kLower);
+  publish_atomically(path, [&](const std::string& temp) { write_bytes(temp, path, encoded.bytes()); });
+  return written;
+}
+
+Film read_exr_rgba(const std::string& path) {
+  try {
+    Imf::InputFile in(path.c_str(), exr_threads());
+    const Imath::Box2i window = in.header().dataWindow();
+    const int width = window.max.x - window.min.x + 1, height = window.max.y - window.min.y + 1;
+    if (width <= 0 || height <= 0) throw bad_input(path + " has an empty data window");
+    Film film(width, height);
+    Imf::FrameBuffer frame_buffer;
+    for (int c = Film::kR; c <= Film::kA; ++c) {
+      if (!in.header().channels().findChannel(Film::kChannels[c]))
+        throw bad_input(path + " has no channel '" + std::string(Film::kChannels[c]) + "'");
+      frame_buffer.insert(Film::kChannels[c], Imf::Slice::Make(Imf::FLOAT, film.planes[c].data(), window,
+                                                               sizeof(float), sizeof(float) * width));
     }
-    file.close();
-  });
+    in.setFrameBuffer(frame_buffer);
+    in.readPixels(window.min.y, window.max.y);
+    return film;
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw failure("cannot read " + path + ": " + e.what());
+  }
 }
 
 namespace {
@@ -630,64 +817,66 @@ void write_png(const Film& film, const DisplayOptions& display, const std::strin
   });
 }
 
-void write_image(const Film& film, const FrameMetadata& meta, const DisplayOptions& display,
-                 const std::string& path) {
+std::string write_image(const Film& film, const FrameMetadata& meta, const DisplayOptions& display,
+                        const std::string& path, const ExrSettings& exr) {
   const std::string ext = lower_extension(path);
-  if (ext == ".exr") return write_exr(film, meta, path);
-  if (ext == ".png") return write_png(film, display, path);
+  if (ext == ".exr") return write_exr(film, meta, path, exr).pixel_sha1;
+  if (ext == ".png") {
+    write_png(film, display, path);
+    return film_pixel_hash(film);
+  }
   throw bad_input("cannot write '" + path + "': unsupported image type '" + ext + "'",
                   "use a .exr file (scene-linear, all passes) or a .png file (display-referred, 8-bit sRGB)");
 }
 
 std::string film_pixel_hash(const Film& film) {
+  return film_pixel_hash(film, exr_layout(film, legacy_exr_settings()));
+}
+
+std::string film_pixel_hash(const Film& film, const ExrLayout& layout) {
   check_film(film);
+  std::vector<int> stored;
+  for (int c = 0; c < Film::kChannelCount; ++c)
+    if (layout[c] != ChannelType::kOmitted || rounds_through_half(c)) stored.push_back(c);
+  const int channels = static_cast<int>(stored.size());
   const size_t width = static_cast<size_t>(film.width);
   const int strip = std::min(film.height, kStripRows);
-  std::vector<float> pixels(width * strip * Film::kChannelCount);
+  std::vector<float> pixels(width * strip * channels);
   Sha1 sha;
   for (int y0 = 0; y0 < film.height; y0 += strip) {
     const size_t first = static_cast<size_t>(y0) * width;
     const size_t n = std::min(strip, film.height - y0) * width;
-    for (int c = 0; c < Film::kChannelCount; ++c) {
-      const float* plane = film.planes[c].data() + first;
-      for (size_t i = 0; i < n; ++i) pixels[i * Film::kChannelCount + c] = plane[i];
+    for (int i = 0; i < channels; ++i) {
+      const float* plane = film.planes[stored[i]].data() + first;
+      float* out = pixels.data() + i;
+      if (layout[stored[i]] == ChannelType::kHalf)
+        for (size_t k = 0; k < n; ++k) out[k * channels] = through_half(plane[k]);
+      else
+        for (size_t k = 0; k < n; ++k) out[k * channels] = plane[k];
     }
-    hash_canonical_strip(sha, pixels.data(), n);
+    hash_canonical_strip(sha, pixels.data(), n, channels);
   }
   return sha.finish(HexCase::kUpper);
 }
 
-std::string exr_pixel_hash(const std::string& path) {
+std::string exr_seal(const std::string& path, const std::string& pixel_sha1) {
+  std::FILE* file = std::fopen(path.c_str(), "rbe");
+  if (!file) throw failure("cannot read " + path + ": " + std::strerror(errno));
+  Sha1 seal;
+  std::vector<char> buffer(1 << 20);
+  size_t n;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), file)) > 0) seal.update(buffer.data(), n);
+  const bool failed = std::ferror(file) != 0;
+  std::fclose(file);
+  if (failed) throw failure("cannot read " + path);
+  seal.update(pixel_sha1);
+  return seal.finish(HexCase::kLower);
+}
+
+std::string exr_pixel_hash(const std::string& path, int version) {
   try {
     Imf::InputFile in(path.c_str(), exr_threads());
-    const Imf::Header& header = in.header();
-    for (const char* name : Film::kChannels)
-      if (!header.channels().findChannel(name))
-        throw bad_input(path + " has no channel '" + std::string(name) + "'",
-                        "pixel hashes are defined for EXRs written by bulbfarm");
-    const Imath::Box2i window = header.dataWindow();
-    const int64_t width = static_cast<int64_t>(window.max.x) - window.min.x + 1;
-    const int height = window.max.y - window.min.y + 1;
-    if (width <= 0 || height <= 0) throw bad_input(path + " has an empty data window");
-    // Every channel is read by name as float straight into the canonical interleaved layout, one strip
-    // of rows at a time: the slices' origin is the strip's first pixel.
-    const int strip = std::min(height, kExrStripRows);
-    const size_t pixel_bytes = Film::kChannelCount * sizeof(float);
-    std::vector<float> pixels(static_cast<size_t>(width) * strip * Film::kChannelCount);
-    Sha1 sha;
-    for (int y0 = window.min.y; y0 <= window.max.y; y0 += strip) {
-      const int count = std::min(strip, window.max.y - y0 + 1);
-      Imf::FrameBuffer frame_buffer;
-      for (int c = 0; c < Film::kChannelCount; ++c)
-        frame_buffer.insert(
-            Film::kChannels[c],
-            Imf::Slice::Make(Imf::FLOAT, pixels.data() + c, Imath::V2i(window.min.x, y0), width, count,
-                             pixel_bytes, pixel_bytes * static_cast<size_t>(width)));
-      in.setFrameBuffer(frame_buffer);
-      in.readPixels(y0, y0 + count - 1);
-      hash_canonical_strip(sha, pixels.data(), static_cast<size_t>(width) * count);
-    }
-    return sha.finish(HexCase::kUpper);
+    return hash_exr_pixels(in, path, version);
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {  // Iex::BaseExc is a std::exception

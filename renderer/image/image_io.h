@@ -3,10 +3,12 @@
 // Files are published atomically: written to a temporary name in the same directory, then renamed.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
 #include "renderer/render/film.h"
+#include "renderer/scene/scene.h"
 
 namespace bulbfarm {
 
@@ -27,9 +29,33 @@ std::string ocio_config_path();
 // count. Call before the first image is written: OpenEXR's pool is sized once.
 void set_image_threads(int threads);
 
-// EXR: half R,G,B,A; float Z, N.X, N.Y, N.Z, steps, iterations; chromaticities (Rec.709), framesPerSecond,
-// and bulbfarm:frame, bulbfarm:sceneHash, bulbfarm:build attributes. Throws Error on I/O failure.
-void write_exr(const Film& film, const FrameMetadata& meta, const std::string& path);
+// What one EXR stores of each Film channel (Film::kChannels order).
+enum class ChannelType { kOmitted, kHalf, kFloat };
+using ExrLayout = std::array<ChannelType, Film::kChannelCount>;
+
+// bulbfarm 0.2's EXR, before output options: ZIP, R,G,B,A half, the eight other channels float. The
+// default of write_exr, and the layout film_pixel_hash(film) hashes.
+ExrSettings legacy_exr_settings();
+// The layout write_exr uses for `film` under `settings`: R,G,B,A half; a pass's channels omitted, half or
+// float as asked; PassStorage::kAuto is half where half holds every value of that pass in this frame
+// exactly (so the decision is a pure function of the frame), float otherwise.
+ExrLayout exr_layout(const Film& film, const ExrSettings& settings);
+// Whether the compression can change a value: b44a (half channels), dwaa and dwab.
+bool is_lossy(ExrCompression compression);
+
+// What write_exr published, both computed from the very bytes it renamed into place.
+struct WrittenExr {
+  ExrLayout layout{};
+  std::string pixel_sha1;  // the pixel hash (below) of the file's decoded pixels, version 2
+  std::string seal;        // exr_seal (below) of the file's bytes and pixel_sha1
+};
+
+// EXR: half R,G,B,A plus the passes `settings` asks for; chromaticities (Rec.709), framesPerSecond, and
+// bulbfarm:frame, bulbfarm:sceneHash, bulbfarm:build attributes. The file is encoded in memory, decoded
+// again from those bytes (the returned pixel hash describes the file, not the film), then published.
+// Throws Error on I/O failure.
+WrittenExr write_exr(const Film& film, const FrameMetadata& meta, const std::string& path,
+                     const ExrSettings& settings = legacy_exr_settings());
 
 // PNG, 8-bit sRGB-encoded RGBA via OCIO (scene-linear -> display/view), tagged sRGB. Unknown display or
 // view: Error(kBadInput) listing the available ones; missing or broken OCIO config: Error(kFailure).
@@ -39,32 +65,66 @@ void write_png(const Film& film, const DisplayOptions& display, const std::strin
 // [0, 1], interleaved, rows top to bottom. For measuring what a frame looks like (renderer/image/look.h).
 std::vector<float> display_rgb(const Film& film, const DisplayOptions& display = {});
 
-// Writes whichever the extension says (.exr or .png); anything else is bad input.
-void write_image(const Film& film, const FrameMetadata& meta, const DisplayOptions& display,
-                 const std::string& path);
+// Writes whichever the extension says (.exr with `exr`, or .png); anything else is bad input. Returns the
+// pixel hash of what the file stores (an EXR's, version 2), or of the film's full layout for a PNG.
+std::string write_image(const Film& film, const FrameMetadata& meta, const DisplayOptions& display,
+                        const std::string& path, const ExrSettings& exr = legacy_exr_settings());
 
-// The pixel hash: part of the file format contract (records, golden files and `bulbfarm verify` compare
-// it), so it is defined here in full and never changes silently. It is the SHA-1, as 40 upper-case hex
-// digits, of these bytes:
-//   rows top to bottom, in each row pixels left to right, for each pixel the ten channels in
-//   Film::kChannels order (R, G, B, A, Z, N.X, N.Y, N.Z, steps, iterations), each as a little-endian
-//   IEEE float32; R, G, B and A first rounded to half (round to nearest even, as the EXR stores them;
-//   the other channels as stored, float).
-// Nothing else (no size, no attributes). Equivalently: OIIO's computePixelHashSHA1(buf, "", ROI::All(),
-// blocksize 0) of the interleaved float buffer. From an EXR, in Python (Debian: python3-openimageio and
-// python3-numpy, under /usr/bin/python3):
+// An EXR's R, G, B, A (straight from the file, as scene-linear floats) as a Film whose other planes are zero:
+// enough for write_png, to make the video's frames from EXRs when the job writes no PNGs.
+Film read_exr_rgba(const std::string& path);
+
+// The pixel hash: part of the file format contract (records, golden files, `bulbfarm compare` and
+// `bulbfarm verify` compare it), so it is defined here in full and never changes silently. Records say which
+// version they hold (farm/record.h, "pixel_hash_version"; a record without it holds version 1).
+//
+// Version 2 (bulbfarm 0.3, with output options): the SHA-1, as 40 upper-case hex digits, of these bytes:
+//   rows top to bottom, in each row pixels left to right, for each pixel the channels of Film::kChannels
+//   that the file stores (R, G, B, A always; then whichever of Z, N.X, N.Y, N.Z, steps, iterations it
+//   has), in that order, each as the little-endian IEEE float32 of the value the file decodes to; R, G, B
+//   and A rounded to half (round to nearest even) first.
+// So it is defined over what the file stores: a half pass hashes its half values, and a lossy compression
+// (b44a, dwaa, dwab) hashes the decoded pixels, not the film that was given to the encoder. Decoding is a
+// pure function of the file's bytes, so the same file always has the same hash on every machine.
+//
+// Version 1 (bulbfarm 0.2): the same bytes with all ten channels required. bulbfarm 0.2 wrote all ten
+// (R, G, B, A half, the rest float), and on any file with all ten channels the two versions are the same
+// bytes and so the same digest: every version-1 digest (old records, golden files) is still valid, and
+// film_pixel_hash(film) of a render has not changed. The rounding of R, G, B, A through half is a no-op on
+// bulbfarm's files (they store them as half) and keeps that equality for files other tools wrote as float.
+//
+// Nothing else is hashed (no size, no attributes, no compression). Equivalently: OIIO's
+// computePixelHashSHA1(buf, "", ROI::All(), blocksize 0) of the interleaved float buffer of those channels.
+// From an EXR, in Python (Debian: python3-openimageio and python3-numpy, under /usr/bin/python3):
 //   import OpenImageIO as oiio, hashlib, numpy as np
-//   names = ["R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "steps", "iterations"]
 //   exr = oiio.ImageInput.open(path); spec = exr.spec()
+//   names = [n for n in ["R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "steps", "iterations"]
+//            if n in spec.channelnames]
 //   pixels = exr.read_image(0, 0, 0, spec.nchannels, "float")[:, :, [spec.channelindex(n) for n in names]]
 //   print(hashlib.sha1(np.ascontiguousarray(pixels, "<f4").tobytes()).hexdigest().upper())
-// (R, G, B, A are halves in the file, so reading them as float is exact.) Both functions below stream
-// the image in strips of rows; the result depends neither on the strip size nor on the thread count.
-// Before this definition, bulbfarm 0.1.0 used OIIO's block-wise hash (blocks of 64 rows): the same digest
-// for images up to 64 rows tall, a different one for taller images.
+// (the half channels are exact as float). The functions below stream the image in strips of rows; the
+// result depends neither on the strip size nor on the thread count. Before version 1, bulbfarm 0.1.0 used
+// OIIO's block-wise hash (blocks of 64 rows): the same digest for images up to 64 rows tall.
+//
+// The file's bytes are hashed too, in the seal below, but only to prove cheaply that a file is still the
+// one whose pixels were hashed at publication: file bytes are not reproducible (attributes name the build),
+// so they are never an identity across builds or machines.
+constexpr int kPixelHashVersion = 2;
+
+// The seal of an EXR and its pixel hash: the SHA-1 (40 lower-case hex digits) of the file's bytes followed
+// by the 40 characters of `pixel_sha1`; in a shell, `(cat FILE; printf %s PIXEL_SHA1) | sha1sum`. write_exr
+// computes it from the bytes it decoded for the pixel hash, so an unchanged file with an unchanged record
+// reproduces it, and a change to either (a truncated or altered file, an edited pixel hash) does not.
+// Throws Error(kFailure) if the file cannot be read.
+std::string exr_seal(const std::string& path, const std::string& pixel_sha1);
+
+// The hash of `film` as an EXR of `layout` stores it losslessly; with no layout, the full layout of
+// legacy_exr_settings() (the version-1 hash of a render, pinned by the golden tests).
 std::string film_pixel_hash(const Film& film);
-// The same hash, read back from an EXR written by write_exr (channels by name; other channels are ignored).
-// Unreadable: Error(kFailure); one of the ten channels missing: Error(kBadInput).
-std::string exr_pixel_hash(const std::string& path);
+std::string film_pixel_hash(const Film& film, const ExrLayout& layout);
+// The hash of an EXR's decoded pixels (channels by name; channels not in Film::kChannels are ignored).
+// Unreadable or truncated: Error(kFailure); R, G, B or A missing (version 1: any of the ten):
+// Error(kBadInput). `version` is 1 or 2.
+std::string exr_pixel_hash(const std::string& path, int version = kPixelHashVersion);
 
 }  // namespace bulbfarm

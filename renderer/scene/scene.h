@@ -14,6 +14,28 @@
 
 namespace bulbfarm {
 
+// How a frame's EXR is written (output.exr, output.passes). R, G, B, A are always written, as half. The
+// defaults are chosen by measurement on the main job (README, "The farm": output options).
+enum class ExrCompression { kNone, kRle, kZips, kZip, kPiz, kB44a, kDwaa, kDwab };
+// A pass's storage: kAuto is half where half holds every value of the frame exactly (the integer counts
+// steps and iterations up to 2048), float otherwise; Z and N are never exact in half, so kAuto keeps them
+// float unless half is asked for.
+enum class PassStorage { kOff, kAuto, kHalf, kFloat };
+// The optional passes, in the order of their channels in Film::kChannels.
+enum class Pass { kZ, kN, kSteps, kIterations };
+constexpr int kPassCount = 4;
+constexpr const char* kPassNames[kPassCount] = {"Z", "N", "steps", "iterations"};
+
+struct ExrSettings {
+  ExrCompression compression = ExrCompression::kRle;
+  // zip, zips: zlib level 1-9; dwaa, dwab: OpenEXR's DWA quantisation level (> 0, larger is smaller and
+  // coarser). 0: OpenEXR's default (zlib 4, DWA 45). Other methods have no level.
+  double level = 0;
+  PassStorage passes[kPassCount] = {PassStorage::kAuto, PassStorage::kAuto, PassStorage::kAuto,
+                                    PassStorage::kAuto};
+  friend bool operator==(const ExrSettings&, const ExrSettings&) = default;
+};
+
 struct OutputSettings {
   int width = 1280;
   int height = 720;
@@ -22,6 +44,8 @@ struct OutputSettings {
   int first_frame = 0;  // output.frames = [first, last], inclusive
   int last_frame = 0;
   std::string name = "frame";  // frame file stem: frames/NAME.####.exr
+  ExrSettings exr;
+  bool png = true;  // the display-referred PNG beside each EXR (the video is made from the EXRs without)
 };
 
 struct Camera {

@@ -214,6 +214,82 @@ Object parse_node(const JsonDoc& doc, const std::string& pointer, const Material
 
 // ---- the rest of the scene
 
+// ---- output options
+
+constexpr std::pair<const char*, ExrCompression> kCompressions[] = {
+    {"none", ExrCompression::kNone}, {"rle", ExrCompression::kRle},  {"zips", ExrCompression::kZips},
+    {"zip", ExrCompression::kZip},   {"piz", ExrCompression::kPiz},  {"b44a", ExrCompression::kB44a},
+    {"dwaa", ExrCompression::kDwaa}, {"dwab", ExrCompression::kDwab}};
+constexpr std::pair<const char*, PassStorage> kStorages[] = {
+    {"auto", PassStorage::kAuto}, {"half", PassStorage::kHalf}, {"float", PassStorage::kFloat}};
+
+// Beyond this DWA quantises so coarsely that the picture is gone; a typo, not a choice.
+constexpr double kMaxDwaLevel = 10000;
+
+ExrSettings parse_exr(JsonReader& output, ExrSettings exr) {
+  auto r = output.object("exr", "the EXR settings");
+  if (!r) return exr;
+  const std::string name = r->choice("compression", compression_name(exr.compression),
+                                     {"none", "rle", "zips", "zip", "piz", "b44a", "dwaa", "dwab"});
+  for (const auto& [known, value] : kCompressions)
+    if (name == known) exr.compression = value;
+  if (r->has("level")) {
+    const bool zlib = exr.compression == ExrCompression::kZip || exr.compression == ExrCompression::kZips;
+    const bool dwa = exr.compression == ExrCompression::kDwaa || exr.compression == ExrCompression::kDwab;
+    if (zlib) {
+      exr.level = r->integer("level", 0, 1, 9);
+    } else if (dwa) {
+      exr.level = r->positive("level", 0);
+      if (exr.level > kMaxDwaLevel)
+        throw r->error("level",
+                       "a DWA level must be at most " + num(kMaxDwaLevel) + ", got " + num(exr.level),
+                       "OpenEXR's default is 45; larger levels are smaller files and coarser pixels");
+    } else {
+      throw r->error("level", "compression '" + name + "' has no level",
+                     "zip and zips take a zlib level 1-9, dwaa and dwab a DWA level > 0; remove \"level\"");
+    }
+  }
+  r->finish();
+  return exr;
+}
+
+// output.passes: an array of pass names (each stored "auto"), or an object from pass name to storage.
+// Passes not named are not written; R, G, B, A always are.
+void parse_passes(JsonReader& output, ExrSettings& exr) {
+  if (!output.has("passes")) return;
+  const std::vector<std::string> names(std::begin(kPassNames), std::end(kPassNames));
+  const auto pass_index = [&](const std::string& pointer, const std::string& name, bool at_key) {
+    for (int p = 0; p < kPassCount; ++p)
+      if (name == kPassNames[p]) return p;
+    const std::string message = "unknown pass '" + name + "'";
+    const std::string hint =
+        suggestion_hint(name, names, "the passes are") + " (R, G, B and A are always written)";
+    if (at_key) throw Error::at(output.doc().key_location(pointer), pointer, message, hint);
+    throw output.doc().error_at(pointer, message, hint);
+  };
+  for (PassStorage& storage : exr.passes) storage = PassStorage::kOff;
+  if (!output.is_object("passes")) {
+    for (const std::string& pointer : output.array("passes")) {
+      const Json& v = output.doc().root().at(Json::json_pointer(pointer));
+      if (!v.is_string()) throw output.doc().error_at(pointer, "expected a pass name (a string)");
+      PassStorage& storage = exr.passes[pass_index(pointer, v.get<std::string>(), false)];
+      if (storage != PassStorage::kOff)
+        throw output.doc().error_at(pointer, "pass '" + v.get<std::string>() + "' is listed twice");
+      storage = PassStorage::kAuto;
+    }
+    return;
+  }
+  auto r = output.object("passes", "the passes");
+  const Json& passes = output.doc().root().at(Json::json_pointer(r->pointer()));
+  for (const auto& item : passes.items()) {
+    const int p = pass_index(r->pointer() + "/" + pointer_token(item.key()), item.key(), true);
+    const std::string storage = r->choice(item.key(), "auto", {"auto", "half", "float"});
+    for (const auto& [known, value] : kStorages)
+      if (storage == known) exr.passes[p] = value;
+  }
+  r->finish();
+}
+
 OutputSettings parse_output(JsonReader& top) {
   OutputSettings o;
   auto r = top.object("output", "the output settings");
@@ -237,6 +313,9 @@ OutputSettings parse_output(JsonReader& top) {
         "output.frames is [first, last], inclusive");
   o.first_frame = first;
   o.last_frame = last;
+  o.exr = parse_exr(*r, o.exr);
+  parse_passes(*r, o.exr);
+  o.png = r->boolean("png", o.png);
   o.name = r->string("name", o.name);
   // The name becomes a file stem (frames/NAME.####.exr), so keep it to characters every file system takes.
   const bool safe =
@@ -493,6 +572,29 @@ Scene parse_scene(const JsonDoc& doc) {
   return scene;
 }
 
+const char* compression_name(ExrCompression compression) {
+  for (const auto& [name, value] : kCompressions)
+    if (value == compression) return name;
+  return "?";
+}
+
+const char* pass_storage_name(PassStorage storage) {
+  for (const auto& [name, value] : kStorages)
+    if (value == storage) return name;
+  return "off";
+}
+
+std::string describe_output_files(const OutputSettings& o) {
+  std::string text = "EXR " + std::string(compression_name(o.exr.compression));
+  if (o.exr.level > 0) text += " level " + num(o.exr.level);
+  text += ", RGBA half";
+  for (int p = 0; p < kPassCount; ++p)
+    if (o.exr.passes[p] != PassStorage::kOff)
+      text += std::string(", ") + kPassNames[p] + " " + pass_storage_name(o.exr.passes[p]);
+  text += o.png ? "; PNG on" : "; PNG off (the video is made from the EXRs)";
+  return text;
+}
+
 std::string describe_scene(const Scene& scene) {
   std::ostringstream out;
   const OutputSettings& o = scene.output;
@@ -502,6 +604,7 @@ std::string describe_scene(const Scene& scene) {
   out << "frames: " << o.first_frame << ".." << o.last_frame << " (" << frames << " frame"
       << (frames == 1 ? "" : "s") << ", " << seconds(frames / o.fps) << " s at " << num(o.fps)
       << " fps), name \"" << o.name << "\"\n";
+  out << "files: " << describe_output_files(o) << "\n";
   const Camera& c = scene.camera;
   out << "camera: position " << vec(c.position) << ", target " << vec(c.target) << ", up " << vec(c.up)
       << ", fov " << num(c.fov);

@@ -20,6 +20,11 @@ Object parse_object(const JsonDoc& doc, const std::string& pointer);
 
 // Human-readable multi-line summary for `bulbfarm check`.
 std::string describe_scene(const Scene& scene);
+// "zips", "auto": the names output.exr.compression and output.passes take in the file.
+const char* compression_name(ExrCompression compression);
+const char* pass_storage_name(PassStorage storage);
+// One line: "EXR zips, RGBA half, Z float; PNG on" (check, status).
+std::string describe_output_files(const OutputSettings& output);
 
 // SHA-1 (hex) of a JSON value dumped canonically (sorted keys, shortest round-trip numbers).
 std::string json_sha1(const Json& value);
