@@ -234,13 +234,18 @@ void add_farm_commands(CLI::App& app) {
   // verify
   auto verify_dir = std::make_shared<std::string>();
   auto verify_golden = std::make_shared<std::string>();
+  auto verify_deep = std::make_shared<bool>(false);
   CLI::App* verify = app.add_subcommand("verify",
-                                        "Re-hash every frame's EXR against its record (and a golden file); "
+                                        "Check every frame's EXR against its record (and a golden file); "
                                         "exit 3 lists the frames that differ");
   verify->add_option("dir", *verify_dir, "job directory")->required();
   verify->add_option("--golden", *verify_golden,
                      "golden hash file ('NAME.####.exr SHA1' lines, from 'bulbfarm hashes')");
-  verify->callback([verify_dir, verify_golden] { farm::verify_job(*verify_dir, *verify_golden, stdout); });
+  verify->add_flag("--deep", *verify_deep,
+                   "decode and re-hash every EXR, even where its bytes are the ones its record names");
+  verify->callback([verify_dir, verify_golden, verify_deep] {
+    farm::verify_job(*verify_dir, *verify_golden, stdout, *verify_deep);
+  });
 
   // hashes
   auto hashes_dir = std::make_shared<std::string>();

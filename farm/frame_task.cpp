@@ -118,8 +118,7 @@ Fault fault_for(const std::string& spec, int frame, int attempt) {
   return {};
 }
 
-FrameRecord render_and_publish_frame(const Job& job, int frame, int attempt,
-                                     const FrameTaskOptions& options) {
+RenderedFrame render_frame_attempt(const Job& job, int frame, int attempt, const FrameTaskOptions& options) {
   const auto start = Clock::now();
   std::FILE* log = options.log;
   const auto progress = [&](double f) {
@@ -149,7 +148,7 @@ FrameRecord render_and_publish_frame(const Job& job, int frame, int attempt,
   render_options.progress = [&](double f) { progress(0.9 * f); };  // rendering is the first 90% of an attempt
   RenderStats stats;
   const auto render_start = Clock::now();
-  const Film film = render_frame(scene, frame, render_options, &stats);
+  Film film = render_frame(scene, frame, render_options, &stats);
   const double render_wall = seconds_since(render_start);
   log_line(log, "rendered in " + std::to_string(render_wall) + " s, " + std::to_string(stats.de_evaluations) +
                     " DE evaluations, simd " + stats.simd_target + ", precision " + stats.precision);
@@ -170,12 +169,26 @@ FrameRecord render_and_publish_frame(const Job& job, int frame, int attempt,
   record.worker_pid = static_cast<int>(::getpid());
   record.host = host_name();
 
-  FrameMetadata meta;
-  meta.frame = frame;
-  meta.fps = job.fps();
-  meta.scene_hash = scene_hash;
-  meta.build_fingerprint = record.build;
+  RenderedFrame rendered{std::move(film),
+                         std::move(record),
+                         {},
+                         fault.kind == Fault::kCrash,
+                         start,
+                         "render " + std::to_string(render_wall)};
+  rendered.meta.frame = frame;
+  rendered.meta.fps = job.fps();
+  rendered.meta.scene_hash = scene_hash;
+  rendered.meta.build_fingerprint = rendered.record.build;
+  return rendered;
+}
 
+FrameRecord publish_rendered_frame(const Job& job, RenderedFrame& rendered, const FrameTaskOptions& options) {
+  std::FILE* log = options.log;
+  const Film& film = rendered.film;
+  FrameRecord& record = rendered.record;
+  const FrameMetadata& meta = rendered.meta;
+  const int frame = record.frame;
+  const auto publish_start = Clock::now();
   // A failed write is an OutputError if the directory is the cause (full, read-only): the farm stops then.
   const auto publish = [&](const auto& write) {
     try {
@@ -188,38 +201,50 @@ FrameRecord render_and_publish_frame(const Job& job, int frame, int attempt,
     }
   };
   // Where an attempt's time goes besides rendering, for the log (and the farm's overhead figures).
-  std::string timings = "render " + std::to_string(render_wall);
+  std::string& timings = rendered.timings;
   auto lap_start = Clock::now();
   const auto lap = [&](const char* what) {
     timings += std::string(", ") + what + " " + std::to_string(seconds_since(lap_start));
     lap_start = Clock::now();
   };
-  record.pixel_sha1 = film_pixel_hash(film);
-  lap("hash");
-  publish([&] { write_exr(film, meta, job.exr_path(frame)); });
+  const ExrSettings& exr_settings = job.output().exr;
+  WrittenExr written;
+  publish([&] { written = write_exr(film, meta, job.exr_path(frame), exr_settings); });
   lap("exr");
-  // Read back what landed on disk: the record must describe the file, not the intention.
-  const std::string on_disk = exr_pixel_hash(job.exr_path(frame));
-  lap("read-back");
-  if (on_disk != record.pixel_sha1)
-    throw failure("the EXR read back from " + job.exr_path(frame) + " has pixel hash " + on_disk +
-                  ", the rendered film " + record.pixel_sha1);
+  record.pixel_sha1 = written.pixel_sha1;
+  record.pixel_hash_version = kPixelHashVersion;
+  record.exr_seal = written.seal;
+  // write_exr hashed the file's own decoded bytes: the record describes the file, not the intention. Where
+  // the compression is lossless that must also be the rendered film, as the file stores it.
+  if (!is_lossy(exr_settings.compression)) {
+    const std::string rendered = film_pixel_hash(film, written.layout);
+    lap("hash");
+    if (rendered != record.pixel_sha1)
+      throw failure("the EXR written to " + job.exr_path(frame) + " decodes to pixel hash " +
+                    record.pixel_sha1 + ", the rendered film as stored " + rendered);
+  }
   log_line(log, "published " + job.exr_path(frame) + " (pixel SHA-1 " + record.pixel_sha1 + ")");
-  if (fault.kind == Fault::kCrash) {
+  if (rendered.crash_before_record) {
     log_line(log, "BULBFARM_FAULT: killing this worker before the record is written");
     ::raise(SIGKILL);
   }
 
-  DisplayOptions display;
-  display.display = job.settings().display;
-  display.view = job.settings().view;
-  publish([&] { write_png(film, display, job.png_path(frame)); });
-  record.png_sha1 = file_sha1(job.png_path(frame));
-  lap("png");
-  progress(0.95);
+  record.png_written = job.output().png;
+  if (record.png_written) {
+    DisplayOptions display;
+    display.display = job.settings().display;
+    display.view = job.settings().view;
+    publish([&] { write_png(film, display, job.png_path(frame)); });
+    record.png_sha1 = file_sha1(job.png_path(frame));
+    lap("png");
+  } else {
+    record.png.clear();
+  }
+  if (options.progress) options.progress(0.95);
 
   record.peak_rss_kb = peak_rss_kb();
-  record.total_seconds = seconds_since(start);
+  record.publish_seconds = seconds_since(publish_start);
+  record.total_seconds = seconds_since(rendered.start);
   record.finished = utc_timestamp();
   publish_file(job.record_path(frame), record.to_json().dump(2) + "\n");
   lap("record");
@@ -227,8 +252,14 @@ FrameRecord render_and_publish_frame(const Job& job, int frame, int attempt,
   log_line(log, "published " + job.record_path(frame) + "; frame done in " +
                     std::to_string(record.total_seconds) + " s, peak RSS " +
                     std::to_string(record.peak_rss_kb) + " KiB");
-  progress(1.0);
+  if (options.progress) options.progress(1.0);
   return record;
+}
+
+FrameRecord render_and_publish_frame(const Job& job, int frame, int attempt,
+                                     const FrameTaskOptions& options) {
+  RenderedFrame rendered = render_frame_attempt(job, frame, attempt, options);
+  return publish_rendered_frame(job, rendered, options);
 }
 
 }  // namespace bulbfarm::farm

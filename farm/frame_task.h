@@ -4,6 +4,7 @@
 // leaves either a done frame or a frame that check_frame() says is not done.
 #pragma once
 
+#include <chrono>
 #include <cstdio>
 #include <functional>
 #include <optional>
@@ -11,6 +12,7 @@
 
 #include "farm/job.h"
 #include "farm/record.h"
+#include "renderer/render/film.h"
 
 namespace bulbfarm::farm {
 
@@ -24,6 +26,19 @@ struct FrameTaskOptions {
 // Throws Error on failure: OutputError when the job directory cannot take the files (the farm stops),
 // anything else is a failed attempt (the farm retries).
 FrameRecord render_and_publish_frame(const Job& job, int frame, int attempt, const FrameTaskOptions& options);
+
+// The two halves of render_and_publish_frame, for a worker that publishes one frame while it renders the
+// next (worker.cpp). Nothing is published by the first half; the second writes EXR, PNG, record.
+struct RenderedFrame {
+  Film film;
+  FrameRecord record;  // everything but the files' hashes and the publication's times
+  FrameMetadata meta;
+  bool crash_before_record = false;  // the test-only "crash" fault
+  std::chrono::steady_clock::time_point start;
+  std::string timings;  // "render S, exr S, ..." for the attempt's log
+};
+RenderedFrame render_frame_attempt(const Job& job, int frame, int attempt, const FrameTaskOptions& options);
+FrameRecord publish_rendered_frame(const Job& job, RenderedFrame& rendered, const FrameTaskOptions& options);
 
 // Test-only fault switch, read from $BULBFARM_FAULT: comma-separated "KIND-frame=N[:attempt=K][:seconds=S]".
 //   fail-frame   the attempt throws before rendering

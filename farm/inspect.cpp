@@ -11,6 +11,7 @@
 #include "farm/progress.h"
 #include "farm/record.h"
 #include "farm/slurm.h"
+#include "renderer/scene/scene_json.h"
 
 namespace bulbfarm::farm {
 
@@ -45,8 +46,9 @@ void print_status(const std::string& job_dir, std::FILE* out, std::FILE* warning
   for (const std::string& problem : journal_problems)
     std::fprintf(warnings, "bulbfarm: warning: %s\n", problem.c_str());
 
-  // Done means what it means for verify and resume: the EXR re-hashed to its record. A record alone
-  // proves nothing (it may be truncated, edited, or another frame's).
+  // Done means what it means for verify and resume: the EXR proven to hold the record's pixels (by its
+  // byte digest, or decoded and re-hashed; record.h). A record alone proves nothing (it may be truncated,
+  // edited, or another frame's).
   const std::vector<FrameCheck> checks = check_frames(job, frames);
   std::vector<int> done, failed, not_done;
   std::vector<std::string> why_not_done;
@@ -72,7 +74,8 @@ void print_status(const std::string& job_dir, std::FILE* out, std::FILE* warning
   std::fprintf(out, "frames:   %s (%zu), %dx%d at %g fps, files %s/%s.####.{exr,png}\n",
                job.settings().frames.to_string().c_str(), frames.size(), job.width(), job.height(), job.fps(),
                job.frames_dir().c_str(), job.name().c_str());
-  std::fprintf(out, "state:    %zu done, %zu failed, %zu not done (each EXR re-hashed against its record)\n",
+  std::fprintf(out, "files:    %s\n", describe_output_files(job.output()).c_str());
+  std::fprintf(out, "state:    %zu done, %zu failed, %zu not done (each EXR checked against its record)\n",
                done.size(), failed.size(), not_done.size());
   for (int frame : failed) {
     const auto logs = job.attempt_logs(frame);
@@ -129,7 +132,7 @@ std::map<std::string, std::string> parse_golden(const std::string& text, const s
   return entries;
 }
 
-void verify_job(const std::string& job_dir, const std::string& golden_path, std::FILE* out) {
+void verify_job(const std::string& job_dir, const std::string& golden_path, std::FILE* out, bool deep) {
   const Job job = Job::open(job_dir);
   std::map<std::string, std::string> golden;
   if (!golden_path.empty()) {
@@ -143,11 +146,14 @@ void verify_job(const std::string& job_dir, const std::string& golden_path, std:
   std::vector<int> bad;
   std::vector<std::string> golden_seen;
   const std::vector<int> frames = job.frames();
-  const std::vector<FrameCheck> checks = check_frames(job, frames);
+  const std::vector<FrameCheck> checks =
+      check_frames(job, frames, 0, nullptr, deep ? CheckDepth::kDeep : CheckDepth::kFast);
+  size_t decoded = 0;
   for (size_t i = 0; i < frames.size(); ++i) {
     const int frame = frames[i];
     const FrameCheck& check = checks[i];
     bool ok = check.done;
+    if (check.decoded) ++decoded;
     if (!ok) std::fprintf(out, "%s: %s\n", job.exr_name(frame).c_str(), check.reason.c_str());
     if (!golden_path.empty()) {
       const auto it = golden.find(job.exr_name(frame));
@@ -183,7 +189,9 @@ void verify_job(const std::string& job_dir, const std::string& golden_path, std:
         ExitCode::kFramesFailed, message,
         "'bulbfarm resume " + job.dir() + "' re-renders frames whose files do not match their records");
   }
-  std::fprintf(out, "verified: all %zu frames match %s\n", frames.size(), against.c_str());
+  std::fprintf(
+      out, "verified: all %zu frames match %s (%zu EXRs decoded and re-hashed, %zu proven by their bytes)\n",
+      frames.size(), against.c_str(), decoded, frames.size() - decoded);
 }
 
 std::string golden_text(const std::string& job_dir) {

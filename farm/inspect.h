@@ -7,14 +7,17 @@
 
 namespace bulbfarm::farm {
 
-// Counts (done: re-hashed against the records, as verify and resume decide), failed frames with their logs,
-// why frames that left a trace are not done, whether a farm runs it, the video. Journal lines that are not
-// events are skipped with a warning on `warnings` naming PATH:LINE (the journal is history, not truth).
+// Counts (done: the EXR proven to hold the record's pixels, as verify and resume decide), failed frames with
+// their logs, why frames that left a trace are not done, whether a farm runs it, the video. Journal lines
+// that are not events are skipped with a warning on `warnings` naming PATH:LINE (the journal is history, not
+// truth).
 void print_status(const std::string& job_dir, std::FILE* out, std::FILE* warnings = stderr);
 
-// Re-hashes every frame against its record and, if `golden_path` is set, against the golden file.
+// Checks every frame against its record (record.h: by the EXR's byte digest, decoding where that differs;
+// `deep`: always decoding and re-hashing) and, if `golden_path` is set, against the golden file.
 // Prints one line per problem and a summary; throws Error(kFramesFailed) listing the frames that differ.
-void verify_job(const std::string& job_dir, const std::string& golden_path, std::FILE* out);
+void verify_job(const std::string& job_dir, const std::string& golden_path, std::FILE* out,
+                bool deep = false);
 
 // The golden file of a job: one line per frame, "NAME.####.exr SHA1", in frame order, from re-hashed EXRs.
 // Throws Error(kFramesFailed) if a frame is not done (a golden file of a partial job would lie).

@@ -216,6 +216,7 @@ Job Job::from_json(const std::string& dir, const Json& j) {
   job.name_ = first.output.name;
   job.width_ = first.output.width;
   job.height_ = first.output.height;
+  job.output_ = first.output;
   job.timeline_ = std::move(timeline);
   return job;
 }
@@ -290,6 +291,7 @@ Job Job::create_or_open(const std::string& dir, const Timeline& timeline, const 
   job.name_ = first.output.name;
   job.width_ = first.output.width;
   job.height_ = first.output.height;
+  job.output_ = first.output;
   job.timeline_ = std::make_shared<Timeline>(timeline);
   job.make_directories();
   publish_file(job_json_path(dir), job.to_json().dump(2) + "\n");

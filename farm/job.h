@@ -44,6 +44,8 @@ class Job {
   const std::string& name() const { return name_; }      // output.name: the frame file stem
   int width() const { return width_; }
   int height() const { return height_; }
+  // The frozen timeline's output settings (output is the same for every frame): EXR options, PNG on/off.
+  const OutputSettings& output() const { return output_; }
   double fps() const { return timeline_->fps(); }
   std::vector<int> frames() const { return settings_.frames.frames(); }
 
@@ -84,6 +86,7 @@ class Job {
   JobSettings settings_;
   std::string name_;
   int width_ = 0, height_ = 0;
+  OutputSettings output_;
 };
 
 // What differs between two timeline documents, one line per change ("/output/width: 48 -> 64",

@@ -53,6 +53,8 @@ Message parse_message(std::string_view line) {
     if (end && *end == '\0') m.kind = Message::kProgress;
   } else if (verb == "done" && w.size() == 2 && to_int(w[1], m.frame)) {
     m.kind = Message::kDone;
+  } else if (verb == "rendered" && w.size() == 2 && to_int(w[1], m.frame)) {
+    m.kind = Message::kRendered;
   } else if ((verb == "error" || verb == "fatal") && w.size() >= 2) {
     const auto head = words(line, 2, &rest);
     if (to_int(head[1], m.frame)) {
@@ -80,6 +82,8 @@ std::string format_message(const Message& m) {
     }
     case Message::kDone:
       return "done " + std::to_string(m.frame);
+    case Message::kRendered:
+      return "rendered " + std::to_string(m.frame);
     case Message::kError:
     case Message::kFatal: {
       std::string text = m.text;

@@ -2,6 +2,8 @@
 // per '\n'-terminated line, each shorter than PIPE_BUF so that a write is atomic.
 //   scheduler -> worker:  "frame N attempt K"   "quit"
 //   worker -> scheduler:  "ready PID"  "heartbeat"  "progress N FRACTION"  "done N"
+//                         "rendered N" (N is rendered and being published: the worker takes the next
+//                         frame while it writes N; "done N" or "error N" follows)
 //                         "error N MESSAGE" (the attempt failed; retry)
 //                         "fatal N MESSAGE" (the job directory cannot take files; stop the job; N may be -1)
 #pragma once
@@ -12,7 +14,7 @@
 namespace bulbfarm::farm {
 
 struct Message {
-  enum Kind { kInvalid, kFrame, kQuit, kReady, kHeartbeat, kProgress, kDone, kError, kFatal };
+  enum Kind { kInvalid, kFrame, kQuit, kReady, kHeartbeat, kProgress, kDone, kError, kFatal, kRendered };
   Message() = default;
   explicit Message(Kind k) : kind(k) {}
   Kind kind = kInvalid;

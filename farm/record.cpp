@@ -18,13 +18,19 @@ Json FrameRecord::to_json() const {
   j["exr"] = exr;
   j["png"] = png;
   j["pixel_sha1"] = pixel_sha1;
+  // Version 1 records never had the field: writing it only from version 2 on keeps a version-1 record
+  // byte-for-byte what bulbfarm 0.2 wrote.
+  if (pixel_hash_version != 1) j["pixel_hash_version"] = pixel_hash_version;
+  if (!exr_seal.empty()) j["exr_seal"] = exr_seal;
   j["png_sha1"] = png_sha1;
+  if (!png_written) j["png_written"] = false;
   j["scene_hash"] = scene_hash;
   j["build"] = build;
   j["simd_target"] = simd_target;
   j["precision"] = precision;
   j["render_seconds"] = render_seconds;
   j["total_seconds"] = total_seconds;
+  if (publish_seconds > 0) j["publish_seconds"] = publish_seconds;
   j["de_evaluations"] = de_evaluations;
   j["peak_rss_kb"] = peak_rss_kb;
   j["attempts"] = attempts;
@@ -89,12 +95,24 @@ FrameRecord FrameRecord::from_json(const Json& j) {
   r.png = text_field(j, "png", true);
   r.pixel_sha1 = text_field(j, "pixel_sha1", true);
   r.png_sha1 = text_field(j, "png_sha1", true);
+  r.pixel_hash_version =
+      j.contains("pixel_hash_version") ? integer_field<int>(j, "pixel_hash_version", true) : 1;
+  if (r.pixel_hash_version < 1 || r.pixel_hash_version > kPixelHashVersion)
+    throw failure("\"pixel_hash_version\" " + std::to_string(r.pixel_hash_version) +
+                  " is not one this bulbfarm knows (1 to " + std::to_string(kPixelHashVersion) + ")");
+  r.exr_seal = text_field(j, "exr_seal", false);
+  if (j.contains("png_written")) {
+    if (!j.at("png_written").is_boolean())
+      throw wrong_type("png_written", "true or false", j.at("png_written"));
+    r.png_written = j.at("png_written").get<bool>();
+  }
   r.scene_hash = text_field(j, "scene_hash", true);
   r.build = text_field(j, "build", true);
   r.simd_target = text_field(j, "simd_target", false);
   r.precision = text_field(j, "precision", false);
   r.render_seconds = number_field(j, "render_seconds", true);
   r.total_seconds = number_field(j, "total_seconds", false);
+  r.publish_seconds = number_field(j, "publish_seconds", false);
   r.de_evaluations = integer_field<uint64_t>(j, "de_evaluations", false);
   r.peak_rss_kb = integer_field<uint64_t>(j, "peak_rss_kb", false);
   r.attempts = integer_field<int>(j, "attempts", true);
@@ -129,14 +147,16 @@ std::optional<FrameRecord> load_record(const std::string& path, std::string* why
   }
 }
 
-FrameCheck check_frame(const Job& job, int frame, const std::string& scene_hash) {
+FrameCheck check_frame(const Job& job, int frame, const std::string& scene_hash, CheckDepth depth) {
   FrameCheck check;
   const std::string record_path = job.record_path(frame), exr = job.exr_path(frame),
                     png = job.png_path(frame);
   check.record = load_record(record_path, &check.reason);
   if (!check.record) return check;
   const FrameRecord& r = *check.record;
-  if (r.frame != frame || r.exr != job.exr_name(frame) || r.png != job.png_name(frame)) {
+  const std::string png_name = job.output().png ? job.png_name(frame) : "";
+  if (r.frame != frame || r.exr != job.exr_name(frame) || r.png != png_name ||
+      r.png_written != job.output().png) {
     check.reason = "record " + record_path + " names frame " + std::to_string(r.frame) + " (" + r.exr + ")";
     return check;
   }
@@ -148,15 +168,34 @@ FrameCheck check_frame(const Job& job, int frame, const std::string& scene_hash)
     check.reason = "EXR missing (" + exr + ")";
     return check;
   }
-  try {
-    check.exr_hash = exr_pixel_hash(exr);
-  } catch (const std::exception& e) {
-    check.reason = "EXR " + exr + " unreadable (truncated or corrupted): " + e.what();
-    return check;
+  bool proven_by_bytes = false;
+  if (depth == CheckDepth::kFast && !r.exr_seal.empty()) {
+    try {
+      proven_by_bytes = exr_seal(exr, r.pixel_sha1) == r.exr_seal;
+    } catch (const std::exception& e) {
+      check.reason = "EXR " + exr + " unreadable: " + e.what();
+      return check;
+    }
   }
-  if (check.exr_hash != r.pixel_sha1) {
-    check.reason = "EXR pixel hash " + check.exr_hash + " differs from the record's " +
-                   r.pixel_sha1.substr(0, 64) + " (" + record_path + ")";
+  if (proven_by_bytes) {
+    check.exr_hash = r.pixel_sha1;
+  } else {
+    check.decoded = true;
+    try {
+      check.exr_hash = exr_pixel_hash(exr, r.pixel_hash_version);
+    } catch (const std::exception& e) {
+      check.reason = "EXR " + exr + " unreadable (truncated or corrupted): " + e.what();
+      return check;
+    }
+    if (check.exr_hash != r.pixel_sha1) {
+      check.reason = "EXR pixel hash " + check.exr_hash + " differs from the record's " +
+                     r.pixel_sha1.substr(0, 64) + " (" + record_path + ")";
+      return check;
+    }
+  }
+  if (!r.png_written) {
+    check.done = true;
+    check.reason.clear();
     return check;
   }
   if (!file_exists(png)) {
@@ -178,7 +217,7 @@ FrameCheck check_frame(const Job& job, int frame, const std::string& scene_hash)
 }
 
 std::vector<FrameCheck> check_frames(const Job& job, const std::vector<int>& frames, int threads,
-                                     const std::function<bool()>& stop) {
+                                     const std::function<bool()>& stop, CheckDepth depth) {
   std::vector<FrameCheck> checks(frames.size());
   for (FrameCheck& c : checks) c.reason = "not checked";
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -187,7 +226,7 @@ std::vector<FrameCheck> check_frames(const Job& job, const std::vector<int>& fra
   const auto work = [&] {
     for (size_t i; (i = next++) < frames.size();) {
       if (stop && stop()) return;
-      checks[i] = check_frame(job, frames[i], json_sha1(job.timeline().evaluate_json(frames[i])));
+      checks[i] = check_frame(job, frames[i], json_sha1(job.timeline().evaluate_json(frames[i])), depth);
     }
   };
   std::vector<std::thread> pool;

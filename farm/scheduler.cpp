@@ -41,13 +41,18 @@ struct WorkerSlot {
   int from_fd = -1;
   bool ready = false;  // sent "ready": it started properly
   LineBuffer input;
-  int frame = -1;  // -1: idle
+  int frame = -1;  // the frame it renders; -1: it can take one
   int attempt = 0;
+  // The frame it publishes while it renders the next one ("rendered N" ... "done N"); -1: none. A worker
+  // publishes at most one frame at a time, so it holds at most two.
+  int publishing = -1;
+  int publishing_attempt = 0;
   double fraction = 0;
   Clock::time_point dispatched, last_heard, last_progress;
 
   bool alive() const { return pid > 0; }
-  bool busy() const { return alive() && frame >= 0; }
+  bool rendering() const { return alive() && frame >= 0; }
+  bool busy() const { return alive() && (frame >= 0 || publishing >= 0); }
 };
 
 // The clock the limits are measured on (dispatch, heartbeats, progress). Test-only fault switch: with
@@ -145,7 +150,7 @@ class Scheduler {
       v.frame = s.frame;
       v.attempt = s.attempt;
       v.fraction = s.fraction;
-      if (s.busy()) v.seconds = seconds_between(s.dispatched, now);
+      if (s.rendering()) v.seconds = seconds_between(s.dispatched, now);
       out.push_back(v);
     }
     return out;
@@ -192,6 +197,7 @@ class Scheduler {
     slot.ready = false;
     slot.input = LineBuffer();
     slot.frame = -1;
+    slot.publishing = -1;
     slot.last_heard = clock_.now();
   }
 
@@ -199,7 +205,7 @@ class Scheduler {
     for (WorkerSlot& slot : slots_) {
       if (pending_.empty()) return;
       // Only to workers that said "ready": a frame's clock must not include the process start.
-      if (!slot.alive() || slot.busy() || !slot.ready) continue;
+      if (!slot.alive() || slot.rendering() || !slot.ready) continue;
       const int frame = pending_.front();
       pending_.pop_front();
       slot.frame = frame;
@@ -264,14 +270,23 @@ class Scheduler {
           slot.last_progress = slot.last_heard;
         }
         break;
-      case Message::kDone:
-        if (m.frame == slot.frame) frame_done(slot);
-        break;
-      case Message::kError:
-        if (m.frame == slot.frame) {
-          const int frame = slot.frame, attempt = slot.attempt;
+      case Message::kRendered:
+        if (m.frame == slot.frame && slot.publishing < 0) {
+          slot.publishing = slot.frame;
+          slot.publishing_attempt = slot.attempt;
           slot.frame = -1;
-          attempt_failed(frame, attempt, m.text, /*log_finished=*/true);
+        }
+        break;
+      case Message::kDone:
+      case Message::kError:
+        if (m.frame >= 0 && (m.frame == slot.frame || m.frame == slot.publishing)) {
+          const bool published = m.frame == slot.publishing;
+          const int frame = m.frame, attempt = published ? slot.publishing_attempt : slot.attempt;
+          (published ? slot.publishing : slot.frame) = -1;
+          if (m.kind == Message::kDone)
+            frame_done(slot, frame, attempt);
+          else
+            attempt_failed(frame, attempt, m.text, /*log_finished=*/true);
         }
         break;
       case Message::kFatal:
@@ -283,9 +298,7 @@ class Scheduler {
     }
   }
 
-  void frame_done(WorkerSlot& slot) {
-    const int frame = slot.frame, attempt = slot.attempt;
-    slot.frame = -1;
+  void frame_done(const WorkerSlot& slot, int frame, int attempt) {
     std::string why;
     const auto record = load_record(job_.record_path(frame), &why);
     if (!record || record->pixel_sha1.empty()) {
@@ -332,6 +345,7 @@ class Scheduler {
     slot.to_fd = slot.from_fd = -1;
     slot.pid = -1;
     slot.frame = -1;
+    slot.publishing = -1;
   }
 
   // The worker's pipe closed, or we killed it (`cause` says why). Its frame attempt fails; it is replaced
@@ -345,14 +359,19 @@ class Scheduler {
     for (const std::string& dir : {job_.frames_dir(), job_.records_dir()}) sweep_temp_files_of(dir, pid);
     const std::string what =
         cause ? *cause : "worker " + std::to_string(pid) + " " + describe_wait_status(status);
-    const int frame = slot.frame, attempt = slot.attempt;
+    // Both frames it held are lost: the one it published (first: it was dispatched first) and the one it
+    // rendered.
+    const std::pair<int, int> lost[] = {{slot.publishing, slot.publishing_attempt},
+                                        {slot.frame, slot.attempt}};
     const bool was_ready = slot.ready;
     close_slot(slot);
     if (InterruptGuard::interrupted()) {
-      if (frame >= 0) finish_attempt_log(job_.log_path(frame, attempt), "scheduler: interrupted");
+      for (const auto& [frame, attempt] : lost)
+        if (frame >= 0) finish_attempt_log(job_.log_path(frame, attempt), "scheduler: interrupted");
       return;
     }
-    if (frame >= 0) attempt_failed(frame, attempt, what, false);
+    for (const auto& [frame, attempt] : lost)
+      if (frame >= 0) attempt_failed(frame, attempt, what, false);
     if (!was_ready && ++startup_failures_ >= 3) {
       stop_error_ = failure("worker processes die as they start (" + what + ")",
                             "run 'bulbfarm worker --job " + job_.dir() + " --frame N' to see the error");
@@ -383,11 +402,12 @@ class Scheduler {
     for (WorkerSlot& slot : slots_) {
       if (!slot.alive()) continue;
       char text[160];
-      if (slot.busy() && timeout > 0 && seconds_between(slot.dispatched, now) > timeout) {
+      // The limits are the rendered frame's; a publication has only the heartbeat's.
+      if (slot.rendering() && timeout > 0 && seconds_between(slot.dispatched, now) > timeout) {
         std::snprintf(text, sizeof text, "killed: frame %d passed its timeout of %.0f s", slot.frame,
                       timeout);
         worker_died(slot, std::string(text));
-      } else if (slot.busy() && options_.stall_timeout > 0 &&
+      } else if (slot.rendering() && options_.stall_timeout > 0 &&
                  seconds_between(slot.last_progress, now) > options_.stall_timeout) {
         std::snprintf(text, sizeof text, "killed: frame %d made no progress for %.0f s", slot.frame,
                       options_.stall_timeout);
@@ -410,10 +430,12 @@ class Scheduler {
     for (WorkerSlot& slot : slots_) {
       if (!slot.alive()) continue;
       reap(slot.pid, hard ? 2.0 : 10.0);
-      if (slot.frame >= 0)
-        finish_attempt_log(job_.log_path(slot.frame, slot.attempt), InterruptGuard::interrupted()
-                                                                        ? "scheduler: interrupted"
-                                                                        : "scheduler: job stopped");
+      for (const auto& [frame, attempt] :
+           {std::pair{slot.publishing, slot.publishing_attempt}, std::pair{slot.frame, slot.attempt}})
+        if (frame >= 0)
+          finish_attempt_log(job_.log_path(frame, attempt), InterruptGuard::interrupted()
+                                                                ? "scheduler: interrupted"
+                                                                : "scheduler: job stopped");
       close_slot(slot);
     }
   }

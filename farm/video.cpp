@@ -17,6 +17,7 @@
 #include "farm/frame_range.h"
 #include "farm/interrupt.h"
 #include "farm/process.h"
+#include "renderer/image/image_io.h"
 
 namespace bulbfarm::farm {
 
@@ -42,6 +43,22 @@ std::string link_sequence(const Job& job, const std::string& dir) {
     std::error_code ec;
     fs::create_symlink(fs::absolute(job.png_path(frame)), dir + "/" + job.name() + "." + name + ".png", ec);
     if (ec) throw failure("cannot link " + job.png_path(frame) + " into " + dir + ": " + ec.message());
+  }
+  return dir + "/" + job.name() + ".%04d.png";
+}
+
+// The job writes no PNGs (output.png off): the video's frames are made from the EXRs, through the same
+// OCIO display transform the PNGs would have had, as consecutively numbered PNGs in `dir`; removed with it.
+std::string sequence_from_exrs(const Job& job, const std::string& dir) {
+  ensure_directory(dir);
+  DisplayOptions display;
+  display.display = job.settings().display;
+  display.view = job.settings().view;
+  int index = 0;
+  char name[64];
+  for (int frame : job.frames()) {
+    std::snprintf(name, sizeof name, "%04d", index++);
+    write_png(read_exr_rgba(job.exr_path(frame)), display, dir + "/" + job.name() + "." + name + ".png");
   }
   return dir + "/" + job.name() + ".%04d.png";
 }
@@ -143,11 +160,13 @@ std::vector<std::string> prores_arguments(const std::string& pattern, int start_
 std::vector<VideoResult> make_videos(const Job& job, bool prores, const Journal& journal) {
   const std::vector<int> frames = job.frames();
   std::vector<int> missing;
+  const bool from_exrs = !job.output().png;
+  const auto source_name = [&](int frame) { return from_exrs ? job.exr_name(frame) : job.png_name(frame); };
   for (int frame : frames)
-    if (!file_exists(job.png_path(frame))) missing.push_back(frame);
+    if (!file_exists(from_exrs ? job.exr_path(frame) : job.png_path(frame))) missing.push_back(frame);
   if (!missing.empty()) {
     std::string names;
-    for (size_t i = 0; i < missing.size() && i < 5; ++i) names += (i ? ", " : "") + job.png_name(missing[i]);
+    for (size_t i = 0; i < missing.size() && i < 5; ++i) names += (i ? ", " : "") + source_name(missing[i]);
     journal.append("video_failed", {{"reason", "frames missing"}, {"missing", missing}});
     throw failure(
         "no video: " + std::to_string(missing.size()) + " frame(s) missing: " + describe_frames(missing) +
@@ -169,10 +188,10 @@ std::vector<VideoResult> make_videos(const Job& job, bool prores, const Journal&
   int start = selection.first;
   double fps = job.fps();
   const std::string links = job.video_dir() + "/.sequence.tmp-" + std::to_string(::getpid());
-  if (selection.step > 1) {
+  if (selection.step > 1) fps /= selection.step;  // a preview of every STEPth frame keeps the duration
+  if (selection.step > 1 && !from_exrs) {
     pattern = link_sequence(job, links);
     start = 0;
-    fps /= selection.step;  // a preview of every STEPth frame keeps the animation's duration
   }
   const std::string log = job.logs_dir() + "/video.log";
 
@@ -186,6 +205,10 @@ std::vector<VideoResult> make_videos(const Job& job, bool prores, const Journal&
   if (prores) kinds.push_back({".mov", "prores", &prores_arguments});
   std::string temp;  // the encoding under way: removed on every way out but its publication
   try {
+    if (from_exrs) {
+      pattern = sequence_from_exrs(job, links);
+      start = 0;
+    }
     for (const Kind& kind : kinds) {
       const std::string final_path = job.video_dir() + "/" + job.name() + kind.extension;
       temp = temp_path_for(final_path);

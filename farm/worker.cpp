@@ -8,8 +8,12 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <functional>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "farm/files.h"
@@ -69,46 +73,98 @@ class Heartbeat {
   std::thread thread_;
 };
 
-// The attempt's log file, also installed as stdout/stderr so that library messages land in it too.
+// The attempt's log file, also installed as stdout/stderr so that library messages land in it too. With
+// the overlap two attempts' logs are open at once (one publishing, one rendering): stdout/stderr belong
+// to the newest, and closing an older one leaves them alone.
 class AttemptLog {
  public:
   AttemptLog(const std::string& log_path, int quiet_fd) : path_(log_path), quiet_fd_(quiet_fd) {
     const int fd =
         ::open(partial_log_path(log_path).c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     if (fd >= 0) {
+      std::lock_guard lock(descriptors_mutex());
       file_ = ::fdopen(fd, "a");
       std::fflush(stdout);
       std::fflush(stderr);
       ::dup2(fd, 1);
       ::dup2(fd, 2);
+      descriptors_owner() = this;
     }
   }
   ~AttemptLog() { close(""); }
+  AttemptLog(const AttemptLog&) = delete;
+  AttemptLog& operator=(const AttemptLog&) = delete;
   std::FILE* file() const { return file_ ? file_ : stderr; }
   void close(const std::string& closing_line) {
-    if (!file_) return;
-    std::fflush(stdout);
-    std::fflush(stderr);
-    std::fclose(file_);
-    file_ = nullptr;
-    if (quiet_fd_ >= 0) {
-      ::dup2(quiet_fd_, 1);
-      ::dup2(quiet_fd_, 2);
+    {
+      std::lock_guard lock(descriptors_mutex());
+      if (!file_) return;
+      std::fflush(stdout);
+      std::fflush(stderr);
+      std::fclose(file_);
+      file_ = nullptr;
+      if (quiet_fd_ >= 0 && descriptors_owner() == this) {
+        ::dup2(quiet_fd_, 1);
+        ::dup2(quiet_fd_, 2);
+        descriptors_owner() = nullptr;
+      }
     }
     finish_attempt_log(path_, closing_line);
   }
 
  private:
+  static std::mutex& descriptors_mutex() {
+    static std::mutex mutex;
+    return mutex;
+  }
+  static const AttemptLog*& descriptors_owner() {
+    static const AttemptLog* owner = nullptr;
+    return owner;
+  }
   std::string path_;
   int quiet_fd_;
   std::FILE* file_ = nullptr;
 };
 
+// Runs `step` of an attempt and returns the reply it earns: `success` if it returns (the attempt's log is
+// closed if that is kDone, the end of the attempt), else the failure, with the log closed.
+Message attempt_outcome(int frame, AttemptLog& log, const std::function<void()>& step,
+                        Message::Kind success = Message::kDone) {
+  Message reply;
+  reply.frame = frame;
+  try {
+    step();
+    reply.kind = success;
+    if (success == Message::kDone) log.close("attempt done");
+  } catch (const OutputError& e) {
+    reply.kind = Message::kFatal;
+    reply.text = e.what();
+    log.close(std::string("attempt failed: ") + e.format());
+  } catch (const Error& e) {
+    reply.kind = Message::kError;
+    reply.text = e.what();
+    log.close(std::string("attempt failed: ") + e.format());
+  } catch (const std::exception& e) {
+    reply.kind = Message::kError;
+    reply.text = e.what();
+    log.close(std::string("attempt failed: ") + e.what());
+  }
+  return reply;
+}
+
+// Whether this worker publishes frame N while it renders frame N+1: only with more than one render thread
+// (one thread's worker is meant to leave the other cores to other workers). $BULBFARM_OVERLAP=0 turns it
+// off, to measure the difference (scripts/bench-farm.sh).
+bool overlap_publishing(int threads) {
+  const char* setting = std::getenv("BULBFARM_OVERLAP");
+  if (setting && std::string(setting) == "0") return false;
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return threads > 1 || (threads == 0 && cores > 1);
+}
+
 }  // namespace
 
-std::string partial_log_path(const std::string& log_path) {
-  return log_path + ".part";
-}
+std::string partial_log_path(const std::string& log_path) { return log_path + ".part"; }
 
 void finish_attempt_log(const std::string& log_path, const std::string& closing_line) {
   const std::string partial = partial_log_path(log_path);
@@ -147,6 +203,15 @@ int run_worker_loop(const std::string& job_dir, int threads) {
   ready.pid = static_cast<int>(::getpid());
   channel.send(ready);
 
+  // With the overlap: the frame being published, on its own thread, which sends its own reply. It is
+  // joined before the next publication starts (so at most two films are held) and before the worker ends
+  // (so a frame that was rendered is published before "quit" or the end of stdin is obeyed).
+  const bool overlap = overlap_publishing(threads);
+  std::thread publisher;
+  const auto finish_publishing = [&] {
+    if (publisher.joinable()) publisher.join();
+  };
+
   LineBuffer input;
   std::string line;
   char buffer[4096];
@@ -154,46 +219,50 @@ int run_worker_loop(const std::string& job_dir, int threads) {
     if (!input.next_line(line)) {
       const ssize_t n = ::read(command_fd, buffer, sizeof buffer);
       if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) return 0;  // the scheduler closed our stdin: done
+      if (n <= 0) {  // the scheduler closed our stdin: done
+        finish_publishing();
+        return 0;
+      }
       input.append(buffer, static_cast<size_t>(n));
       continue;
     }
     const Message command = parse_message(line);
-    if (command.kind == Message::kQuit) return 0;
+    if (command.kind == Message::kQuit) {
+      finish_publishing();
+      return 0;
+    }
     if (command.kind != Message::kFrame) continue;
 
     const int frame = command.frame;
-    AttemptLog log(job->log_path(frame, command.attempt), quiet_fd);
+    auto log = std::make_shared<AttemptLog>(job->log_path(frame, command.attempt), quiet_fd);
     FrameTaskOptions options;
     options.threads = threads;
-    options.log = log.file();
-    options.progress = [&](double fraction) {
+    options.log = log->file();
+    options.progress = [&channel, frame](double fraction) {
       Message progress{Message::kProgress};
       progress.frame = frame;
       progress.fraction = fraction;
       channel.send(progress);
     };
     options.stop_heartbeat = [&] { heartbeat.stop(); };
-    Message reply;
-    reply.frame = frame;
-    try {
-      render_and_publish_frame(*job, frame, command.attempt, options);
-      reply.kind = Message::kDone;
-      log.close("attempt done");
-    } catch (const OutputError& e) {
-      reply.kind = Message::kFatal;
-      reply.text = e.what();
-      log.close(std::string("attempt failed: ") + e.format());
-    } catch (const Error& e) {
-      reply.kind = Message::kError;
-      reply.text = e.what();
-      log.close(std::string("attempt failed: ") + e.format());
-    } catch (const std::exception& e) {
-      reply.kind = Message::kError;
-      reply.text = e.what();
-      log.close(std::string("attempt failed: ") + e.what());
+    if (!overlap) {
+      channel.send(attempt_outcome(frame, *log,
+                                   [&] { render_and_publish_frame(*job, frame, command.attempt, options); }));
+      continue;
     }
-    channel.send(reply);
+    auto rendered = std::make_shared<std::optional<RenderedFrame>>();
+    const Message render_outcome = attempt_outcome(
+        frame, *log, [&] { *rendered = render_frame_attempt(*job, frame, command.attempt, options); },
+        Message::kRendered);
+    if (render_outcome.kind != Message::kRendered) {  // the attempt failed before it published anything
+      channel.send(render_outcome);
+      continue;
+    }
+    finish_publishing();
+    channel.send(render_outcome);
+    publisher = std::thread([&channel, &job, frame, log, options, rendered] {
+      channel.send(attempt_outcome(frame, *log, [&] { publish_rendered_frame(*job, **rendered, options); }));
+    });
   }
 }
 

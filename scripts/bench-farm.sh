@@ -10,8 +10,18 @@
 #      workers as cores, both at BENCH_SLURM_WIDTH x BENCH_SLURM_HEIGHT (default 640x360, frames of about half
 #      a second: Slurm's fixed cost of ~2 s, a second to start the tasks and the finishing job's scheduling,
 #      would be half of a 320x180 job's wall time) and at the 320x180 of 1-3.
+#   5. bookkeeping: everything an attempt does besides rendering (EXR, hashes, PNG, record), before and after
+#      the output options and the overlap of writing frame N with rendering frame N+1, on the main job's
+#      preview (timelines/zoom-in.json --frames 0-299x10, 1280x720) and on the 60 small frames of 1-3.
+#      "before" is today's build with the old behaviour selected: output.exr ZIP, every pass float, PNG on
+#      (the output bulbfarm 0.2 wrote) and BULBFARM_OVERLAP=0; "after" is the defaults. Each is run as
+#      2 workers x 1 thread (the default on 2 cores) and 1 worker x 2 threads (where the overlap acts).
+#      Printed: wall x workers / sum of render times, the attempts' own bookkeeping (sum of total - render
+#      over sum of render), and the after/before wall ratio. Then `status` (seals) against `verify --deep`
+#      (decode and re-hash every EXR, what status did before) on the main preview job.
 # Usage: scripts/bench-farm.sh [path/to/bulbfarm]   (default: build/app/bulbfarm)
-# Env:   BENCH_FRAMES (default 60), BENCH_WIDTH/BENCH_HEIGHT (default 320x180), BENCH_SAMPLES (default 4).
+# Env:   BENCH_FRAMES (default 60), BENCH_WIDTH/BENCH_HEIGHT (default 320x180), BENCH_SAMPLES (default 4),
+#        BENCH_MAIN_FRAMES (default 0-299x10), BENCH_BOOKKEEPING=0 skips 5, BENCH_ONLY_BOOKKEEPING=1 runs only 5.
 set -euo pipefail
 
 here="$(cd "$(dirname "$0")/.." && pwd)"
@@ -56,6 +66,52 @@ run_job() {
   end=$(now)
   awk -v a="$start" -v b="$end" 'BEGIN {printf "%.3f", b - a}'
 }
+
+# The output bulbfarm 0.2 wrote, as output options: the "before" of section 5.
+legacy_output='"exr": {"compression": "zip"}, "passes": {"Z": "float", "N": "float", "steps": "float", "iterations": "float"}, "png": true, '
+with_legacy_output() { sed "s/\"output\": {/\"output\": {$legacy_output/" "$1" >"$2"; }
+
+# bookkeeping LABEL TIMELINE FRAMES WORKERS THREADS -> one line: before and after, wall x workers / render
+bookkeeping() {
+  local label=$1 timeline=$2 frames=$3 workers=$4 threads=$5 line=""
+  local legacy="$work/$label-legacy.json"
+  with_legacy_output "$timeline" "$legacy"
+  for mode in before after; do
+    local job="$work/bk-$label-$mode-${workers}x$threads" t=$timeline overlap=1 start wall
+    [[ $mode == before ]] && t=$legacy overlap=0
+    start=$(now)
+    BULBFARM_OVERLAP=$overlap "$bulbfarm" run "$t" --job "$job" --frames "$frames" --workers "$workers" \
+      --threads-per-worker "$threads" --no-video >"$job.out" 2>&1 || { cat "$job.out" >&2; exit 1; }
+    wall=$(awk -v a="$start" -v b="$(now)" 'BEGIN {printf "%.3f", b - a}')
+    line+=" $wall $(sum_field "$job" render_seconds) $(sum_field "$job" total_seconds)"
+    last_job=$job
+  done
+  # shellcheck disable=SC2086
+  set -- $line
+  awk -v l="$label" -v w="$workers" -v t="$threads" -v bw="$1" -v br="$2" -v bt="$3" -v aw="$4" -v ar="$5" \
+      -v at="$6" 'BEGIN {
+    printf "%-10s %dx%d: before wall %7.2f s, wall x %d / render %.3f, bookkeeping %5.1f%% of render | ", l, w, t, bw, w, bw * w / br, (bt - br) * 100 / br
+    printf "after wall %7.2f s, wall x %d / render %.3f, bookkeeping %5.1f%% | after / before wall %.3f\n", aw, w, aw * w / ar, (at - ar) * 100 / ar, aw / bw }'
+}
+
+if [[ "${BENCH_BOOKKEEPING:-1}" != 0 ]]; then
+  echo "bench-farm: bookkeeping before/after (main preview ${BENCH_MAIN_FRAMES:-0-299x10} of timelines/zoom-in.json; $frames small frames)"
+  for config in "2 1" "1 2"; do
+    # shellcheck disable=SC2086
+    bookkeeping main "$here/timelines/zoom-in.json" "${BENCH_MAIN_FRAMES:-0-299x10}" $config
+    main_job=$last_job
+    # shellcheck disable=SC2086
+    bookkeeping small "$work/bench.json" "0-$last" $config
+  done
+  timed() { local start; start=$(now); "$@" >/dev/null 2>&1 || true; awk -v a="$start" -v b="$(now)" 'BEGIN {printf "%.3f", b - a}'; }
+  status_s=$(timed "$bulbfarm" status "$main_job")
+  verify_s=$(timed "$bulbfarm" verify "$main_job")
+  deep_s=$(timed "$bulbfarm" verify "$main_job" --deep)
+  frames_checked=$(ls "$main_job"/records/*.json | wc -l)
+  awk -v s="$status_s" -v v="$verify_s" -v d="$deep_s" -v n="$frames_checked" 'BEGIN {
+    printf "checking %d main frames: status %.2f s, verify %.2f s (seals), verify --deep %.2f s (decode and re-hash, as status did before): deep / status %.1f\n", n, s, v, d, d / s }'
+fi
+[[ "${BENCH_ONLY_BOOKKEEPING:-0}" == 1 ]] && exit 0
 
 echo "bench-farm: $frames frames of ${width}x${height}, $samples spp, on $(nproc) cores ($bulbfarm)"
 wall_1x1=$(run_job w1t1 1 1)

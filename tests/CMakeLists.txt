@@ -20,3 +20,4 @@ target_link_libraries(test_fuzz_render PRIVATE bulbfarm_fuzz_inputs)
 add_subdirectory(chaos)
 # The comparison is the one part of the product on OpenImageIO; its tests write their images with it.
 target_link_libraries(test_compare PRIVATE bulbfarm_compare PkgConfig::OIIO)
+target_link_libraries(test_output_options PRIVATE PkgConfig::OIIO)
