@@ -214,15 +214,8 @@ FrameRecord publish_rendered_frame(const Job& job, RenderedFrame& rendered, cons
   record.pixel_sha1 = written.pixel_sha1;
   record.pixel_hash_version = kPixelHashVersion;
   record.exr_seal = written.seal;
-  // write_exr hashed the file's own decoded bytes: the record describes the file, not the intention. Where
-  // the compression is lossless that must also be the rendered film, as the file stores it.
-  if (!is_lossy(exr_settings.compression)) {
-    const std::string rendered = film_pixel_hash(film, written.layout);
-    lap("hash");
-    if (rendered != record.pixel_sha1)
-      throw failure("the EXR written to " + job.exr_path(frame) + " decodes to pixel hash " +
-                    record.pixel_sha1 + ", the rendered film as stored " + rendered);
-  }
+  // write_exr hashed the file's own decoded bytes, so the record describes the file, not the intention;
+  // with a lossless method it also checked them against the rendered film.
   log_line(log, "published " + job.exr_path(frame) + " (pixel SHA-1 " + record.pixel_sha1 + ")");
   if (rendered.crash_before_record) {
     log_line(log, "BULBFARM_FAULT: killing this worker before the record is written");

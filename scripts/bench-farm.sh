@@ -17,7 +17,9 @@
 #      (the output bulbfarm 0.2 wrote) and BULBFARM_OVERLAP=0; "after" is the defaults. Each is run as
 #      2 workers x 1 thread (the default on 2 cores) and 1 worker x 2 threads (where the overlap acts).
 #      Printed: wall x workers / sum of render times, the attempts' own bookkeeping (sum of total - render
-#      over sum of render), and the after/before wall ratio. Then `status` (seals) against `verify --deep`
+#      over sum of render), the after/before wall ratio, and the after wall against the before run's render
+#      times (renders that no publication ran beside: with the overlap, publishing slows the next render,
+#      which the after run's own render times include). Then `status` (seals) against `verify --deep`
 #      (decode and re-hash every EXR, what status did before) on the main preview job.
 # Usage: scripts/bench-farm.sh [path/to/bulbfarm]   (default: build/app/bulbfarm)
 # Env:   BENCH_FRAMES (default 60), BENCH_WIDTH/BENCH_HEIGHT (default 320x180), BENCH_SAMPLES (default 4),
@@ -91,7 +93,8 @@ bookkeeping() {
   awk -v l="$label" -v w="$workers" -v t="$threads" -v bw="$1" -v br="$2" -v bt="$3" -v aw="$4" -v ar="$5" \
       -v at="$6" 'BEGIN {
     printf "%-10s %dx%d: before wall %7.2f s, wall x %d / render %.3f, bookkeeping %5.1f%% of render | ", l, w, t, bw, w, bw * w / br, (bt - br) * 100 / br
-    printf "after wall %7.2f s, wall x %d / render %.3f, bookkeeping %5.1f%% | after / before wall %.3f\n", aw, w, aw * w / ar, (at - ar) * 100 / ar, aw / bw }'
+    printf "after wall %7.2f s, wall x %d / render %.3f, bookkeeping %5.1f%% | after / before wall %.3f", aw, w, aw * w / ar, (at - ar) * 100 / ar, aw / bw
+    printf " | after wall x %d / before render %.3f\n", w, aw * w / br }'
 }
 
 if [[ "${BENCH_BOOKKEEPING:-1}" != 0 ]]; then

@@ -166,6 +166,51 @@ TEST(Farm, WorkerThatKillsItselfMidFrameIsReplacedAndTheFrameRetried) {
   EXPECT_NE(test::read_file(job + "/logs/small.0002.attempt-1.log").find("SIGKILL"), std::string::npos);
 }
 
+// A worker with two threads publishes frame N while it renders N+1 ("rendered N" before "done N"). The
+// frames are the same as a one-thread worker's, every attempt's log ends with its own outcome, and the
+// worker's stdout/stderr stay with the newest attempt.
+TEST(Farm, PublishingWhileRenderingTheNextFrameChangesNoFrame) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  const auto r = run_farm(job, "--workers 1 --threads-per-worker 2");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(hashes(job), clean_hashes());
+  EXPECT_EQ(frames_done_in_last_run(job), (std::vector<int>{0, 1, 2, 3, 4, 5}));
+  for (int frame = 0; frame <= 5; ++frame) {
+    const std::string log =
+        test::read_file(job + "/logs/small.000" + std::to_string(frame) + ".attempt-1.log");
+    EXPECT_NE(log.find("attempt done"), std::string::npos) << log;
+    const Json record =
+        Json::parse(test::read_file(job + "/records/small.000" + std::to_string(frame) + ".json"));
+    EXPECT_GT(record["publish_seconds"].get<double>(), 0.0);
+  }
+  // The same run without the overlap: identical frames.
+  const auto serial =
+      run_farm(dir.file("serial"), "--workers 1 --threads-per-worker 2", "BULBFARM_OVERLAP=0");
+  ASSERT_EQ(serial.exit_code, 0) << serial.out << serial.err;
+  EXPECT_EQ(hashes(dir.file("serial")), clean_hashes());
+}
+
+// A worker killed while it publishes one frame and renders the next loses both attempts, and both frames
+// are rendered again.
+TEST(Farm, AWorkerKilledWhilePublishingLosesThePublishedAndTheRenderedFrame) {
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  const auto r =
+      run_farm(job, "--workers 1 --threads-per-worker 2", "BULBFARM_FAULT=crash-frame=2:attempt=1");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(hashes(job), clean_hashes());
+  std::vector<int> lost;
+  for (const Json& e : events(job, "attempt_failed")) lost.push_back(e["frame"].get<int>());
+  ASSERT_FALSE(lost.empty());
+  EXPECT_EQ(lost[0], 2);  // the frame being published is named first
+  EXPECT_LE(lost.size(), 2u);
+  if (lost.size() == 2) {
+    EXPECT_EQ(lost[1], 3);  // the frame it was rendering, if it had begun
+  }
+  EXPECT_EQ(Json::parse(test::read_file(job + "/records/small.0002.json"))["attempts"], 2);
+}
+
 // A worker killed mid-frame costs that attempt and nothing else, and what it was writing goes with it (its
 // temporary files used to stay behind a run that then ended well, until the next run's sweep). The files of
 // writers that are alive stay.

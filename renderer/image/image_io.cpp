@@ -528,10 +528,36 @@ ExrLayout exr_layout(const Film& film, const ExrSettings& settings) {
 
 namespace {
 
+// The film an EXR was written from, to compare its decoded pixels with (write_exr, lossless methods).
+struct ExpectedPixels {
+  const Film& film;
+  const ExrLayout& layout;
+  size_t mismatches = 0;
+};
+
+// Counts the values of a decoded strip (rows from `first_row`, interleaved `stored` channels) that are not
+// bit for bit the film's values as the layout stores them. Bits, not ==: inf and NaN must match too.
+void compare_strip(ExpectedPixels& expected, const float* strip, size_t first_pixel, size_t pixels,
+                   const std::vector<int>& stored) {
+  const size_t channels = stored.size();
+  for (size_t k = 0; k < channels; ++k) {
+    const int c = stored[k];
+    const float* plane = expected.film.planes[c].data() + first_pixel;
+    const bool half = expected.layout[c] == ChannelType::kHalf;
+    for (size_t i = 0; i < pixels; ++i) {
+      const float want = half ? through_half(plane[i]) : plane[i];
+      if (std::bit_cast<uint32_t>(want) != std::bit_cast<uint32_t>(strip[i * channels + k]))
+        ++expected.mismatches;
+    }
+  }
+}
+
 // Pixel hash of an open EXR (see image_io.h): the stored channels of Film::kChannels, read by name as float
 // into the canonical interleaved layout, one strip of rows at a time (the slices' origin is the strip's first
-// pixel). `name` is for messages.
-std::string hash_exr_pixels(Imf::InputFile& in, const std::string& name, int version) {
+// pixel). `name` is for messages. With `expected`, the decoded values are also compared with its film (in the
+// same pass: a second hash of the film would cost as much again).
+std::string hash_exr_pixels(Imf::InputFile& in, const std::string& name, int version,
+                            ExpectedPixels* expected = nullptr) {
   const Imf::Header& header = in.header();
   std::vector<int> stored;
   for (int c = 0; c < Film::kChannelCount; ++c) {
@@ -561,6 +587,9 @@ std::string hash_exr_pixels(Imf::InputFile& in, const std::string& name, int ver
                                            count, pixel_bytes, pixel_bytes * static_cast<size_t>(width)));
     in.setFrameBuffer(frame_buffer);
     in.readPixels(y0, y0 + count - 1);
+    if (expected)
+      compare_strip(*expected, pixels.data(), static_cast<size_t>(y0 - window.min.y) * width,
+                    static_cast<size_t>(width) * count, stored);
     hash_canonical_strip(sha, pixels.data(), static_cast<size_t>(width) * count, channels);
   }
   return sha.finish(HexCase::kUpper);
@@ -640,7 +669,14 @@ WrittenExr write_exr(const Film& film, const FrameMetadata& meta, const std::str
     }  // ~OutputFile writes the line offset table
     MemoryIStream decode(encoded.bytes());
     Imf::InputFile in(decode, threads);
-    written.pixel_sha1 = hash_exr_pixels(in, path, kPixelHashVersion);
+    ExpectedPixels expected{film, layout};
+    const bool lossless = !is_lossy(settings.compression);
+    written.pixel_sha1 = hash_exr_pixels(in, path, kPixelHashVersion, lossless ? &expected : nullptr);
+    // A lossless file must hold the film exactly as its layout stores it (the record describes the file,
+    // and this proves the file is the render).
+    if (expected.mismatches > 0)
+      throw failure("the EXR encoded for " + path + " decodes to other pixels than the rendered film (" +
+                    std::to_string(expected.mismatches) + " values differ)");
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {  // Iex::BaseExc is a std::exception

@@ -52,8 +52,9 @@ struct WrittenExr {
 
 // EXR: half R,G,B,A plus the passes `settings` asks for; chromaticities (Rec.709), framesPerSecond, and
 // bulbfarm:frame, bulbfarm:sceneHash, bulbfarm:build attributes. The file is encoded in memory, decoded
-// again from those bytes (the returned pixel hash describes the file, not the film), then published.
-// Throws Error on I/O failure.
+// again from those bytes (the returned pixel hash describes the file, not the film; with a lossless method
+// the decoded values must also be the film's, bit for bit as the layout stores them), then published.
+// Throws Error on I/O failure, and if a lossless file does not decode to the film.
 WrittenExr write_exr(const Film& film, const FrameMetadata& meta, const std::string& path,
                      const ExrSettings& settings = legacy_exr_settings());
 
