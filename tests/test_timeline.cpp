@@ -407,6 +407,15 @@ const BadCase kBadCases[] = {
      "(at frame 1, animated by the track at /tracks/0)"},
     {"bad-semantic/camera-flip.json", "\"tracks\": [\n    |{", "/tracks/0",
      "the camera flips between frames 29 and 30"},
+    {"bad/output-unknown-compression.json", "\"compression\": |\"dwaaa\"", "/output/exr/compression",
+     "'dwaaa' is not one of", "did you mean 'dwaa'?"},
+    {"bad/output-unknown-pass.json", "|\"normals\"", "/output/passes/1", "unknown pass 'normals'",
+     "the passes are"},
+    {"bad/output-zip-level-out-of-range.json", "\"level\": |0", "/output/exr/level", "between 1 and 9"},
+    {"bad-semantic/output-level-for-piz.json", "\"level\": |3", "/output/exr/level",
+     "compression 'piz' has no level", "remove \"level\""},
+    {"bad-semantic/output-zip-level-fraction.json", "\"level\": |4.5", "/output/exr/level",
+     "expected an integer"},
 };
 
 // 1-based line and column of the marker's '|' (or start) in `text`.
