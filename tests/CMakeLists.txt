@@ -30,3 +30,4 @@ add_test(NAME test_report_browser
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_report_browser.py
                  $<TARGET_FILE:bulbfarm> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(test_report_browser PROPERTIES TIMEOUT 300 LABELS test_report_browser)
+target_link_libraries(test_output_options PRIVATE PkgConfig::OIIO)
