@@ -32,9 +32,10 @@ struct RenderOptions {
   // replay of them through the DE alone. Needs threads == 1.
   MarchRecord* record_primary_march = nullptr;
   // With proxies, scenes of at least this many roots get Embree's BVH over them (proxies/proxy_bvh.h);
-  // below it a packet tests every root, which is cheaper than a query per ray. Never affects pixels: tests
-  // and the benchmark move it to compare the two ways.
-  size_t proxy_bvh_min_roots = 64;
+  // below it a packet tests every root, which is cheaper than a query per ray (`bench --proxies` measures
+  // the crossover between 64 and 256 spheres). Never affects pixels: tests and the benchmark move it to
+  // compare the two ways.
+  size_t proxy_bvh_min_roots = 128;
 };
 
 struct RenderStats {
