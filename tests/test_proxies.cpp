@@ -56,13 +56,13 @@ bool on_silhouette(const Film& f, int x, int y) {
   return false;
 }
 
-// Near the examples' own 1280x720: silhouette pixels are a share of the image that halves as its size doubles.
+// At the examples' own 1280x720 (silhouette pixels are a share of the image that halves as its size doubles).
 TEST(Proxies, CoverageIsTheSameButAtSilhouettes) {
   for (const char* name : kExamples)
     for (int frame : {1}) {
       SCOPED_TRACE(std::string(name) + " frame " + std::to_string(frame));
-      const Scene off = example(name, frame, 960, 540, Proxies::kOff);
-      const Scene on = example(name, frame, 960, 540, Proxies::kBounds);
+      const Scene off = example(name, frame, 1280, 720, Proxies::kOff);
+      const Scene on = example(name, frame, 1280, 720, Proxies::kBounds);
       const Film a = render_frame(off, 0, RenderOptions{0});
       const Film b = render_frame(on, 0, RenderOptions{0});
       int changed = 0, inside = 0;
