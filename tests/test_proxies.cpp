@@ -217,12 +217,15 @@ TEST(Proxies, ManyObjectsRenderTheSameWithAndWithoutTheBvh) {
   EXPECT_EQ(away_from_silhouettes, 0);
 }
 
-// auto decides from the scene: one root keeps proxies off (its bound is where rays start anyway), and
-// two (where they measured even); three and more turn them on; over-relaxation keeps them off.
+// auto decides from the scene: one sphere-bound root keeps proxies off (its bound is where rays start
+// anyway), and two (where they measured even); three and more turn them on, and so does a root whose box
+// holds it more tightly than its sphere (a Mandelbox); over-relaxation keeps them off.
 TEST(Proxies, AutoDecidesFromTheScene) {
   RenderStats stats;
   render_frame(example("still", 0, 32, 18, Proxies::kAuto), 0, RenderOptions{1}, &stats);
   EXPECT_EQ(stats.proxies, "off");
+  render_frame(example("mandelbox-flight", 0, 32, 18, Proxies::kAuto), 0, RenderOptions{1}, &stats);
+  EXPECT_EQ(stats.proxies, "bounds");
   render_frame(example("csg", 0, 32, 18, Proxies::kAuto), 0, RenderOptions{1}, &stats);
   EXPECT_EQ(stats.proxies, "off");
   render_frame(example("julia-field", 0, 32, 18, Proxies::kAuto), 0, RenderOptions{1}, &stats);

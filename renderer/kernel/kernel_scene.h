@@ -59,6 +59,20 @@ struct BoundSphere {
 struct KernelRoot {
   uint32_t begin = 0, end = 0;  // program[begin, end)
   BoundSphere proxy;
+  // A leaf whose shape has a bounding box (a box, a Mandelbox: its sphere holds 2.7 times the cube's
+  // volume): rays meet the proxy only where they cross both the sphere and this box, in the leaf's frame
+  // (program[begin].xf), of these half sizes.
+  bool box = false;
+  float box_half_f[3] = {0, 0, 0};
+  double box_half_d[3] = {0, 0, 0};
+
+  template <class T>
+  const T* box_half() const {
+    if constexpr (sizeof(T) == 4)
+      return box_half_f;
+    else
+      return box_half_d;
+  }
 };
 
 // How rays meet the roots (render.proxies, resolved for the frame by build_kernel_scene).

@@ -30,11 +30,17 @@ struct Tracer {
   KernelCounters& counters;
   const F eps_per_t, eps_floor;
 
+  // Whether steps and shading points evaluate root by root (proxies on, several roots). With a single
+  // root, proxies only narrow where its rays start and end, and every step is the whole scene's, which
+  // is the same value without the bookkeeping.
+  const bool per_root;
+
   Tracer(const KernelScene& s, KernelCounters& c)
       : scene(s),
         counters(c),
         eps_per_t(static_cast<T>(s.settings.eps_per_t)),
-        eps_floor(static_cast<T>(s.settings.eps_floor)) {}
+        eps_floor(static_cast<T>(s.settings.eps_floor)),
+        per_root(s.proxies != KernelProxies::kOff && s.roots.size() > 1) {}
 
   static F k(double v) { return F(static_cast<T>(v)); }
 
@@ -54,7 +60,7 @@ struct Tracer {
     return s;
   }
   HWY_NOINLINE DeSample<F> de(const Vec3<F>& p, M active) {
-    return scene.proxies == KernelProxies::kOff ? de_inline(p, active) : de_near(p, active);
+    return per_root ? de_near(p, active) : de_inline(p, active);
   }
   static HWY_INLINE uint64_t lane_sum(F v) {  // of integer-valued lanes
     T lanes[kLanes];
@@ -86,6 +92,31 @@ struct Tracer {
     *useful = hit & (*t1 > k(0));
   }
 
+  // Narrows [t0, t1] to where the ray also crosses the root's box (in its leaf's frame; the ray's
+  // parameter stays the world distance, since the frame's map is affine).
+  HWY_INLINE void box_interval(const KernelRoot& root, const Vec3<F>& o, const Vec3<F>& d, F* t0, F* t1,
+                               M* useful) const {
+    const Affine<T>& a = scene.program[root.begin].xf<T>();
+    const T* half = root.box_half<T>();
+    const Vec3<F> q = o - Vec3<F>(F(a.t[0]), F(a.t[1]), F(a.t[2]));
+    F enter = *t0, exit = *t1;
+    for (int i = 0; i < 3; ++i) {
+      const F from = F(a.m[3 * i]) * q.x + F(a.m[3 * i + 1]) * q.y + F(a.m[3 * i + 2]) * q.z;
+      const F along_axis = F(a.m[3 * i]) * d.x + F(a.m[3 * i + 1]) * d.y + F(a.m[3 * i + 2]) * d.z;
+      // Parallel to the slab: inside it for every t, or outside for every t.
+      const M parallel = abs(along_axis) < k(1e-30);
+      const F inv = k(1) / select(parallel, k(1), along_axis);
+      const F ta = (-F(half[i]) - from) * inv, tb = (F(half[i]) - from) * inv;
+      const M outside = parallel & (abs(from) > F(half[i]));
+      enter = select(parallel, enter, max(enter, min(ta, tb)));
+      exit = select(parallel, exit, min(exit, max(ta, tb)));
+      exit = select(outside, k(-1e30), exit);
+    }
+    *t0 = enter;
+    *t1 = exit;
+    *useful = *useful & (enter <= exit) & (exit > k(0));
+  }
+
   // [t_enter, t_exit] of the ray against the union of the scene's bounds; empty where missed.
   HWY_INLINE void interval(const Vec3<F>& o, const Vec3<F>& d, F* t_enter, F* t_exit) const {
     F enter = k(1e30), exit = k(-1e30);
@@ -115,9 +146,11 @@ struct Tracer {
   HWY_INLINE void gather(const Vec3<F>& o, const Vec3<F>& d, M active, F* t_enter, F* t_exit) {
     F enter = k(1e30), exit = k(-1e30);
     const auto consider = [&](size_t j) HWY_ATTR {
+      const KernelRoot& root = scene.roots[j];
       F t0, t1;
       M useful;
-      sphere_interval(scene.roots[j].proxy, o, d, &t0, &t1, &useful);
+      sphere_interval(root.proxy, o, d, &t0, &t1, &useful);
+      if (root.box) box_interval(root, o, d, &t0, &t1, &useful);
       useful = useful & active;
       if (!any(useful)) return;
       Candidate& c = candidates.emplace_back();
@@ -241,10 +274,10 @@ struct Tracer {
 
   // One step of every lane of m that is still marching.
   HWY_INLINE void march_step(Marcher& m) {
-    if (scene.proxies == KernelProxies::kOff)
-      march_step_whole(m);
-    else
+    if (per_root)
       march_step_proxied(m);
+    else
+      march_step_whole(m);
   }
 
   // With proxies: a lane between intervals first moves to the next entry (or is done if none is left);
@@ -514,7 +547,13 @@ struct Tracer {
           to = delta * inv_len;
         }
         F s_enter, s_exit;
-        interval(start, to, &s_enter, &s_exit);
+        if (scene.proxies == KernelProxies::kOff) {
+          interval(start, to, &s_enter, &s_exit);
+        } else {
+          const size_t mark = candidates.size();
+          gather(start, to, hit, &s_enter, &s_exit);
+          candidates.resize(mark);
+        }
         s_exit = min(min(s_exit, t_light), shadow_reach);
         F v;
         if (light.softness > 0) {

@@ -202,6 +202,19 @@ struct SceneBuilder {
     root.begin = static_cast<uint32_t>(ks.program.size());
     root.proxy = emit(obj, parent, depth, ks.program.empty() ? KernelNode::kFirst : KernelNode::kUnion, 0);
     root.end = static_cast<uint32_t>(ks.program.size());
+    if (const auto* shape = std::get_if<ShapeParams>(&obj.node)) {
+      std::visit(
+          [&root](const auto& leaf) {
+            if constexpr (requires { leaf.bound_half_size(); }) {
+              const Vec3d h = leaf.bound_half_size();
+              root.box = true;
+              root.box_half_d[0] = h.x;
+              root.box_half_d[1] = h.y;
+              root.box_half_d[2] = h.z;
+            }
+          },
+          *shape);
+    }
     ks.roots.push_back(root);
     return root.proxy;
   }
@@ -251,12 +264,13 @@ double measure_view_distance(const KernelScene& ks, const Vec3d& eye) {
   return std::max(std::abs(d), ks.settings.eps_floor);
 }
 
-// render.proxies for a scene of `roots` roots. auto: proxies pay where a step would otherwise evaluate
-// several roots; a single root's proxy is the bound every ray already starts from, and two roots measured
-// even (timelines/csg.json, bulbfarm bench --proxies). Over-relaxation takes steps the proxies' entries
-// would have to cut, so it keeps them off.
+// render.proxies for a scene of these roots. auto: proxies pay where a step would otherwise evaluate
+// several roots, or where a box holds a root more tightly than the bound rays start from; a single
+// sphere-bound root's proxy is that bound, and two roots measured even (timelines/csg.json, bulbfarm
+// bench --proxies). Over-relaxation takes steps the proxies' entries would have to cut, so it keeps them
+// off.
 constexpr size_t kAutoProxiesMinRoots = 3;
-KernelProxies resolve_proxies(const RenderSettings& rs, size_t roots) {
+KernelProxies resolve_proxies(const RenderSettings& rs, const std::vector<KernelRoot>& roots) {
   switch (rs.proxies) {
     case Proxies::kOff:
       return KernelProxies::kOff;
@@ -265,7 +279,9 @@ KernelProxies resolve_proxies(const RenderSettings& rs, size_t roots) {
     case Proxies::kAuto:
       break;
   }
-  return roots >= kAutoProxiesMinRoots && rs.relaxation == 1 ? KernelProxies::kBounds : KernelProxies::kOff;
+  const bool pays = roots.size() >= kAutoProxiesMinRoots ||
+                    std::any_of(roots.begin(), roots.end(), [](const KernelRoot& r) { return r.box; });
+  return pays && rs.relaxation == 1 ? KernelProxies::kBounds : KernelProxies::kOff;
 }
 
 }  // namespace
@@ -299,7 +315,7 @@ KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>*
     ks.shadow_world = reach.world;
     ks.shadow_per_t = reach.per_t;
   }
-  ks_out.proxies = resolve_proxies(rs, ks_out.roots.size());
+  ks_out.proxies = resolve_proxies(rs, ks_out.roots);
   if (ks_out.proxies != KernelProxies::kOff) {
     // A ray hits where the DE is below epsilon, which reaches past a surface by epsilon times how much the
     // DE underestimates there (up to 3x seen outside a Mandelbox's corners): each proxy grows by
@@ -313,7 +329,15 @@ KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>*
       const Vec3d centre{b.center[0], b.center[1], b.center[2]};
       const double at_the_end = b.radius + e * ks.max_distance + floor;
       const double distance = norm(sub(centre, scene.camera.position));
-      b.radius = e < 1 ? std::min(at_the_end, (b.radius + e * distance + floor) / (1 - e)) : at_the_end;
+      const double grown =
+          e < 1 ? std::min(at_the_end, (b.radius + e * distance + floor) / (1 - e)) : at_the_end;
+      // The box grows by as much, in its leaf's units (a world length times the leaf's inverse scale).
+      const double local = (grown - b.radius) / ks_out.program[root.begin].xf_d.scale;
+      for (int i = 0; i < 3; ++i) {
+        root.box_half_d[i] += local;
+        root.box_half_f[i] = static_cast<float>(root.box_half_d[i]);
+      }
+      b.radius = grown;
     }
     ks_out.bounds.clear();  // rays start at the first proxy they meet
     for (const KernelRoot& root : ks_out.roots) ks_out.bounds.push_back(root.proxy);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "renderer/core/vec3d.h"
 #include "renderer/scene/json_doc.h"
 
 namespace bulbfarm {
@@ -30,11 +31,14 @@ struct Mandelbox {
     m.bailout = r.positive("bailout", m.bailout, 1);
     return m;
   }
-  // The set fits in the cube of half-size 2(|s|+1)/(|s|-1); take the sphere around that cube.
-  double bound_radius() const {
+  // The set fits in the cube of half-size 2(|s|+1)/(|s|-1) (times the fold limit): the box proxy; the
+  // bound is the sphere around that cube.
+  Vec3d bound_half_size() const {
     const double s = std::fabs(scale);
-    return std::sqrt(3.0) * 2 * (s + 1) / (s - 1) * fold_limit;
+    const double h = 2 * (s + 1) / (s - 1) * fold_limit;
+    return {h, h, h};
   }
+  double bound_radius() const { return std::sqrt(3.0) * bound_half_size().x; }
 };
 
 }  // namespace bulbfarm
