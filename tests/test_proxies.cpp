@@ -99,7 +99,15 @@ int surface_outside_proxies(const Scene& scene, int rays_x, int rays_y, int samp
         for (const KernelRoot& r : ks.roots) {
           const double dx = p.x - r.proxy.center[0], dy = p.y - r.proxy.center[1],
                        dz = p.z - r.proxy.center[2];
-          in_a_proxy = in_a_proxy || std::sqrt(dx * dx + dy * dy + dz * dz) <= r.proxy.radius;
+          bool in = std::sqrt(dx * dx + dy * dy + dz * dz) <= r.proxy.radius;
+          if (r.box) {  // and inside its box, in the leaf's frame
+            const Affine<double>& a = ks.program[r.begin].xf_d;
+            const double q[3] = {p.x - a.t[0], p.y - a.t[1], p.z - a.t[2]};
+            for (int i = 0; i < 3; ++i)
+              in = in && std::abs(a.m[3 * i] * q[0] + a.m[3 * i + 1] * q[1] + a.m[3 * i + 2] * q[2]) <=
+                             r.box_half_d[i];
+          }
+          in_a_proxy = in_a_proxy || in;
         }
         if (in_a_proxy) continue;
         x.push_back(p.x);
@@ -181,6 +189,38 @@ TEST(Proxies, FrameIsAPureFunctionOfItsInput) {
           EXPECT_EQ(hash_of(s, threads, simd, bvh), reference);
         }
   }
+}
+
+// Several roots with box proxies (Mandelboxes and a box, turned and scaled) under a soft shadow: root by
+// root marching, box intervals and the soft shadows' proxy intervals on every path.
+TEST(Proxies, BoxProxiesAreAPureFunctionOfTheirInput) {
+  Scene s = example("mandelbox-flight", 0, 96, 54, Proxies::kAuto);
+  ASSERT_FALSE(s.lights.empty());
+  ASSERT_GT(s.lights[0].softness, 0);
+  const Object box_fractal = s.objects[0];
+  s.objects.clear();
+  for (int i = 0; i < 3; ++i) {
+    Object o = box_fractal;
+    o.transform.position = {-5.0 + 5 * i, 0, 1.5 * i};
+    o.transform.rotation = {10.0 * i, 0, 25.0 * i};
+    o.transform.scale = 0.35;
+    s.objects.push_back(o);
+  }
+  Object floor;
+  floor.type = "box";
+  Box slab;
+  slab.half_size = {9, 9, 0.2};
+  floor.node = ShapeParams(slab);
+  floor.transform.position = {0, 0, -3};
+  s.objects.push_back(floor);
+  const std::string reference = hash_of(s, 1, "scalar", SIZE_MAX);
+  for (const std::string& simd : available_simd_targets())
+    for (int threads : {1, 7})
+      for (size_t bvh : {size_t{1}, SIZE_MAX}) {
+        SCOPED_TRACE(simd + " threads " + std::to_string(threads) + (bvh == 1 ? " bvh" : " no bvh"));
+        EXPECT_EQ(hash_of(s, threads, simd, bvh), reference);
+      }
+  EXPECT_EQ(surface_outside_proxies(s, 16, 9, 2000), 0);
 }
 
 // A scene of many objects side by side (once a crash at 17), through the BVH and without it.

@@ -15,10 +15,10 @@ namespace bulbfarm {
 
 template <class T>
 struct Affine {  // p_local = m * (p_world - t); distances scale back by `scale`
-  T m[9];
-  T t[3];
-  T scale;
-  bool identity;
+  T m[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  T t[3] = {0, 0, 0};
+  T scale = 1;
+  bool identity = true;
 };
 
 // The program walks the object tree in order: kOpen where a CSG node starts, its children, kClose where it

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "renderer/kernel/kernel_scene.h"
 #include "renderer/kernel/march_record.h"
@@ -92,6 +93,22 @@ struct Tracer {
     *useful = hit & (*t1 > k(0));
   }
 
+  // sphere_interval for proxies, from the ray's closest approach to the centre: its discriminant, R^2 minus
+  // the squared distance of that approach, keeps its precision for a small sphere far away, where
+  // |oc|^2 - R^2 cancels (interval() keeps the old form: the bound is where rays start, to the last bit).
+  HWY_INLINE void proxy_interval(const BoundSphere& b, const Vec3<F>& o, const Vec3<F>& d, F* t0, F* t1,
+                                 M* useful) const {
+    const Vec3<F> oc = o - Vec3<F>(k(b.center[0]), k(b.center[1]), k(b.center[2]));
+    const F half_b = dot(oc, d);
+    const Vec3<F> miss = oc - d * half_b;  // from the centre to the ray's closest point
+    const F disc = k(b.radius * b.radius) - dot(miss, miss);
+    const M hit = disc >= k(0);
+    const F root = sqrt(max(disc, k(0)));
+    *t0 = max(-half_b - root, k(0));
+    *t1 = -half_b + root;
+    *useful = hit & (*t1 > k(0));
+  }
+
   // Narrows [t0, t1] to where the ray also crosses the root's box (in its leaf's frame; the ray's
   // parameter stays the world distance, since the frame's map is affine).
   HWY_INLINE void box_interval(const KernelRoot& root, const Vec3<F>& o, const Vec3<F>& d, F* t0, F* t1,
@@ -142,14 +159,15 @@ struct Tracer {
 
   // Appends the candidates of the rays (o, d) in the lanes of `active`; [t_enter, t_exit]: from the first
   // entry to the last exit of each lane, as interval() gives for the union. With a BVH only the roots it
-  // returns are tested, in root order as without it; each test is exact, so the result is the same.
+  // returns are tested, in root order as without it: its boxes are grown past every error of this test
+  // (proxy_bvh.cpp), so it returns every root the test would find, and the result is the same.
   HWY_INLINE void gather(const Vec3<F>& o, const Vec3<F>& d, M active, F* t_enter, F* t_exit) {
     F enter = k(1e30), exit = k(-1e30);
     const auto consider = [&](size_t j) HWY_ATTR {
       const KernelRoot& root = scene.roots[j];
       F t0, t1;
       M useful;
-      sphere_interval(root.proxy, o, d, &t0, &t1, &useful);
+      proxy_interval(root.proxy, o, d, &t0, &t1, &useful);
       if (root.box) box_interval(root, o, d, &t0, &t1, &useful);
       useful = useful & active;
       if (!any(useful)) return;
@@ -182,7 +200,7 @@ struct Tracer {
     LaneTraits<F>::store(d.z, v[5]);
     LaneTraits<F>::store(ones_where<F>(active), v[6]);
     met.clear();
-    const float t_max = static_cast<float>(scene.settings.max_distance);
+    const float t_max = std::nextafter(static_cast<float>(scene.settings.max_distance), 1e38f);
     for (size_t i = 0; i < kLanes; ++i) {
       if (!(v[6][i] > T(0))) continue;
       const float origin[3] = {static_cast<float>(v[0][i]), static_cast<float>(v[1][i]),
@@ -205,10 +223,11 @@ struct Tracer {
   }
 
   // The scene DE at shading points (normals, refinement, AO, soft shadows): the union of the roots whose
-  // proxy holds the point, then of those whose proxy is nearer than that value. A root left out is
-  // farther than the value returned, so this is the scene's DE, not an approximation of it. Compared as
-  // squared distances, kept from the first pass for the second: a root costs a few operations, which in
-  // a scene of many roots is what the call costs.
+  // proxy holds the point, then of those whose proxy is nearer than that value. A root left out has its
+  // surface farther than the value returned, so this is a lower bound of the distance as the scene DE
+  // is; where a left-out root's own DE underestimates below it, the two differ. Compared as squared
+  // distances, kept from the first pass for the second: a root costs a few operations, which in a scene
+  // of many roots is what the call costs.
   std::vector<T> squared_distance;  // de_near's scratch: per root, kLanes lanes
   HWY_INLINE DeSample<F> de_near(const Vec3<F>& p, M active) {
     DeSample<F> acc = nothing<F>();
@@ -299,7 +318,10 @@ struct Tracer {
     r.t = select(gap, next, r.t);
     m.done = m.done | (gap & (r.t > m.t_exit));
     const M live = !m.done;
-    if (!any(live)) return;
+    if (!any(live)) {
+      last_iterations = k(0);
+      return;
+    }
 
     const Vec3<F> p = along(m.o, m.d, r.t);
     DeSample<F> acc = nothing<F>();
@@ -546,13 +568,17 @@ struct Tracer {
           const F inv_len = k(1) / max(t_light, k(1e-30));
           to = delta * inv_len;
         }
+        // With proxies, a hard shadow's march gathers its own intervals; a soft shadow's steps take the
+        // proxies' first entry and last exit. A shadow ray keeps its hit's epsilon, while each proxy's
+        // halo is sized for primary rays at its own distance: from a far hit, a ray that passes a near
+        // root by less than that epsilon may count as a miss where proxies off count it as a hit.
         F s_enter, s_exit;
-        if (scene.proxies == KernelProxies::kOff) {
-          interval(start, to, &s_enter, &s_exit);
-        } else {
+        if (scene.proxies != KernelProxies::kOff && light.softness > 0) {
           const size_t mark = candidates.size();
           gather(start, to, hit, &s_enter, &s_exit);
           candidates.resize(mark);
+        } else {
+          interval(start, to, &s_enter, &s_exit);
         }
         s_exit = min(min(s_exit, t_light), shadow_reach);
         F v;

@@ -56,13 +56,19 @@ void check(Device& d, const char* what) {
   throw failure(std::string(what) + ": " + message);
 }
 
-// A root's box: its sphere's, enlarged by a relative 1e-4 and an absolute margin, so that Embree's float
-// traversal visits every root the kernel's own test would say the ray meets.
+// A root's box: its sphere's, grown past every rounding of the kernel's test and of this query, so that
+// Embree's float traversal visits every root the kernel would find the ray meets: a relative 1e-4 of the
+// radius, and 2^-18 of the scene's extent (the kernel's float test and the float rays given to Embree are
+// off by a few float ulps of the coordinates and distances, which that covers many times over).
+struct BoxesOf {
+  const std::vector<KernelRoot>* roots;
+  double extent;  // the largest |centre| + radius, plus the camera's distance and max_distance
+};
+
 void bounds_of(const struct RTCBoundsFunctionArguments* args) {
-  const auto& roots = *static_cast<const std::vector<KernelRoot>*>(args->geometryUserPtr);
-  const BoundSphere& b = roots[args->primID].proxy;
-  const double centre_size = std::max({std::abs(b.center[0]), std::abs(b.center[1]), std::abs(b.center[2])});
-  const double r = b.radius * (1 + 1e-4) + 1e-6 * (centre_size + b.radius);
+  const auto& boxes = *static_cast<const BoxesOf*>(args->geometryUserPtr);
+  const BoundSphere& b = (*boxes.roots)[args->primID].proxy;
+  const double r = b.radius * (1 + 1e-4) + std::ldexp(boxes.extent, -18);
   RTCBounds* out = args->bounds_o;
   out->lower_x = static_cast<float>(b.center[0] - r);
   out->lower_y = static_cast<float>(b.center[1] - r);
@@ -88,17 +94,30 @@ void collect(const struct RTCIntersectFunctionNArguments* args) {
 
 struct ProxyBvh::Impl {
   std::vector<KernelRoot> roots;  // the bounds callback's data, alive as long as the scene
+  BoxesOf boxes;
   RTCScene scene = nullptr;
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+  }
 };
 
-ProxyBvh::ProxyBvh(const std::vector<KernelRoot>& roots) : impl_(std::make_unique<Impl>()) {
+ProxyBvh::ProxyBvh(const std::vector<KernelRoot>& roots, double extent) : impl_(std::make_unique<Impl>()) {
   Device& d = device();
+  {
+    std::lock_guard lock(d.mutex);
+    d.error.clear();  // a query's error, if any, is not this build's
+  }
   impl_->roots = roots;
+  double largest = extent;
+  for (const KernelRoot& r : roots)
+    largest = std::max(largest, std::abs(r.proxy.center[0]) + std::abs(r.proxy.center[1]) +
+                                    std::abs(r.proxy.center[2]) + r.proxy.radius);
+  impl_->boxes = {&impl_->roots, largest + extent};
   impl_->scene = rtcNewScene(d.device);
   RTCGeometry geometry = rtcNewGeometry(d.device, RTC_GEOMETRY_TYPE_USER);
   rtcSetGeometryUserPrimitiveCount(geometry, static_cast<unsigned>(roots.size()));
-  rtcSetGeometryUserData(geometry, &impl_->roots);
-  rtcSetGeometryBoundsFunction(geometry, bounds_of, &impl_->roots);
+  rtcSetGeometryUserData(geometry, &impl_->boxes);
+  rtcSetGeometryBoundsFunction(geometry, bounds_of, &impl_->boxes);
   rtcSetGeometryIntersectFunction(geometry, collect);
   rtcCommitGeometry(geometry);
   rtcAttachGeometry(impl_->scene, geometry);
@@ -108,9 +127,7 @@ ProxyBvh::ProxyBvh(const std::vector<KernelRoot>& roots) : impl_(std::make_uniqu
   check(d, "building the proxies' BVH");
 }
 
-ProxyBvh::~ProxyBvh() {
-  if (impl_->scene) rtcReleaseScene(impl_->scene);
-}
+ProxyBvh::~ProxyBvh() = default;
 
 void ProxyBvh::query(const float origin[3], const float dir[3], float t_max,
                      std::vector<uint32_t>* out) const {

@@ -15,8 +15,9 @@ namespace bulbfarm {
 
 class ProxyBvh {
  public:
-  // Builds the BVH (Embree's threads are the caller's TBB arena's). Throws Error on an Embree error.
-  explicit ProxyBvh(const std::vector<KernelRoot>& roots);
+  // Builds the BVH (Embree's threads are the caller's TBB arena's). `extent`: the camera's distance from
+  // the origin plus max_distance, how far a ray's coordinates reach. Throws Error on an Embree error.
+  ProxyBvh(const std::vector<KernelRoot>& roots, double extent);
   ~ProxyBvh();
   ProxyBvh(const ProxyBvh&) = delete;
   ProxyBvh& operator=(const ProxyBvh&) = delete;

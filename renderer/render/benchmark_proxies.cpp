@@ -1,7 +1,8 @@
 // `bulbfarm bench --proxies` (issue 13): every example timeline rendered with render.proxies off, bounds and
 // auto in one process, alternated (off bounds auto, off bounds auto, ...) and reduced by the median, so that
 // the ratios do not drift with the shared machine; then Embree's query time per ray, and the BVH against
-// testing every root for scenes of 16 to 1024 spheres, which is where kProxyBvhMinRoots comes from.
+// testing every root for scenes of 16 to 1024 spheres, which is where RenderOptions::proxy_bvh_min_roots
+// comes from.
 #include <algorithm>
 #include <chrono>
 #include <climits>
@@ -58,11 +59,14 @@ Json figures_of(const Measured& m) {
 
 // Seconds per ray of Embree's query for the frame's primary rays through pixel centres (one thread), and
 // the BVH's build time and memory.
-Json embree_query_figures(const Scene& scene) {
-  KernelScene ks = build_kernel_scene(scene);
+Json embree_query_figures(Scene scene) {
+  scene.render.proxies = Proxies::kBounds;  // the proxies as a frame with them has them
+  const KernelScene ks = build_kernel_scene(scene);
+  const Vec3d& eye = scene.camera.position;
   const size_t before = embree_bytes_in_use();
   const auto build_start = std::chrono::steady_clock::now();
-  const ProxyBvh bvh(ks.roots);
+  const ProxyBvh bvh(ks.roots,
+                     std::sqrt(eye.x * eye.x + eye.y * eye.y + eye.z * eye.z) + ks.settings.max_distance);
   const double build = seconds_since(build_start);
   const size_t bytes = embree_bytes_in_use() - before;
   std::vector<uint32_t> met;
@@ -169,10 +173,11 @@ Json run_proxy_benchmark(const BenchOptions& opt) {
     const double speedup = e["auto_speedup"].get<double>();
     e["not_slower"] = speedup >= 1 / (1 + spread);
     if (name == "julia-field")
-      targets.push_back({{"name", "julia-field (56 roots): auto / off"},
-                         {"value", speedup},
-                         {"target", kTargetManyObjects},
-                         {"pass", speedup >= kTargetManyObjects}});
+      targets.push_back(
+          {{"name", "julia-field (" + std::to_string(e["roots"].get<size_t>()) + " roots): auto / off"},
+           {"value", speedup},
+           {"target", kTargetManyObjects},
+           {"pass", speedup >= kTargetManyObjects}});
     if (name == "mandelbox-flight")
       targets.push_back({{"name", "mandelbox-flight: auto / off"},
                          {"value", speedup},

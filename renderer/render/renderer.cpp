@@ -205,12 +205,16 @@ struct SceneBuilder {
     if (const auto* shape = std::get_if<ShapeParams>(&obj.node)) {
       std::visit(
           [&root](const auto& leaf) {
-            if constexpr (requires { leaf.bound_half_size(); }) {
-              const Vec3d h = leaf.bound_half_size();
+            if constexpr (requires { leaf.bound_box(); }) {
+              const std::optional<Vec3d> box = leaf.bound_box();
+              if (!box) return;
+              const Vec3d h = *box;
               root.box = true;
-              root.box_half_d[0] = h.x;
-              root.box_half_d[1] = h.y;
-              root.box_half_d[2] = h.z;
+              const double half[3] = {h.x, h.y, h.z};
+              for (int i = 0; i < 3; ++i) {
+                root.box_half_d[i] = half[i];
+                root.box_half_f[i] = static_cast<float>(half[i]);
+              }
             }
           },
           *shape);
@@ -271,6 +275,7 @@ double measure_view_distance(const KernelScene& ks, const Vec3d& eye) {
 // off.
 constexpr size_t kAutoProxiesMinRoots = 3;
 KernelProxies resolve_proxies(const RenderSettings& rs, const std::vector<KernelRoot>& roots) {
+  if (rs.relaxation != 1) return KernelProxies::kOff;  // parse_scene refuses "bounds" with it, by name
   switch (rs.proxies) {
     case Proxies::kOff:
       return KernelProxies::kOff;
@@ -281,7 +286,7 @@ KernelProxies resolve_proxies(const RenderSettings& rs, const std::vector<Kernel
   }
   const bool pays = roots.size() >= kAutoProxiesMinRoots ||
                     std::any_of(roots.begin(), roots.end(), [](const KernelRoot& r) { return r.box; });
-  return pays && rs.relaxation == 1 ? KernelProxies::kBounds : KernelProxies::kOff;
+  return pays ? KernelProxies::kBounds : KernelProxies::kOff;
 }
 
 }  // namespace
@@ -331,11 +336,12 @@ KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>*
       const double distance = norm(sub(centre, scene.camera.position));
       const double grown =
           e < 1 ? std::min(at_the_end, (b.radius + e * distance + floor) / (1 - e)) : at_the_end;
-      // The box grows by as much, in its leaf's units (a world length times the leaf's inverse scale).
-      const double local = (grown - b.radius) / ks_out.program[root.begin].xf_d.scale;
-      for (int i = 0; i < 3; ++i) {
-        root.box_half_d[i] += local;
-        root.box_half_f[i] = static_cast<float>(root.box_half_d[i]);
+      if (root.box) {  // the box grows by as much, in its leaf's units
+        const double local = (grown - b.radius) / ks_out.program[root.begin].xf_d.scale;
+        for (int i = 0; i < 3; ++i) {
+          root.box_half_d[i] += local;
+          root.box_half_f[i] = static_cast<float>(root.box_half_d[i]);
+        }
       }
       b.radius = grown;
     }
@@ -617,7 +623,10 @@ Vec3d pixel_direction(const Scene& scene, double x, double y) {
 }
 
 std::optional<double> cast_ray(const Scene& scene, const Vec3d& origin, const Vec3d& dir, double epsilon) {
-  KernelScene ks = build_kernel_scene(scene);
+  // Proxies off: their halo is sized for the frame's epsilon and camera, and this ray has its own.
+  Scene plain = scene;
+  plain.render.proxies = Proxies::kOff;
+  KernelScene ks = build_kernel_scene(plain);
   ks.settings.eps_per_t = 0;  // epsilon(t) = max(0 * t, floor): the same everywhere along the ray
   ks.settings.eps_floor = epsilon;
   ks.settings.max_steps = 100000;
@@ -656,6 +665,8 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
   const int report_every = std::max(1, tile_count / 50);
   std::atomic<int> tiles_done{0};
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  if (options.record_primary_march && f.kernel.proxies != KernelProxies::kOff && f.kernel.roots.size() > 1)
+    throw failure("recording the primary march needs render.proxies off for a scene of several objects");
   if (options.record_primary_march && threads != 1)
     throw failure("recording the primary march needs one render thread (asked for " +
                   std::to_string(threads) + ")");
@@ -665,7 +676,8 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
     // Built in the arena, so that Embree's (TBB) threads are the render's.
     if (f.kernel.proxies != KernelProxies::kOff && f.kernel.roots.size() >= options.proxy_bvh_min_roots) {
       const auto build_start = std::chrono::steady_clock::now();
-      f.kernel.bvh = std::make_shared<const ProxyBvh>(f.kernel.roots);
+      f.kernel.bvh =
+          std::make_shared<const ProxyBvh>(f.kernel.roots, norm(f.eye) + f.kernel.settings.max_distance);
       proxy_build_seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start).count();
     }

@@ -3,6 +3,7 @@
 #define BULBFARM_SHAPES_BOX_H_
 
 #include <cmath>
+#include <optional>
 
 #include "renderer/core/vec3d.h"
 #include "renderer/scene/json_doc.h"
@@ -20,7 +21,7 @@ struct Box {
       throw r.error("half_size", "every half_size component must be > 0");
     return b;
   }
-  Vec3d bound_half_size() const { return half_size; }  // the box proxy: the box itself
+  std::optional<Vec3d> bound_box() const { return half_size; }  // the box proxy: the box itself
   double bound_radius() const {
     return std::sqrt(half_size.x * half_size.x + half_size.y * half_size.y + half_size.z * half_size.z);
   }

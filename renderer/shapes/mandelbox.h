@@ -4,6 +4,7 @@
 #define BULBFARM_SHAPES_MANDELBOX_H_
 
 #include <cmath>
+#include <optional>
 
 #include "renderer/core/vec3d.h"
 #include "renderer/scene/json_doc.h"
@@ -32,13 +33,19 @@ struct Mandelbox {
     return m;
   }
   // The set fits in the cube of half-size 2(|s|+1)/(|s|-1) (times the fold limit): the box proxy; the
-  // bound is the sphere around that cube.
-  Vec3d bound_half_size() const {
+  // bound is the sphere around that cube. Only once |s|^iterations >= 1000: before, points outside the
+  // cube have not escaped yet and the DE's epsilon surface reaches past it (seen by test_proxies' probes
+  // of fuzzed Mandelboxes: 1-5 iterations, or scale 1.3 with 13-15).
+  std::optional<Vec3d> bound_box() const {
+    if (iterations * std::log10(std::fabs(scale)) < 3) return std::nullopt;
     const double s = std::fabs(scale);
     const double h = 2 * (s + 1) / (s - 1) * fold_limit;
-    return {h, h, h};
+    return Vec3d{h, h, h};
   }
-  double bound_radius() const { return std::sqrt(3.0) * bound_half_size().x; }
+  double bound_radius() const {  // as before the box proxy, to the last bit: the bound is where rays start
+    const double s = std::fabs(scale);
+    return std::sqrt(3.0) * 2 * (s + 1) / (s - 1) * fold_limit;
+  }
 };
 
 }  // namespace bulbfarm
