@@ -5,5 +5,6 @@ if(BULBFARM_BENCH_SOURCES)
   target_link_libraries(bulbfarm_bench PRIVATE bulbfarm_renderer)
 endif()
 # What each EXR compression and pass selection costs (README, "Output options"); its own program.
-add_executable(bulbfarm_bench_output ${CMAKE_CURRENT_SOURCE_DIR}/output/bench_output.cpp)
-target_link_libraries(bulbfarm_bench_output PRIVATE bulbfarm_renderer)
+add_executable(bulbfarm_bench_output ${CMAKE_CURRENT_SOURCE_DIR}/output/bench_output.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/output/output_floor.cpp)
+target_link_libraries(bulbfarm_bench_output PRIVATE bulbfarm_renderer PkgConfig::OCIO PkgConfig::OPENEXR)

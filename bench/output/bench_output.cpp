@@ -2,7 +2,11 @@
 // run, as ratios to bulbfarm 0.2's output (ZIP, every pass float). The measurements behind the defaults of
 // output.exr and output.passes (README, "Output options"). Not a test.
 //   bulbfarm_bench_output [--scene FILE] [--frame N] [--threads N] [--repetitions N] [--dir DIR]
-// Defaults: timelines/zoom-in.json, frame 150, 2 threads (the render's and OpenEXR's), best of 3, $TMPDIR.
+//                        [--floor-frames A,B,...]
+// Defaults: timelines/zoom-in.json, frame 150, 2 threads (the render's and OpenEXR's), best of 3, $TMPDIR,
+// floor frames 0,30,...,270 (every third frame of the main preview). Then, for the floor frames, the
+// default output's cost against the render's and against its floor (output_floor.h): with --threads 1,
+// what one of the farm's default workers (one thread each) spends per frame.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -12,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/output/output_floor.h"
 #include "renderer/core/error.h"
 #include "renderer/image/image_io.h"
 #include "renderer/render/renderer.h"
@@ -22,27 +27,27 @@ namespace {
 
 using namespace bulbfarm;
 using Clock = std::chrono::steady_clock;
+using bench::best_of;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-// Best of `repetitions`: the machine is shared, and the fastest run is the one least disturbed.
-template <class F>
-double best_of(int repetitions, F&& f) {
-  double best = 1e30;
-  for (int r = 0; r < repetitions; ++r) {
-    const auto start = Clock::now();
-    f();
-    best = std::min(best, seconds_since(start));
-  }
-  return best;
 }
 
 struct Selection {
   const char* label;
   PassStorage storage[kPassCount];
 };
+
+std::vector<int> parse_frames(const std::string& list) {
+  std::vector<int> frames;
+  size_t at = 0;
+  while (at <= list.size()) {
+    const size_t comma = std::min(list.find(',', at), list.size());
+    frames.push_back(std::atoi(list.substr(at, comma - at).c_str()));
+    at = comma + 1;
+  }
+  return frames;
+}
 
 }  // namespace
 
@@ -51,6 +56,8 @@ int main(int argc, char** argv) {
     std::string scene_path = BULBFARM_SOURCE_DIR "/timelines/zoom-in.json";
     std::string dir = std::filesystem::temp_directory_path().string();
     int frame = 150, threads = 2, repetitions = 3;
+    std::vector<int> floor_frames;
+    for (int f = 0; f < 300; f += 30) floor_frames.push_back(f);
     for (int i = 1; i + 1 < argc; i += 2) {
       const std::string flag = argv[i], value = argv[i + 1];
       if (flag == "--scene")
@@ -63,10 +70,12 @@ int main(int argc, char** argv) {
         repetitions = std::max(1, std::atoi(value.c_str()));
       else if (flag == "--dir")
         dir = value;
+      else if (flag == "--floor-frames")
+        floor_frames = parse_frames(value);
       else
         throw bad_input("unknown option " + flag,
                         "bulbfarm_bench_output [--scene FILE] [--frame N] [--threads N] [--repetitions N] "
-                        "[--dir DIR]");
+                        "[--dir DIR] [--floor-frames A,B,...]");
     }
     set_image_threads(threads);
     const Timeline timeline = Timeline::load(scene_path);
@@ -110,6 +119,37 @@ int main(int argc, char** argv) {
                     is_lossy(method) ? "  (lossy)" : "");
       }
     }
+
+    // The default output per frame (write_exr with the defaults, then write_png: what a default attempt
+    // publishes) against the render and against the floor's parts.
+    std::printf(
+        "default output (RLE, every pass auto, PNG) against its floor, %d threads, best of %d; floor parts: "
+        "float->half, RLE encode, proving decode, SHA-1s, OCIO display transform\n",
+        threads, repetitions);
+    double render_sum = 0, output_sum = 0, floor_sum = 0;
+    for (const int f : floor_frames) {
+      const auto start = Clock::now();
+      const Film frame_film = render_frame(timeline.evaluate(f), f, RenderOptions{threads}, nullptr);
+      const double frame_render = seconds_since(start);
+      meta.frame = f;
+      const double output = best_of(repetitions, [&] {
+        write_exr(frame_film, meta, exr, ExrSettings{});
+        write_png(frame_film, display, png);
+      });
+      const bench::OutputFloor floor = bench::measure_output_floor(frame_film, repetitions);
+      std::printf(
+          "  frame %3d  render %.3f s  output %.3f s (%4.1f%%)  floor %.3f s (%4.1f%%) = %.3f + %.3f + %.3f "
+          "+ "
+          "%.3f + %.3f\n",
+          f, frame_render, output, 100 * output / frame_render, floor.sum(), 100 * floor.sum() / frame_render,
+          floor.half_conversion, floor.exr_encode, floor.exr_decode, floor.sha1, floor.display);
+      render_sum += frame_render;
+      output_sum += output;
+      floor_sum += floor.sum();
+    }
+    std::printf("  all %zu frames: output %.1f%% of the render, its floor %.1f%%; output / floor %.2f\n",
+                floor_frames.size(), 100 * output_sum / render_sum, 100 * floor_sum / render_sum,
+                output_sum / floor_sum);
     std::filesystem::remove(exr);
     std::filesystem::remove(png);
     return 0;

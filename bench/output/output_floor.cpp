@@ -1,0 +1,154 @@
+#include "bench/output/output_floor.h"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfIO.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <OpenColorIO/OpenColorIO.h>
+#include <half.h>
+
+#include <cstring>
+#include <vector>
+
+#include "renderer/core/sha1.h"
+#include "renderer/image/image_io.h"
+
+namespace bulbfarm::bench {
+
+namespace {
+
+namespace OCIO = OCIO_NAMESPACE;
+
+class MemoryOut : public Imf::OStream {
+ public:
+  MemoryOut() : Imf::OStream("memory") {}
+  void write(const char c[], int n) override {
+    if (at_ + n > bytes.size()) bytes.resize(at_ + n);
+    std::memcpy(bytes.data() + at_, c, static_cast<size_t>(n));
+    at_ += static_cast<size_t>(n);
+  }
+  uint64_t tellp() override { return at_; }
+  void seekp(uint64_t pos) override { at_ = pos; }
+  std::vector<char> bytes;
+
+ private:
+  size_t at_ = 0;
+};
+
+class MemoryIn : public Imf::IStream {
+ public:
+  explicit MemoryIn(const std::vector<char>& bytes) : Imf::IStream("memory"), bytes_(bytes) {}
+  bool isMemoryMapped() const override { return true; }
+  bool read(char c[], int n) override {
+    std::memcpy(c, readMemoryMapped(n), static_cast<size_t>(n));
+    return at_ < bytes_.size();
+  }
+  char* readMemoryMapped(int n) override {
+    char* p = const_cast<char*>(bytes_.data()) + at_;
+    at_ += static_cast<size_t>(n);
+    return p;
+  }
+  uint64_t tellg() override { return at_; }
+  void seekg(uint64_t pos) override { at_ = pos; }
+
+ private:
+  const std::vector<char>& bytes_;
+  size_t at_ = 0;
+};
+
+}  // namespace
+
+OutputFloor measure_output_floor(const Film& film, int repetitions) {
+  OutputFloor floor;
+  const size_t n = static_cast<size_t>(film.width) * film.height;
+  const ExrSettings settings;  // the defaults
+  const ExrLayout layout = exr_layout(film, settings);
+
+  std::vector<std::vector<Imath::half>> halves(Film::kChannelCount);
+  floor.half_conversion = best_of(repetitions, [&] {
+    for (int c = 0; c < Film::kChannelCount; ++c) {
+      if (layout[c] != ChannelType::kHalf) continue;
+      halves[c].resize(n);
+      for (size_t i = 0; i < n; ++i) halves[c][i] = Imath::half(film.planes[c][i]);
+    }
+  });
+
+  Imf::Header header(film.width, film.height);
+  header.compression() = Imf::RLE_COMPRESSION;
+  Imf::FrameBuffer source;
+  const size_t width = static_cast<size_t>(film.width);
+  size_t bytes_per_pixel = 0;
+  for (int c = 0; c < Film::kChannelCount; ++c) {
+    if (layout[c] == ChannelType::kOmitted) continue;
+    const bool half = layout[c] == ChannelType::kHalf;
+    header.channels().insert(Film::kChannels[c], Imf::Channel(half ? Imf::HALF : Imf::FLOAT));
+    const size_t size = half ? sizeof(Imath::half) : sizeof(float);
+    char* base = half ? reinterpret_cast<char*>(halves[c].data())
+                      : reinterpret_cast<char*>(const_cast<float*>(film.planes[c].data()));
+    source.insert(Film::kChannels[c], Imf::Slice(half ? Imf::HALF : Imf::FLOAT, base, size, size * width));
+    bytes_per_pixel += size;
+  }
+  std::vector<char> file;
+  floor.exr_encode = best_of(repetitions, [&] {
+    MemoryOut out;
+    out.bytes.reserve(bytes_per_pixel * n + 16 * film.height + 65536);
+    {
+      Imf::OutputFile exr(out, header, 0);
+      exr.setFrameBuffer(source);
+      exr.writePixels(film.height);
+    }
+    file = std::move(out.bytes);
+  });
+
+  // Decoded into buffers of the file's own types: no conversion beyond what the method needs.
+  std::vector<std::vector<char>> decoded(Film::kChannelCount);
+  floor.exr_decode = best_of(repetitions, [&] {
+    MemoryIn in(file);
+    Imf::InputFile exr(in, 0);
+    Imf::FrameBuffer target;
+    for (int c = 0; c < Film::kChannelCount; ++c) {
+      if (layout[c] == ChannelType::kOmitted) continue;
+      const bool half = layout[c] == ChannelType::kHalf;
+      const size_t size = half ? sizeof(Imath::half) : sizeof(float);
+      decoded[c].resize(size * n);
+      target.insert(Film::kChannels[c],
+                    Imf::Slice(half ? Imf::HALF : Imf::FLOAT, decoded[c].data(), size, size * width));
+    }
+    exr.setFrameBuffer(target);
+    exr.readPixels(0, film.height - 1);
+  });
+
+  // The pixel hash streams every stored value as a float, R, G, B, A included.
+  size_t stored = 0;
+  for (int c = 0; c < Film::kChannelCount; ++c) stored += layout[c] != ChannelType::kOmitted;
+  const std::vector<float> canonical(n * stored, 0.5f);
+  floor.sha1 = best_of(repetitions, [&] {
+    Sha1 pixels, seal;
+    pixels.update(canonical.data(), canonical.size() * sizeof(float));
+    seal.update(file.data(), file.size());
+    (void)pixels.finish(HexCase::kUpper);
+    (void)seal.finish(HexCase::kLower);
+  });
+
+  const OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(ocio_config_path().c_str());
+  auto transform = OCIO::DisplayViewTransform::Create();
+  transform->setSrc(OCIO::ROLE_SCENE_LINEAR);
+  transform->setDisplay(config->getDefaultDisplay());
+  transform->setView(config->getDefaultView(config->getDefaultDisplay()));
+  const OCIO::ConstCPUProcessorRcPtr cpu = config->getProcessor(transform)->getDefaultCPUProcessor();
+  std::vector<float> rgba(n * 4);
+  floor.display = 1e30;
+  for (int r = 0; r < repetitions; ++r) {
+    for (size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 4; ++c) rgba[i * 4 + c] = film.planes[c][i];
+    floor.display = std::min(floor.display, best_of(1, [&] {
+                               OCIO::PackedImageDesc desc(rgba.data(), film.width, film.height, 4);
+                               cpu->apply(desc);
+                             }));
+  }
+  return floor;
+}
+
+}  // namespace bulbfarm::bench
