@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Starts, stops and probes a PRIVATE single-node Slurm 22.05 cluster for bulbfarm's tests.
 #
-#   scripts/slurm-cluster.sh start DIR    # prints `export SLURM_CONF=...`; use: eval "$(... start DIR)"
+#   scripts/slurm-cluster.sh start DIR [--owner PID]
+#                                         # prints `export SLURM_CONF=...`; use: eval "$(... start DIR)";
+#                                         # with --owner, the cluster stops itself once process PID has
+#                                         # ended (a test killed by ctest's timeout leaves no daemon behind)
 #   scripts/slurm-cluster.sh stop DIR     # stops everything started for DIR; idempotent
 #   scripts/slurm-cluster.sh status DIR   # says whether munged, slurmctld and the node answer
 #
@@ -29,7 +32,7 @@ log() { echo "slurm-cluster: $*" >&2; }
 die() { log "error: $*"; exit 1; }
 
 usage() {
-  echo "usage: $0 start|stop|status DIR" >&2
+  echo "usage: $0 start DIR [--owner PID] | stop DIR | status DIR" >&2
   exit 2
 }
 
@@ -293,7 +296,18 @@ do_start() {
   wait_for "$START_TIMEOUT" node_idle ||
     fail_start "node not idle after ${START_TIMEOUT}s (state: $(node_state))"
   log "up after $((SECONDS - t0))s"
+  [ -z "$owner" ] || watch_owner
   print_env >&3
+}
+
+# A detached watcher that runs `stop DIR` once $owner has ended. It carries no cluster mark (stop would kill
+# it), keeps no caller's fd open, and is not a child of the caller's process group (a killed test's group
+# must not take it along).
+watch_owner() {
+  # shellcheck disable=SC2016 # the watcher's own positional parameters, expanded by its bash
+  setsid bash -c 'while kill -0 "$1" 2>/dev/null; do sleep 1; done; exec "$2" stop "$3"' \
+    slurm-cluster-owner "$owner" "$(realpath -- "$0")" "$dir" </dev/null >>"$logdir/daemons.out" 2>&1 3>&- 9>&- &
+  log "stops itself when process $owner ends"
 }
 
 # ---- stop --------------------------------------------------------------------------------------------------
@@ -365,7 +379,13 @@ do_status() {
 
 # ---- main --------------------------------------------------------------------------------------------------
 
-(($# == 2)) || usage
+owner=""
+if (($# == 4)) && [ "$1" = start ] && [ "$3" = --owner ]; then
+  if ! [[ $4 =~ ^[0-9]+$ ]] || ! kill -0 "$4" 2>/dev/null; then die "--owner $4 is not a running process"; fi
+  owner=$4
+else
+  (($# == 2)) || usage
+fi
 [ "$(id -u)" -eq 0 ] || die "must run as root (slurmd and munged need it)"
 set_paths "$2"
 case $1 in

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -33,14 +34,16 @@ std::string& cluster_error() {
   return error;
 }
 
-// One private cluster per test process, torn down at its end (the script leaves no daemon behind).
+// One private cluster per test process, torn down at its end (the script leaves no daemon behind), and
+// owned by it: a test process killed by ctest's timeout, which runs no TearDown, still leaves none.
 class SlurmCluster : public ::testing::Environment {
  public:
   void SetUp() override {
     char dir[] = "/tmp/bf-slurm-XXXXXX";
     if (!::mkdtemp(dir)) return;
     dir_ = dir;
-    const auto r = test::run(quote(kSource + "/scripts/slurm-cluster.sh") + " start " + quote(dir_));
+    const auto r = test::run(quote(kSource + "/scripts/slurm-cluster.sh") + " start " + quote(dir_) +
+                             " --owner " + std::to_string(::getpid()));
     if (r.exit_code != 0) {
       cluster_error() = "scripts/slurm-cluster.sh start failed:\n" + r.err;
       return;
@@ -221,6 +224,35 @@ TEST_F(Slurm, AJobDirectoryOnTmpfsGetsAWarning) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("is on tmpfs"), std::string::npos) << r.err;
   test::bulbfarm("cancel " + quote(job));
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+}
+
+// What the fixture relies on: a second private cluster, owned by a process that is then killed, stops
+// itself: none of its daemons outlives the owner by more than the watcher's poll and stop's timeouts.
+TEST_F(Slurm, AClusterWhoseOwnerIsKilledStopsItself) {
+  char made[] = "/tmp/bf-slurm-XXXXXX";  // in /tmp itself, as the fixture's: munged must reach its socket
+  ASSERT_NE(::mkdtemp(made), nullptr);
+  const std::string dir = made;
+  const auto owner = test::run("sleep 600 >/dev/null 2>&1 & echo $!");
+  ASSERT_EQ(owner.exit_code, 0);
+  const int pid = std::stoi(owner.out);
+  const std::string script = quote(kSource + "/scripts/slurm-cluster.sh");
+  const auto start = test::run(script + " start " + quote(dir) + " --owner " + std::to_string(pid));
+  ASSERT_EQ(start.exit_code, 0) << start.err;
+  EXPECT_NE(start.err.find("stops itself when process " + std::to_string(pid) + " ends"), std::string::npos)
+      << start.err;
+  ASSERT_EQ(test::run(script + " status " + quote(dir)).exit_code, 0) << "the owned cluster did not start";
+
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  std::string status;
+  for (int i = 0; i < 60; ++i) {  // up to 30 s: 1 s of polling, then stop's SIGTERM and SIGKILL rounds
+    status = test::run(script + " status " + quote(dir)).out;
+    if (status.find("processes: none") != std::string::npos) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+  EXPECT_NE(status.find("processes: none"), std::string::npos) << status;
+  test::run(script + " stop " + quote(dir));  // in case it did not: leave nothing behind either way
   std::error_code ec;
   fs::remove_all(dir, ec);
 }
