@@ -158,9 +158,10 @@ ClusterName=bulbfarm-test
 SlurmctldHost=$host(127.0.0.1)
 SlurmctldPort=$1
 SlurmdPort=$2
-# slurmd and clients bind 127.0.0.1 only. slurmctld ignores this (documented) and listens on 0.0.0.0:its
-# port; that port is unique and every message needs this cluster's munge key.
-CommunicationParameters=NoInAddrAny
+# Daemons and clients listen on every address (CommunicationParameters=NoInAddrAny would bind each to the
+# address its host name resolves to: 127.0.1.1 on a Debian install, where slurmstepd's connection back to
+# srun, made to the 127.0.0.1 it came from, is refused). The ports are unique and every message needs this
+# cluster's munge key.
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
