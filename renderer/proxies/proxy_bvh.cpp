@@ -60,31 +60,36 @@ void check(Device& d, const char* what) {
 // Embree's float traversal visits every root the kernel would find the ray meets: a relative 1e-4 of the
 // radius, and 2^-18 of the scene's extent (the kernel's float test and the float rays given to Embree are
 // off by a few float ulps of the coordinates and distances, which that covers many times over).
-struct BoxesOf {
-  const std::vector<KernelRoot>* roots;
-  double extent;  // the largest |centre| + radius, plus the camera's distance and max_distance
-};
-
-void bounds_of(const struct RTCBoundsFunctionArguments* args) {
-  const auto& boxes = *static_cast<const BoxesOf*>(args->geometryUserPtr);
-  const BoundSphere& b = (*boxes.roots)[args->primID].proxy;
-  const double r = b.radius * (1 + 1e-4) + std::ldexp(boxes.extent, -18);
-  RTCBounds* out = args->bounds_o;
-  out->lower_x = static_cast<float>(b.center[0] - r);
-  out->lower_y = static_cast<float>(b.center[1] - r);
-  out->lower_z = static_cast<float>(b.center[2] - r);
-  out->upper_x = static_cast<float>(b.center[0] + r);
-  out->upper_y = static_cast<float>(b.center[1] + r);
-  out->upper_z = static_cast<float>(b.center[2] + r);
+std::vector<float> boxes_of(const std::vector<KernelRoot>& roots, double extent) {
+  std::vector<float> out;
+  out.reserve(roots.size() * 6);
+  for (const KernelRoot& root : roots) {
+    const BoundSphere& b = root.proxy;
+    const double r = b.radius * (1 + 1e-4) + std::ldexp(extent, -18);
+    for (int i = 0; i < 3; ++i) out.push_back(static_cast<float>(b.center[i] - r));
+    for (int i = 0; i < 3; ++i) out.push_back(static_cast<float>(b.center[i] + r));
+  }
+  return out;
 }
 
-// The query's context: Embree's, then where the roots met go.
+void bounds_of(const struct RTCBoundsFunctionArguments* args) {
+  const float* b = static_cast<const float*>(args->geometryUserPtr) + 6 * size_t{args->primID};
+  RTCBounds* out = args->bounds_o;
+  out->lower_x = b[0];
+  out->lower_y = b[1];
+  out->lower_z = b[2];
+  out->upper_x = b[3];
+  out->upper_y = b[4];
+  out->upper_z = b[5];
+}
+
+// The query's context: Embree's, then where the boxes met go.
 struct Collect {
   RTCIntersectContext context;
   std::vector<uint32_t>* out;
 };
 
-// Records the root and reports no hit, so that traversal goes on to every box the ray crosses.
+// Records the box and reports no hit, so that traversal goes on to every box the ray crosses.
 void collect(const struct RTCIntersectFunctionNArguments* args) {
   if (args->valid[0] == 0) return;
   reinterpret_cast<Collect*>(args->context)->out->push_back(args->primID);
@@ -92,45 +97,38 @@ void collect(const struct RTCIntersectFunctionNArguments* args) {
 
 }  // namespace
 
-struct ProxyBvh::Impl {
-  std::vector<KernelRoot> roots;  // the bounds callback's data, alive as long as the scene
-  BoxesOf boxes;
+struct BoxBvh::Impl {
+  std::vector<float> boxes;  // the bounds callback's data, alive as long as the scene
   RTCScene scene = nullptr;
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
   }
 };
 
-ProxyBvh::ProxyBvh(const std::vector<KernelRoot>& roots, double extent) : impl_(std::make_unique<Impl>()) {
+BoxBvh::BoxBvh(std::vector<float> boxes) : impl_(std::make_unique<Impl>()) {
   Device& d = device();
   {
     std::lock_guard lock(d.mutex);
     d.error.clear();  // a query's error, if any, is not this build's
   }
-  impl_->roots = roots;
-  double largest = extent;
-  for (const KernelRoot& r : roots)
-    largest = std::max(largest, std::abs(r.proxy.center[0]) + std::abs(r.proxy.center[1]) +
-                                    std::abs(r.proxy.center[2]) + r.proxy.radius);
-  impl_->boxes = {&impl_->roots, largest + extent};
+  impl_->boxes = std::move(boxes);
   impl_->scene = rtcNewScene(d.device);
   RTCGeometry geometry = rtcNewGeometry(d.device, RTC_GEOMETRY_TYPE_USER);
-  rtcSetGeometryUserPrimitiveCount(geometry, static_cast<unsigned>(roots.size()));
-  rtcSetGeometryUserData(geometry, &impl_->boxes);
-  rtcSetGeometryBoundsFunction(geometry, bounds_of, &impl_->boxes);
+  rtcSetGeometryUserPrimitiveCount(geometry, static_cast<unsigned>(impl_->boxes.size() / 6));
+  rtcSetGeometryUserData(geometry, impl_->boxes.data());
+  rtcSetGeometryBoundsFunction(geometry, bounds_of, impl_->boxes.data());
   rtcSetGeometryIntersectFunction(geometry, collect);
   rtcCommitGeometry(geometry);
   rtcAttachGeometry(impl_->scene, geometry);
   rtcReleaseGeometry(geometry);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
   rtcCommitScene(impl_->scene);
-  check(d, "building the proxies' BVH");
+  check(d, "building a proxies' BVH");
 }
 
-ProxyBvh::~ProxyBvh() = default;
+BoxBvh::~BoxBvh() = default;
 
-void ProxyBvh::query(const float origin[3], const float dir[3], float t_max,
-                     std::vector<uint32_t>* out) const {
+void BoxBvh::query(const float origin[3], const float dir[3], float t_max, std::vector<uint32_t>* out) const {
   Collect c;
   rtcInitIntersectContext(&c.context);
   c.out = out;
@@ -146,6 +144,26 @@ void ProxyBvh::query(const float origin[3], const float dir[3], float t_max,
   rh.ray.mask = 0xFFFFFFFFu;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &c.context, &rh);
+}
+
+struct ProxyBvh::Impl {
+  explicit Impl(std::vector<float> b) : boxes(std::move(b)) {}
+  BoxBvh boxes;
+};
+
+ProxyBvh::ProxyBvh(const std::vector<KernelRoot>& roots, double extent) {
+  double largest = extent;
+  for (const KernelRoot& r : roots)
+    largest = std::max(largest, std::abs(r.proxy.center[0]) + std::abs(r.proxy.center[1]) +
+                                    std::abs(r.proxy.center[2]) + r.proxy.radius);
+  impl_ = std::make_unique<Impl>(boxes_of(roots, largest + extent));
+}
+
+ProxyBvh::~ProxyBvh() = default;
+
+void ProxyBvh::query(const float origin[3], const float dir[3], float t_max,
+                     std::vector<uint32_t>* out) const {
+  impl_->boxes.query(origin, dir, t_max, out);
 }
 
 size_t embree_bytes_in_use() { return static_cast<size_t>(std::max<int64_t>(device().bytes.load(), 0)); }

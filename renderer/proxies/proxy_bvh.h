@@ -31,6 +31,26 @@ class ProxyBvh {
   std::unique_ptr<Impl> impl_;
 };
 
+// Embree's BVH over axis-aligned boxes given as they are (lower x y z, upper x y z per box, already grown
+// past whatever error the caller's exact test has): which boxes a ray crosses. The cells of a shell
+// (renderer/proxies/cells.h), in their root's frame.
+class BoxBvh {
+ public:
+  // Throws Error on an Embree error.
+  explicit BoxBvh(std::vector<float> boxes);
+  ~BoxBvh();
+  BoxBvh(const BoxBvh&) = delete;
+  BoxBvh& operator=(const BoxBvh&) = delete;
+
+  // Appends to `out` every box the ray from `origin` along `dir` (any length: t is in its units) crosses
+  // in [0, t_max]. Thread-safe.
+  void query(const float origin[3], const float dir[3], float t_max, std::vector<uint32_t>* out) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 // Bytes Embree holds now (its memory monitor), for the benchmark's BVH memory.
 size_t embree_bytes_in_use();
 
