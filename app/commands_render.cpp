@@ -77,8 +77,8 @@ void add_render_commands(CLI::App& app) {
   render->add_option("--height", args->height, "Override output.height")->check(CLI::Range(1, 16384));
   render->add_option("--samples", args->samples, "Override output.samples")->check(CLI::Range(1, 1024));
   render->add_option("--simd", args->simd, "SIMD path: auto, scalar, or a target name (see --version)");
-  render->add_option("--proxies", args->proxies, "Override render.proxies: auto, off or bounds")
-      ->check(CLI::IsMember({"auto", "off", "bounds"}));
+  render->add_option("--proxies", args->proxies, "Override render.proxies: auto, off, bounds or cells")
+      ->check(CLI::IsMember({"auto", "off", "bounds", "cells"}));
   render->add_option("--display", args->display, "OCIO display for PNG output (default: sRGB)");
   render->add_option("--view", args->view, "OCIO view for PNG output (default: ACES SDR)");
   render->callback([args] { run_render(*args); });

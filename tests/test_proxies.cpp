@@ -3,13 +3,17 @@
 // scenes of many objects.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "fuzz/random_scene.h"
 #include "renderer/image/image_io.h"
+#include "renderer/proxies/cell_shell.h"
 #include "renderer/render/kernels.h"
 #include "renderer/render/renderer.h"
 #include "renderer/scene/timeline.h"
@@ -41,6 +45,13 @@ Scene example(const std::string& name, int frame_index, int width, int height, P
   return s;
 }
 
+const char* name_of(Proxies p) {
+  return p == Proxies::kOff      ? "off"
+         : p == Proxies::kBounds ? "bounds"
+         : p == Proxies::kCells  ? "cells"
+                                 : "auto";
+}
+
 bool covered(const Film& f, int x, int y) {
   return f.planes[Film::kA][static_cast<size_t>(y) * f.width + x] > 0;
 }
@@ -59,10 +70,11 @@ bool on_silhouette(const Film& f, int x, int y) {
 // At the examples' own 1280x720 (silhouette pixels are a share of the image that halves as its size doubles).
 TEST(Proxies, CoverageIsTheSameButAtSilhouettes) {
   for (const char* name : kExamples)
-    for (int frame : {1}) {
-      SCOPED_TRACE(std::string(name) + " frame " + std::to_string(frame));
+    for (const Proxies mode : {Proxies::kBounds, Proxies::kCells}) {
+      const int frame = 1;
+      SCOPED_TRACE(std::string(name) + " frame " + std::to_string(frame) + " " + name_of(mode));
       const Scene off = example(name, frame, 1280, 720, Proxies::kOff);
-      const Scene on = example(name, frame, 1280, 720, Proxies::kBounds);
+      const Scene on = example(name, frame, 1280, 720, mode);
       const Film a = render_frame(off, 0, RenderOptions{0});
       const Film b = render_frame(on, 0, RenderOptions{0});
       int changed = 0, inside = 0;
@@ -73,16 +85,57 @@ TEST(Proxies, CoverageIsTheSameButAtSilhouettes) {
             if (!on_silhouette(a, x, y) && !on_silhouette(b, x, y)) ++inside;
           }
       const double share = static_cast<double>(changed) / (a.width * a.height);
-      std::printf("%s frame %d: %d pixels (%.4f%%) changed coverage\n", name, frame, changed, 100 * share);
+      std::printf("%s frame %d, %s: %d pixels (%.4f%%) changed coverage\n", name, frame, name_of(mode),
+                  changed, 100 * share);
       EXPECT_LE(share, 1e-4);
       EXPECT_EQ(inside, 0) << "pixels whose coverage changed away from any silhouette";
     }
 }
 
+// A shell's cells on the grid of its finest level, for quick tests of whether a point is in a cell.
+struct CellGrid {
+  double half = 0, voxel = 0;
+  int n = 1 << kCellDepth;
+  std::vector<bool> filled;
+  explicit CellGrid(const CellShell& shell) : half(shell.root_half), filled(size_t(n) * n * n) {
+    voxel = 2 * half / n;
+    for (size_t c = 0; c < shell.count; ++c) {
+      const double* b = &shell.boxes_d[6 * c];
+      int lo[3], hi[3];
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = static_cast<int>(std::lround((b[a] + half) / voxel));
+        hi[a] = static_cast<int>(std::lround((b[3 + a] + half) / voxel));
+      }
+      for (int z = lo[2]; z < hi[2]; ++z)
+        for (int y = lo[1]; y < hi[1]; ++y)
+          for (int x = lo[0]; x < hi[0]; ++x) filled[(size_t(z) * n + y) * n + x] = true;
+    }
+  }
+  // Whether the point (in the shell's frame) is in a cell, its faces included.
+  bool holds(const double q[3]) const {
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      const double u = (q[a] + half) / voxel;
+      lo[a] = std::max(0, static_cast<int>(std::floor(u - 1e-9)));
+      hi[a] = std::min(n - 1, static_cast<int>(std::floor(u + 1e-9)));
+      if (lo[a] > hi[a]) return false;
+    }
+    for (int z = lo[2]; z <= hi[2]; ++z)
+      for (int y = lo[1]; y <= hi[1]; ++y)
+        for (int x = lo[0]; x <= hi[0]; ++x)
+          if (filled[(size_t(z) * n + y) * n + x]) return true;
+    return false;
+  }
+};
+
 // Along probe rays, no point outside every root's proxy is within epsilon of a surface: the proxies hold
-// every surface the march could find, so jumping the gaps between them skips nothing.
+// every surface the march could find, so jumping the gaps between them skips nothing. A root's proxy is
+// its sphere, and its box and its cells where it has them.
 int surface_outside_proxies(const Scene& scene, int rays_x, int rays_y, int samples_per_ray) {
   const KernelScene ks = build_kernel_scene(scene);
+  std::vector<std::unique_ptr<CellGrid>> grids;
+  for (const KernelRoot& r : ks.roots)
+    grids.push_back(r.cells ? std::make_unique<CellGrid>(*r.cells) : nullptr);
   const KernelEntry& scalar = kernel_entries().back();
   const double reach = ks.settings.max_distance;
   int found = 0;
@@ -96,17 +149,19 @@ int surface_outside_proxies(const Scene& scene, int rays_x, int rays_y, int samp
         const double t = reach * (s + 0.5) / samples_per_ray;
         const Vec3d p{o.x + d.x * t, o.y + d.y * t, o.z + d.z * t};
         bool in_a_proxy = false;
-        for (const KernelRoot& r : ks.roots) {
+        for (size_t ri = 0; ri < ks.roots.size(); ++ri) {
+          const KernelRoot& r = ks.roots[ri];
           const double dx = p.x - r.proxy.center[0], dy = p.y - r.proxy.center[1],
                        dz = p.z - r.proxy.center[2];
           bool in = std::sqrt(dx * dx + dy * dy + dz * dz) <= r.proxy.radius;
-          if (r.box) {  // and inside its box, in the leaf's frame
-            const Affine<double>& a = ks.program[r.begin].xf_d;
-            const double q[3] = {p.x - a.t[0], p.y - a.t[1], p.z - a.t[2]};
-            for (int i = 0; i < 3; ++i)
-              in = in && std::abs(a.m[3 * i] * q[0] + a.m[3 * i + 1] * q[1] + a.m[3 * i + 2] * q[2]) <=
-                             r.box_half_d[i];
-          }
+          const Affine<double>& a = ks.program[r.begin].xf_d;
+          const double rel[3] = {p.x - a.t[0], p.y - a.t[1], p.z - a.t[2]};
+          double q[3];
+          for (int i = 0; i < 3; ++i)
+            q[i] = a.m[3 * i] * rel[0] + a.m[3 * i + 1] * rel[1] + a.m[3 * i + 2] * rel[2];
+          if (r.box)  // and inside its box, in the leaf's frame
+            for (int i = 0; i < 3; ++i) in = in && std::abs(q[i]) <= r.box_half_d[i];
+          if (grids[ri]) in = in && grids[ri]->holds(q);
           in_a_proxy = in_a_proxy || in;
         }
         if (in_a_proxy) continue;
@@ -125,11 +180,12 @@ int surface_outside_proxies(const Scene& scene, int rays_x, int rays_y, int samp
 
 TEST(Proxies, NoSurfaceOutsideTheProxiesOfTheExamples) {
   for (const char* name : kExamples)
-    for (int frame : {0, 2}) {
-      SCOPED_TRACE(std::string(name) + " frame " + std::to_string(frame));
-      const Scene s = example(name, frame, 1280, 720, Proxies::kBounds);
-      EXPECT_EQ(surface_outside_proxies(s, 24, 14, 2000), 0);
-    }
+    for (int frame : {0, 2})
+      for (const Proxies mode : {Proxies::kBounds, Proxies::kCells}) {
+        SCOPED_TRACE(std::string(name) + " frame " + std::to_string(frame) + " " + name_of(mode));
+        const Scene s = example(name, frame, 1280, 720, mode);
+        EXPECT_EQ(surface_outside_proxies(s, 24, 14, 2000), 0);
+      }
 }
 
 Scene random_scene(uint64_t seed, const std::string& dir) {
@@ -140,9 +196,27 @@ Scene random_scene(uint64_t seed, const std::string& dir) {
   return Timeline::load(path).evaluate(rt.frame);
 }
 
+// Whether every fractal of the object iterates at most 24 times, bulbs in the polynomial form.
+bool cheap_fractal(const Object& o) {
+  if (const auto* csg = std::get_if<Csg>(&o.node))
+    return std::all_of(csg->children.begin(), csg->children.end(), cheap_fractal);
+  return std::visit(
+      [](const auto& shape) {
+        using S = std::decay_t<decltype(shape)>;
+        if constexpr (std::is_same_v<S, Mandelbox>)
+          return shape.iterations <= 24;
+        else if constexpr (std::is_base_of_v<Mandelbulb, S>)
+          return shape.iterations <= 24 && shape.polynomial();
+        else
+          return true;
+      },
+      std::get<ShapeParams>(o.node));
+}
+bool cheap_fractals(const Scene& s) { return std::all_of(s.objects.begin(), s.objects.end(), cheap_fractal); }
+
 TEST(Proxies, NoSurfaceOutsideTheProxiesOfRandomScenes) {
   const TempDir dir;
-  int tested = 0;
+  int tested = 0, with_cells = 0;
   for (uint64_t seed = 0; seed < 400 && tested < 40; ++seed) {
     Scene s;
     try {
@@ -162,8 +236,15 @@ TEST(Proxies, NoSurfaceOutsideTheProxiesOfRandomScenes) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     ++tested;
     EXPECT_EQ(surface_outside_proxies(s, 16, 9, 1000), 0);
+    // And with cells where the fractals are cheap: a shell decides up to 300,000 cells with the scalar DE,
+    // which for a fractal of hundreds of iterations (or the trig form) takes seconds.
+    if (!cheap_fractals(s)) continue;
+    ++with_cells;
+    s.render.proxies = Proxies::kCells;
+    EXPECT_EQ(surface_outside_proxies(s, 16, 9, 1000), 0) << "cells";
   }
   EXPECT_GE(tested, 30);
+  EXPECT_GE(with_cells, 6);  // 7 of the generator's first 40 scenes of two roots or more
 }
 
 std::string hash_of(const Scene& s, int threads, const std::string& simd, size_t bvh_min_roots) {
@@ -171,7 +252,9 @@ std::string hash_of(const Scene& s, int threads, const std::string& simd, size_t
   o.proxy_bvh_min_roots = bvh_min_roots;
   RenderStats stats;
   const std::string h = film_pixel_hash(render_frame(s, 0, o, &stats));
-  EXPECT_EQ(stats.proxies, "bounds");
+  if (s.render.proxies != Proxies::kAuto) {
+    EXPECT_EQ(stats.proxies, name_of(s.render.proxies));
+  }
   EXPECT_EQ(stats.proxy_bvh, s.render.proxies != Proxies::kOff && stats.proxy_roots >= bvh_min_roots);
   return h;
 }
@@ -213,14 +296,134 @@ TEST(Proxies, BoxProxiesAreAPureFunctionOfTheirInput) {
   floor.node = ShapeParams(slab);
   floor.transform.position = {0, 0, -3};
   s.objects.push_back(floor);
-  const std::string reference = hash_of(s, 1, "scalar", SIZE_MAX);
-  for (const std::string& simd : available_simd_targets())
-    for (int threads : {1, 7})
-      for (size_t bvh : {size_t{1}, SIZE_MAX}) {
-        SCOPED_TRACE(simd + " threads " + std::to_string(threads) + (bvh == 1 ? " bvh" : " no bvh"));
-        EXPECT_EQ(hash_of(s, threads, simd, bvh), reference);
+  for (const Proxies mode : {Proxies::kBounds, Proxies::kCells}) {
+    s.render.proxies = mode;
+    const std::string reference = hash_of(s, 1, "scalar", SIZE_MAX);
+    for (const std::string& simd : available_simd_targets())
+      for (int threads : {1, 7})
+        for (size_t bvh : {size_t{1}, SIZE_MAX}) {
+          SCOPED_TRACE(simd + " threads " + std::to_string(threads) + (bvh == 1 ? " bvh" : " no bvh") + " " +
+                       name_of(mode));
+          EXPECT_EQ(hash_of(s, threads, simd, bvh), reference);
+        }
+    EXPECT_EQ(surface_outside_proxies(s, 16, 9, 2000), 0);
+  }
+}
+
+// A single root with cells (the march jumps the gaps between its runs of cells, shadow rays end at the last
+// exit) and many (each root several candidates): every thread count and SIMD path, in float and double.
+TEST(Cells, FrameIsAPureFunctionOfItsInput) {
+  for (const char* name : {"still", "julia-field"})
+    for (const Precision precision : {Precision::kFloat, Precision::kDouble}) {
+      Scene s = example(name, 1, 128, 72, Proxies::kCells);
+      s.render.precision = precision;
+      const std::string reference = hash_of(s, 1, "scalar", SIZE_MAX);
+      for (const std::string& simd : available_simd_targets())
+        for (int threads : {1, 2, 7}) {
+          SCOPED_TRACE(std::string(name) + " " + simd + " threads " + std::to_string(threads) +
+                       (precision == Precision::kDouble ? " double" : " float"));
+          EXPECT_EQ(hash_of(s, threads, simd, 1), reference);
+        }
+    }
+}
+
+// A shell's decisions are each a pure function of the cell: the same cells on 1 and 2 threads.
+TEST(Cells, TheShellDoesNotDependOnThreads) {
+  const ShapeParams shapes[] = {ShapeParams(Mandelbulb{}), ShapeParams(MandelbulbJulia{})};
+  for (const ShapeParams& shape : shapes) {
+    const std::vector<double> one = build_cell_boxes(shape, 1.6, 0.01, 1);
+    EXPECT_GT(one.size(), 6u * 1000);  // many cells, not the root's cube
+    EXPECT_EQ(build_cell_boxes(shape, 1.6, 0.01, 2), one);
+  }
+}
+
+// A camera-only animation builds its shell once; a changed shape parameter builds another.
+TEST(Cells, ShellsAreCachedAcrossFramesWhileTheShapeStays) {
+  const Timeline t = Timeline::load(kTimelines + "mandelbox-flight.json");
+  auto frame = [&](int f, double scale) {
+    Scene s = t.evaluate(f);
+    s.output.width = 48;
+    s.output.height = 27;
+    s.render.proxies = Proxies::kCells;
+    std::get<Mandelbox>(std::get<ShapeParams>(s.objects[0].node)).scale = scale;  // a key no test used
+    RenderStats stats;
+    render_frame(s, 0, RenderOptions{1}, &stats);
+    EXPECT_EQ(stats.proxies, "cells");
+    EXPECT_EQ(stats.cell_roots, 1u);
+    EXPECT_GT(stats.cells, 0u);
+    return stats.cell_shells_built;
+  };
+  const uint64_t before = cell_shell_builds();
+  EXPECT_EQ(frame(0, 2.03125), 1u);
+  EXPECT_EQ(frame(100, 2.03125), 0u);
+  EXPECT_EQ(frame(239, 2.03125), 0u);
+  EXPECT_EQ(cell_shell_builds(), before + 1);
+  EXPECT_EQ(frame(100, 2.0625), 1u);
+  EXPECT_EQ(cell_shell_builds(), before + 2);
+}
+
+// The safety factor (cell_shell.h): over cells of every size near the surfaces of the examples' fractals
+// and of fuzzed parameters, DE(centre) / (half-diagonal + the least DE in the cell, or 0) stays below it,
+// so a cell the shell drops has no point within its halo.
+TEST(Cells, TheSafetyFactorCoversTheDe) {
+  std::vector<ShapeParams> shapes;
+  for (const char* name : {"mandelbox-flight", "mandelbox-view", "still", "julia-field", "power-morph"})
+    for (int frame : {0, 1, 2}) {
+      const Scene s = example(name, frame, 64, 36, Proxies::kOff);
+      for (const Object& o : s.objects)
+        if (const auto* shape = std::get_if<ShapeParams>(&o.node); shape && shape_has_cells(*shape))
+          shapes.push_back(*shape);
+    }
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int i = 0; i < 12; ++i) {  // fuzzed parameters within what the parser accepts
+    Mandelbox b;
+    b.scale = (unit(rng) < 0.5 ? -1 : 1) * (1.3 + 2.5 * unit(rng));
+    b.min_radius = 0.2 + 0.5 * unit(rng);
+    b.fixed_radius = b.min_radius + 0.6 * unit(rng);
+    b.iterations = 4 + static_cast<int>(12 * unit(rng));
+    shapes.push_back(ShapeParams(b));
+    MandelbulbJulia j;
+    j.power = kCellMinPower + 9 * unit(rng);
+    j.iterations = 4 + static_cast<int>(12 * unit(rng));
+    j.c = {unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5};
+    shapes.push_back(ShapeParams(j));
+  }
+  constexpr int kCells = 2000, kPoints = 64;
+  double worst = 0;
+  for (const ShapeParams& shape : shapes) {
+    ASSERT_TRUE(shape_has_cells(shape));
+    KernelScene ks;
+    KernelNode node;
+    node.shape = shape;
+    ks.program.push_back(node);
+    const double bound = std::visit([](const auto& sh) { return sh.bound_radius(); }, shape);
+    std::vector<double> x, y, z, half;
+    for (int n = 0; n < kCells; ++n) {
+      const double c[3] = {bound * (2 * unit(rng) - 1), bound * (2 * unit(rng) - 1),
+                           bound * (2 * unit(rng) - 1)};
+      const double h = bound / 4 * std::exp2(-7 * unit(rng));  // cells of every level
+      half.push_back(h);
+      for (int k = 0; k <= kPoints; ++k) {  // the centre, then points of the cell
+        const double f = k == 0 ? 0 : 1;
+        x.push_back(c[0] + f * h * (2 * unit(rng) - 1));
+        y.push_back(c[1] + f * h * (2 * unit(rng) - 1));
+        z.push_back(c[2] + f * h * (2 * unit(rng) - 1));
       }
-  EXPECT_EQ(surface_outside_proxies(s, 16, 9, 2000), 0);
+    }
+    std::vector<double> d(x.size());
+    // Every path gives the scalar path's values; the widest is the quickest.
+    kernel_entries().front().de_f64(ks, x.data(), y.data(), z.data(), x.size(), d.data());
+    for (int n = 0; n < kCells; ++n) {
+      const double* dc = &d[static_cast<size_t>(n) * (kPoints + 1)];
+      const double least = *std::min_element(dc + 1, dc + kPoints + 1);
+      worst = std::max(worst, dc[0] / (std::sqrt(3.0) * half[n] + std::max(least, 0.0)));
+    }
+  }
+  std::printf(
+      "DE(centre) / (half-diagonal + least DE in the cell): at most %.3f over %zu shapes (safety %.1f)\n",
+      worst, shapes.size(), kCellSafety);
+  EXPECT_LT(worst, kCellSafety);
 }
 
 // A scene of many objects side by side (once a crash at 17), through the BVH and without it.
@@ -302,6 +505,14 @@ TEST(Proxies, CheckNamesTheFieldOfABadChoice) {
   const CommandResult typo = bulbfarm("check " + quote(path));
   EXPECT_EQ(typo.exit_code, 2);
   EXPECT_NE(typo.err.find("bounds"), std::string::npos) << typo.err;
+  write_file(path, R"({"version": 1, "objects": [{"type": "sphere"}], "render": {"proxies": "cell"}})");
+  const CommandResult cell = bulbfarm("check " + quote(path));
+  EXPECT_EQ(cell.exit_code, 2);
+  EXPECT_NE(cell.err.find("cells"), std::string::npos) << cell.err;
+  write_file(path, R"({"version": 1, "objects": [{"type": "mandelbox"}], "render": {"proxies": "cells"}})");
+  const CommandResult cells = bulbfarm("check " + quote(path));
+  EXPECT_EQ(cells.exit_code, 0) << cells.err;
+  EXPECT_NE(cells.out.find("proxies cells"), std::string::npos) << cells.out;
   const CommandResult ok = bulbfarm("check " + quote(kTimelines + "julia-field.json"));
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
   EXPECT_NE(ok.out.find("proxies auto"), std::string::npos) << ok.out;

@@ -48,6 +48,8 @@ struct KernelNode {
   }
 };
 
+class CellShell;  // renderer/proxies/cells.h
+
 struct BoundSphere {
   double center[3];
   double radius;
@@ -66,6 +68,10 @@ struct KernelRoot {
   float box_half_f[3] = {0, 0, 0};
   double box_half_d[3] = {0, 0, 0};
 
+  // render.proxies "cells", a fractal leaf: the cells of its own frame (program[begin].xf) that may hold
+  // surface. Rays meet the root only where they cross a cell, inside the sphere (and box) as above.
+  std::shared_ptr<const CellShell> cells;
+
   template <class T>
   const T* box_half() const {
     if constexpr (sizeof(T) == 4)
@@ -80,7 +86,9 @@ struct KernelRoot {
 //   kBounds: a ray marches only inside the intervals where it crosses roots' proxies and jumps the gaps; a
 //            step evaluates only the roots whose interval holds it; a shading point evaluates the roots
 //            whose proxy holds it, and those nearer than the nearest value found so far.
-enum class KernelProxies : uint8_t { kOff, kBounds };
+//   kCells:  as kBounds, and a root with cells (KernelRoot::cells) has one interval per run of cells a ray
+//            crosses: the march jumps the empty cells too.
+enum class KernelProxies : uint8_t { kOff, kBounds, kCells };
 
 struct KernelLight {
   bool directional = true;
@@ -120,6 +128,9 @@ struct KernelScene {
   KernelProxies proxies = KernelProxies::kOff;
   // With proxies in a scene of many roots: which roots a ray can meet (built by render_frame; may be null).
   std::shared_ptr<const ProxyBvh> bvh;
+  // kCells: what the roots' shells of cells took to build for this frame (0 when all came from the cache).
+  size_t cell_shells_built = 0;
+  double cell_build_seconds = 0;
   std::vector<KernelLight> lights;
   KernelSettings settings;
 };

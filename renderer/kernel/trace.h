@@ -16,6 +16,7 @@
 #include "renderer/kernel/kernel_scene.h"
 #include "renderer/kernel/march_record.h"
 #include "renderer/kernel/scene_de.h"
+#include "renderer/proxies/cells.h"
 #include "renderer/proxies/proxy_bvh.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -35,13 +36,18 @@ struct Tracer {
   // root, proxies only narrow where its rays start and end, and every step is the whole scene's, which
   // is the same value without the bookkeeping.
   const bool per_root;
+  // A single root with cells: its steps are the whole scene's, and the march jumps the gaps between the
+  // runs of cells along each ray.
+  const bool gaps;
 
   Tracer(const KernelScene& s, KernelCounters& c)
       : scene(s),
         counters(c),
         eps_per_t(static_cast<T>(s.settings.eps_per_t)),
         eps_floor(static_cast<T>(s.settings.eps_floor)),
-        per_root(s.proxies != KernelProxies::kOff && s.roots.size() > 1) {}
+        per_root(s.proxies != KernelProxies::kOff && s.roots.size() > 1),
+        gaps(s.proxies == KernelProxies::kCells && s.roots.size() == 1 && s.roots[0].cells &&
+             s.roots[0].cells->count != 1) {}
 
   static F k(double v) { return F(static_cast<T>(v)); }
 
@@ -148,7 +154,7 @@ struct Tracer {
     *t_exit = min(exit, k(scene.settings.max_distance));
   }
 
-  // ---- Proxies (KernelProxies::kBounds) ----
+  // ---- Proxies (KernelProxies::kBounds, kCells) ----
   // A root that some lane of a packet's rays meets, with each lane's interval on it (empty, enter > exit,
   // where the lane misses it). A packet's candidates are a slice of `candidates`, in root order.
   struct Candidate {
@@ -171,6 +177,11 @@ struct Tracer {
       if (root.box) box_interval(root, o, d, &t0, &t1, &useful);
       useful = useful & active;
       if (!any(useful)) return;
+      // A shell of one cell is its root's cube, which holds the box and sphere: their interval is the cells'.
+      if (root.cells && root.cells->count != 1) {
+        cell_candidates(static_cast<uint32_t>(j), root, o, d, useful, t0, t1, &enter, &exit);
+        return;
+      }
       Candidate& c = candidates.emplace_back();
       c.root = static_cast<uint32_t>(j);
       LaneTraits<F>::store(select(useful, t0, k(1e30)), c.enter);
@@ -188,16 +199,111 @@ struct Tracer {
     *t_exit = min(exit, k(scene.settings.max_distance));
   }
 
-  // The roots whose boxes the BVH says some lane's ray crosses, sorted and unique, in `met`.
-  std::vector<uint32_t> met;
-  HWY_NOINLINE void query_bvh(const Vec3<F>& o, const Vec3<F>& d, M active) {
-    T v[7][kLanes];
+  // The lanes' rays as rows v[0..5] (origin x y z, direction x y z), for work done lane by lane.
+  static HWY_INLINE void store_rays(const Vec3<F>& o, const Vec3<F>& d, T (*v)[kLanes]) {
     LaneTraits<F>::store(o.x, v[0]);
     LaneTraits<F>::store(o.y, v[1]);
     LaneTraits<F>::store(o.z, v[2]);
     LaneTraits<F>::store(d.x, v[3]);
     LaneTraits<F>::store(d.y, v[4]);
     LaneTraits<F>::store(d.z, v[5]);
+  }
+
+  // ---- Cells (KernelProxies::kCells) ----
+  // A root with cells gets one candidate per interval of the lane with the most: the k-th holds each
+  // lane's k-th run of cells along its ray (empty for a lane with fewer), clipped to [t0, t1], the sphere
+  // and box interval. Each lane's runs come from the cells Embree finds its ray crosses (a superset:
+  // cells.cpp grows its boxes), each tested exactly here in the frame's precision, sorted and merged where
+  // they touch. Lane by lane in scalar arithmetic, so every SIMD path computes the same intervals.
+  struct Span {
+    T enter, exit;
+  };
+  // Past this many runs a lane's last one reaches to its last exit, which only keeps more of the ray.
+  static constexpr size_t kMaxSpans = 16;
+  std::vector<uint32_t> cell_hits;
+  std::vector<Span> spans, lane_spans;
+  HWY_NOINLINE void cell_candidates(uint32_t j, const KernelRoot& root, const Vec3<F>& o, const Vec3<F>& d,
+                                    M useful, F t0, F t1, F* enter, F* exit) {
+    T v[9][kLanes];
+    store_rays(o, d, v);
+    LaneTraits<F>::store(t0, v[6]);
+    LaneTraits<F>::store(t1, v[7]);
+    LaneTraits<F>::store(ones_where<F>(useful), v[8]);
+    const Affine<T>& a = scene.program[root.begin].xf<T>();
+    const CellShell& shell = *root.cells;
+    const T* boxes = shell.boxes<T>();
+    const float t_max = std::nextafter(static_cast<float>(scene.settings.max_distance), 1e38f);
+    if (lane_spans.size() < kLanes * kMaxSpans) lane_spans.resize(kLanes * kMaxSpans);
+    size_t count[kLanes];
+    size_t most = 0;
+    for (size_t i = 0; i < kLanes; ++i) {
+      count[i] = 0;
+      if (!(v[8][i] > T(0)) || !shell.bvh) continue;
+      // The ray in the leaf's frame; its parameter stays the world distance (the direction is not unit).
+      const T rel[3] = {v[0][i] - a.t[0], v[1][i] - a.t[1], v[2][i] - a.t[2]};
+      T q[3], w[3];
+      for (int r = 0; r < 3; ++r) {
+        q[r] = a.m[3 * r] * rel[0] + a.m[3 * r + 1] * rel[1] + a.m[3 * r + 2] * rel[2];
+        w[r] = a.m[3 * r] * v[3][i] + a.m[3 * r + 1] * v[4][i] + a.m[3 * r + 2] * v[5][i];
+      }
+      const float qf[3] = {static_cast<float>(q[0]), static_cast<float>(q[1]), static_cast<float>(q[2])};
+      const float wf[3] = {static_cast<float>(w[0]), static_cast<float>(w[1]), static_cast<float>(w[2])};
+      cell_hits.clear();
+      shell.bvh->query(qf, wf, t_max, &cell_hits);
+      spans.clear();
+      for (const uint32_t id : cell_hits) {
+        const T* b = boxes + 6 * size_t{id};
+        T e = v[6][i], x = v[7][i];
+        for (int r = 0; r < 3 && e <= x; ++r) {
+          if (std::abs(w[r]) < T(1e-30)) {  // parallel to the slab: inside it for every t, or never
+            if (q[r] < b[r] || q[r] > b[3 + r]) x = T(-1);
+            continue;
+          }
+          const T inv = T(1) / w[r];
+          const T ta = (b[r] - q[r]) * inv, tb = (b[3 + r] - q[r]) * inv;
+          e = std::max(e, std::min(ta, tb));
+          x = std::min(x, std::max(ta, tb));
+        }
+        if (e <= x) spans.push_back({e, x});
+      }
+      std::sort(spans.begin(), spans.end(), [](const Span& p, const Span& q2) {
+        return p.enter < q2.enter || (p.enter == q2.enter && p.exit < q2.exit);
+      });
+      Span* out = &lane_spans[i * kMaxSpans];
+      size_t n = 0;
+      for (const Span& sp : spans) {
+        // Touching cells' faces meet within rounding: a relative 1e-5 joins them.
+        if (n > 0 && (sp.enter <= out[n - 1].exit + std::abs(out[n - 1].exit) * T(1e-5) || n == kMaxSpans))
+          out[n - 1].exit = std::max(out[n - 1].exit, sp.exit);
+        else
+          out[n++] = sp;
+      }
+      count[i] = n;
+      most = std::max(most, n);
+    }
+    T first[kLanes], last[kLanes];
+    for (size_t i = 0; i < kLanes; ++i) {
+      first[i] = count[i] ? lane_spans[i * kMaxSpans].enter : T(1e30);
+      last[i] = count[i] ? lane_spans[i * kMaxSpans + count[i] - 1].exit : T(-1e30);
+    }
+    for (size_t kk = 0; kk < most; ++kk) {
+      Candidate& c = candidates.emplace_back();
+      c.root = j;
+      for (size_t i = 0; i < kLanes; ++i) {
+        c.enter[i] = kk < count[i] ? lane_spans[i * kMaxSpans + kk].enter : T(1e30);
+        c.exit[i] = kk < count[i] ? lane_spans[i * kMaxSpans + kk].exit : T(-1e30);
+      }
+    }
+    const M met_some = LaneTraits<F>::load(first) <= LaneTraits<F>::load(last);
+    *enter = select(met_some, min(*enter, LaneTraits<F>::load(first)), *enter);
+    *exit = select(met_some, max(*exit, LaneTraits<F>::load(last)), *exit);
+  }
+
+  // The roots whose boxes the BVH says some lane's ray crosses, sorted and unique, in `met`.
+  std::vector<uint32_t> met;
+  HWY_NOINLINE void query_bvh(const Vec3<F>& o, const Vec3<F>& d, M active) {
+    T v[7][kLanes];
+    store_rays(o, d, v);
     LaneTraits<F>::store(ones_where<F>(active), v[6]);
     met.clear();
     const float t_max = std::nextafter(static_cast<float>(scene.settings.max_distance), 1e38f);
@@ -275,6 +381,7 @@ struct Tracer {
     M done;
     F omega, prev_radius, step;
     size_t first_candidate = 0, end_candidate = 0;  // with proxies: this packet's slice of `candidates`
+    size_t live_candidate = 0;                      // with gaps: the first some live lane has not passed
 
     // Declared (not compiler-generated) so that the Vec3 constructors run inside this target's attributes.
     HWY_INLINE Marcher() : Marcher(Vec3<F>(), Vec3<F>(), k(0), k(0), k(0) > k(0), k(0), 1) {}
@@ -291,12 +398,49 @@ struct Tracer {
           step(k(0)) {}
   };
 
+  // A lane of a single root with cells that is between the root's intervals moves to the next entry, or
+  // is done if none is left. Candidates that every live lane has passed are not looked at again: a lane's
+  // intervals come in order, and t only grows.
+  HWY_INLINE void jump_gaps(Marcher& m) {
+    March& r = m.r;
+    const Candidate* c = candidates.data() + m.live_candidate;
+    const Candidate* const end = candidates.data() + m.end_candidate;
+    while (c != end && all(m.done | (LaneTraits<F>::load(c->exit) < r.t))) {
+      ++c;
+      ++m.live_candidate;
+    }
+    jump_gap(m, c, end);
+  }
+
+  // A lane of m that no interval of [c, end) holds moves to the next entry, or is done if none is left.
+  HWY_INLINE void jump_gap(Marcher& m, const Candidate* c, const Candidate* const end) {
+    March& r = m.r;
+    F next = k(1e30);
+    M inside = k(0) > k(0);
+    for (; c != end; ++c) {
+      const F e = LaneTraits<F>::load(c->enter), x = LaneTraits<F>::load(c->exit);
+      inside = inside | ((e <= r.t) & (r.t <= x));
+      next = select(e > r.t, min(next, e), next);
+    }
+    const M gap = !m.done & !inside;
+    r.t = select(gap, next, r.t);
+    m.done = m.done | (gap & (r.t > m.t_exit));
+  }
+
   // One step of every lane of m that is still marching.
   HWY_INLINE void march_step(Marcher& m) {
-    if (per_root)
+    if (per_root) {
       march_step_proxied(m);
-    else
-      march_step_whole(m);
+      return;
+    }
+    if (gaps) {
+      jump_gaps(m);
+      if (all(m.done)) {
+        last_iterations = k(0);
+        return;
+      }
+    }
+    march_step_whole(m);
   }
 
   // With proxies: a lane between intervals first moves to the next entry (or is done if none is left);
@@ -307,16 +451,7 @@ struct Tracer {
     March& r = m.r;
     const Candidate* const first = candidates.data() + m.first_candidate;
     const Candidate* const end = candidates.data() + m.end_candidate;
-    F next = k(1e30);
-    M inside = k(0) > k(0);
-    for (const Candidate* c = first; c != end; ++c) {
-      const F e = LaneTraits<F>::load(c->enter), x = LaneTraits<F>::load(c->exit);
-      inside = inside | ((e <= r.t) & (r.t <= x));
-      next = select(e > r.t, min(next, e), next);
-    }
-    const M gap = !m.done & !inside;
-    r.t = select(gap, next, r.t);
-    m.done = m.done | (gap & (r.t > m.t_exit));
+    jump_gap(m, first, end);
     const M live = !m.done;
     if (!any(live)) {
       last_iterations = k(0);
@@ -326,13 +461,23 @@ struct Tracer {
     const Vec3<F> p = along(m.o, m.d, r.t);
     DeSample<F> acc = nothing<F>();
     F iterations = k(0);
-    next = k(1e30);
+    F next = k(1e30);
+    // A root with cells has several candidates in a row: it is evaluated once, in the lanes of any of them.
+    uint32_t root_now = UINT32_MAX;
+    M in_root = k(0) > k(0);
     for (const Candidate* c = first; c != end; ++c) {
       const F e = LaneTraits<F>::load(c->enter), x = LaneTraits<F>::load(c->exit);
       const M in = live & (e <= r.t) & (r.t <= x);
       next = select(e > r.t, min(next, e), next);
-      if (any(in)) fold_root(acc, iterations, c->root, p, in);
+      if (c->root != root_now) {
+        if (any(in_root)) fold_root(acc, iterations, root_now, p, in_root);
+        root_now = c->root;
+        in_root = in;
+      } else {
+        in_root = in_root | in;
+      }
     }
+    if (any(in_root)) fold_root(acc, iterations, root_now, p, in_root);
     acc.iterations = iterations;
     counters.de_evaluations += count_true(live);
     counters.lane_slots += kLanes;
@@ -395,7 +540,7 @@ struct Tracer {
       t_exit = min(t_exit, last_exit);
     }
     Marcher m(o, d, t_enter, t_exit, active, fixed_eps, scene.settings.relaxation);
-    m.first_candidate = mark;
+    m.first_candidate = m.live_candidate = mark;
     m.end_candidate = candidates.size();
     for (int i = 0; i < max_steps && !all(m.done); ++i) march_step(m);
     candidates.resize(mark);
@@ -461,7 +606,7 @@ struct Tracer {
     else
       gather(o, d, active, &t_enter, &t_exit);
     Marcher m(o, d, t_enter, t_exit, active, k(-1), scene.settings.relaxation);
-    m.first_candidate = mark;
+    m.first_candidate = m.live_candidate = mark;
     m.end_candidate = candidates.size();
     return m;
   }

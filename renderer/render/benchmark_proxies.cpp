@@ -4,6 +4,7 @@
 // testing every root for scenes of 16 to 1024 spheres, which is where RenderOptions::proxy_bvh_min_roots
 // comes from.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <climits>
 #include <cmath>
@@ -43,7 +44,9 @@ double spread_of(const std::vector<double>& v) {
 
 struct Measured {
   std::vector<double> seconds;
-  RenderStats stats;  // of the last run: counters are a pure function of the scene
+  RenderStats stats;              // of the last run: counters are a pure function of the scene
+  double cell_build_seconds = 0;  // of the run that built the shells (later runs find them cached)
+  size_t cell_shells_built = 0;
 };
 
 Json figures_of(const Measured& m) {
@@ -54,7 +57,29 @@ Json figures_of(const Measured& m) {
           {"de_calls_per_sample", m.stats.de_evaluations / samples},
           {"object_evaluations_per_sample", m.stats.object_evaluations / samples},
           {"bvh", m.stats.proxy_bvh},
-          {"bvh_build_seconds", m.stats.proxy_build_seconds}};
+          {"bvh_build_seconds", m.stats.proxy_build_seconds},
+          {"cell_roots", m.stats.cell_roots},
+          {"cells", m.stats.cells},
+          {"cell_bytes", m.stats.cell_bytes},
+          {"cell_shells_built", m.cell_shells_built},
+          {"cell_build_seconds", m.cell_build_seconds}};
+}
+
+// The scene with render.proxies off, bounds, cells and auto (in that order), alternated for `reps` rounds.
+std::array<Measured, 4> measure_modes(Scene scene, int reps, int threads) {
+  const Proxies modes[] = {Proxies::kOff, Proxies::kBounds, Proxies::kCells, Proxies::kAuto};
+  std::array<Measured, 4> m;
+  for (int rep = 0; rep < reps; ++rep)
+    for (int i = 0; i < 4; ++i) {
+      scene.render.proxies = modes[i];
+      RenderStats stats;
+      render_frame(scene, 0, RenderOptions{threads}, &stats);
+      m[i].seconds.push_back(stats.seconds);
+      m[i].stats = stats;
+      m[i].cell_shells_built += stats.cell_shells_built;
+      m[i].cell_build_seconds += stats.cell_build_seconds;
+    }
+  return m;
 }
 
 // Seconds per ray of Embree's query for the frame's primary rays through pixel centres (one thread), and
@@ -147,29 +172,22 @@ Json run_proxy_benchmark(const BenchOptions& opt) {
     Scene scene = timeline.evaluate(name == "zoom-in" ? timeline.first_frame() : frame);
     scene.output.width = width;
     scene.output.height = height;
-    say(name + ": off, bounds, auto x" + std::to_string(reps));
-    const Proxies modes[] = {Proxies::kOff, Proxies::kBounds, Proxies::kAuto};
-    Measured m[3];
-    for (int rep = 0; rep < reps; ++rep)
-      for (int i = 0; i < 3; ++i) {
-        scene.render.proxies = modes[i];
-        RenderStats stats;
-        render_frame(scene, 0, RenderOptions{0}, &stats);
-        m[i].seconds.push_back(stats.seconds);
-        m[i].stats = stats;
-      }
+    say(name + ": off, bounds, cells, auto x" + std::to_string(reps));
+    const std::array<Measured, 4> m = measure_modes(scene, reps, 0);
     const double off = median_of(m[0].seconds);
     Json e = {{"name", name},
               {"frame", name == "zoom-in" ? timeline.first_frame() : frame},
               {"roots", build_kernel_scene(scene).roots.size()},
               {"off", figures_of(m[0])},
               {"bounds", figures_of(m[1])},
-              {"auto", figures_of(m[2])},
-              {"auto_speedup", off / median_of(m[2].seconds)},
-              {"bounds_speedup", off / median_of(m[1].seconds)}};
+              {"cells", figures_of(m[2])},
+              {"auto", figures_of(m[3])},
+              {"auto_speedup", off / median_of(m[3].seconds)},
+              {"bounds_speedup", off / median_of(m[1].seconds)},
+              {"cells_speedup", off / median_of(m[2].seconds)}};
     if (e["roots"].get<size_t>() >= 2) e["embree"] = embree_query_figures(scene);
     // "Never slower": within the larger of the two configurations' run-to-run spreads.
-    const double spread = std::max(spread_of(m[0].seconds), spread_of(m[2].seconds));
+    const double spread = std::max(spread_of(m[0].seconds), spread_of(m[3].seconds));
     const double speedup = e["auto_speedup"].get<double>();
     e["not_slower"] = speedup >= 1 / (1 + spread);
     if (name == "julia-field")
@@ -192,6 +210,31 @@ Json run_proxy_benchmark(const BenchOptions& opt) {
                      {"target", 1},
                      {"pass", none_slower}});
   report["examples"] = examples;
+
+  // The Mandelbox flight across its frames, one thread (the camera flies into the cube: what a proxy
+  // saves changes along the way).
+  Json flight = Json::array();
+  {
+    const Timeline timeline = Timeline::load((dir / "mandelbox-flight.json").string());
+    for (const int f : {0, 119, 200}) {
+      say("mandelbox-flight frame " + std::to_string(f) + ": off, bounds, cells, auto, one thread x" +
+          std::to_string(reps));
+      Scene scene = timeline.evaluate(f);
+      scene.output.width = width;
+      scene.output.height = height;
+      const std::array<Measured, 4> m = measure_modes(scene, reps, 1);
+      const double off = median_of(m[0].seconds);
+      flight.push_back({{"frame", f},
+                        {"off", figures_of(m[0])},
+                        {"bounds", figures_of(m[1])},
+                        {"cells", figures_of(m[2])},
+                        {"auto", figures_of(m[3])},
+                        {"bounds_speedup", off / median_of(m[1].seconds)},
+                        {"cells_speedup", off / median_of(m[2].seconds)},
+                        {"auto_speedup", off / median_of(m[3].seconds)}});
+    }
+  }
+  report["flight_one_thread"] = flight;
 
   // The BVH against testing every root, per packet, as the roots grow (the BVH threshold's evidence).
   Json scaling = Json::array();
@@ -227,20 +270,45 @@ std::string format_proxy_benchmark(const Json& r) {
                 r["simd"].get<std::string>().c_str());
   out += line;
   out +=
-      "  example            roots  auto is  off s   bounds s  auto s  spread  obj/sample off -> auto  "
-      "bvh query\n";
+      "  example            roots  auto is  off s   bounds s cells s auto s  auto/off  spread  "
+      "obj/sample off -> auto  DE/sample off -> cells  bvh query\n";
   for (const Json& e : r["examples"]) {
-    const Json &off = e["off"], &bounds = e["bounds"], &aut = e["auto"];
+    const Json &off = e["off"], &bounds = e["bounds"], &cells = e["cells"], &aut = e["auto"];
     char query[64] = "-";
     if (e.contains("embree"))
       std::snprintf(query, sizeof query, "%.0f ns/ray", e["embree"]["query_ns_per_ray"].get<double>());
-    std::snprintf(line, sizeof line, "  %-18s %5zu  %-7s %6.3f  %8.3f  %6.3f  %5.1f%%  %8.1f -> %-8.1f  %s\n",
+    std::snprintf(line, sizeof line,
+                  "  %-18s %5zu  %-7s %6.3f  %7.3f  %6.3f  %6.3f  %5.2fx  %5.1f%%  %8.1f -> %-8.1f  %6.1f -> "
+                  "%-6.1f  %s\n",
                   e["name"].get<std::string>().c_str(), e["roots"].get<size_t>(),
                   aut["proxies"].get<std::string>().c_str(), off["seconds"].get<double>(),
-                  bounds["seconds"].get<double>(), aut["seconds"].get<double>(),
+                  bounds["seconds"].get<double>(), cells["seconds"].get<double>(),
+                  aut["seconds"].get<double>(), e["auto_speedup"].get<double>(),
                   100 * std::max(off["spread"].get<double>(), aut["spread"].get<double>()),
                   off["object_evaluations_per_sample"].get<double>(),
-                  aut["object_evaluations_per_sample"].get<double>(), query);
+                  aut["object_evaluations_per_sample"].get<double>(),
+                  off["de_calls_per_sample"].get<double>(), cells["de_calls_per_sample"].get<double>(),
+                  query);
+    out += line;
+    if (cells["cell_roots"].get<size_t>() > 0) {
+      std::snprintf(line, sizeof line,
+                    "  %-18s cells: %zu roots, %zu cells, %.1f MB, built in %.3f s (%zu shells; later frames "
+                    "from the cache)\n",
+                    "", cells["cell_roots"].get<size_t>(), cells["cells"].get<size_t>(),
+                    cells["cell_bytes"].get<size_t>() / 1e6, cells["cell_build_seconds"].get<double>(),
+                    cells["cell_shells_built"].get<size_t>());
+      out += line;
+    }
+  }
+  out +=
+      "  mandelbox-flight, one thread: frame  off s   speedup: bounds  cells  auto    DE/sample off -> "
+      "cells\n";
+  for (const Json& f : r["flight_one_thread"]) {
+    std::snprintf(line, sizeof line, "  %35d  %6.3f  %13.2fx  %5.2fx  %5.2fx  %6.1f -> %.1f\n",
+                  f["frame"].get<int>(), f["off"]["seconds"].get<double>(), f["bounds_speedup"].get<double>(),
+                  f["cells_speedup"].get<double>(), f["auto_speedup"].get<double>(),
+                  f["off"]["de_calls_per_sample"].get<double>(),
+                  f["cells"]["de_calls_per_sample"].get<double>());
     out += line;
   }
   out += "  spheres (bounds)   every root s  bvh s   bvh speedup\n";

@@ -15,6 +15,7 @@
 #include <tbb/task_arena.h>
 
 #include "renderer/core/error.h"
+#include "renderer/proxies/cell_shell.h"
 #include "renderer/proxies/proxy_bvh.h"
 #include "renderer/render/kernels.h"
 
@@ -281,12 +282,47 @@ KernelProxies resolve_proxies(const RenderSettings& rs, const std::vector<Kernel
       return KernelProxies::kOff;
     case Proxies::kBounds:
       return KernelProxies::kBounds;
+    case Proxies::kCells:
+      return KernelProxies::kCells;
     case Proxies::kAuto:
       break;
   }
   const bool pays = roots.size() >= kAutoProxiesMinRoots ||
                     std::any_of(roots.begin(), roots.end(), [](const KernelRoot& r) { return r.box; });
   return pays ? KernelProxies::kBounds : KernelProxies::kOff;
+}
+
+// Up to the next power of 2^(1/4): a conservative value that stays the same while the input moves a
+// little, so that shells keyed by it are found in the cache.
+double quantized_up(double v) { return std::exp2(std::ceil(4 * std::log2(v)) / 4); }
+
+// render.proxies "cells": each root that is a fractal leaf gets its shell of cells (proxies/cell_shell.h),
+// in the leaf's frame, within its bounds' cube. The shell's halo is one epsilon at max_distance, the largest
+// any ray of the frame has: a cell is empty when DE(centre) / kCellSafety exceeds its half-diagonal plus
+// the halo, and the factor covers how far the DE overestimates (cell_shell.h), so every point of an
+// empty cell has a DE above the halo. It depends on the resolution, detail and max_distance, not on the
+// camera, and is rounded up (quantized_up) so that a relative max_distance keeps finding its shell.
+void attach_cells(KernelScene& ks, double halo_epsilons) {
+  const KernelSettings& set = ks.settings;
+  const double eps_max = set.eps_per_t * set.max_distance + set.eps_floor;
+  for (KernelRoot& root : ks.roots) {
+    const KernelNode& leaf = ks.program[root.begin];
+    if (root.end != root.begin + 1 || leaf.kind != KernelNode::kShape || !shape_has_cells(leaf.shape))
+      continue;
+    const double scale = leaf.xf_d.scale;  // world distance = local distance x scale
+    const double halo = quantized_up(eps_max / scale);
+    const double bound = root.box
+                             ? std::max({root.box_half_d[0], root.box_half_d[1], root.box_half_d[2]})
+                             : std::visit([](const auto& shape) { return shape.bound_radius(); }, leaf.shape);
+    bool built = false;
+    // The cube holds the epsilon surface as the bounds' box and sphere do, grown as they are at most.
+    root.cells = cell_shell(leaf.shape, bound + halo_epsilons * halo, halo,
+                            quantized_up(set.max_distance / scale), &built);
+    if (built) {
+      ++ks.cell_shells_built;
+      ks.cell_build_seconds += root.cells->build_seconds;
+    }
+  }
 }
 
 }  // namespace
@@ -329,6 +365,7 @@ KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>*
     // every march ends.
     constexpr double kHaloEpsilons = 4;
     const double e = kHaloEpsilons * ks.eps_per_t, floor = kHaloEpsilons * ks.eps_floor;
+    if (ks_out.proxies == KernelProxies::kCells) attach_cells(ks_out, kHaloEpsilons);
     for (KernelRoot& root : ks_out.roots) {
       BoundSphere& b = root.proxy;
       const Vec3d centre{b.center[0], b.center[1], b.center[2]};
@@ -653,7 +690,11 @@ std::optional<double> cast_ray(const Scene& scene, const Vec3d& origin, const Ve
 Film render_frame(const Scene& scene, int frame, const RenderOptions& options, RenderStats* stats) {
   const auto start = std::chrono::steady_clock::now();
   const KernelEntry& kernel = find_kernel(options.simd);
-  Frame f = build_frame(scene);
+  const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  Frame f;
+  // In the arena: shells of cells are built with the render's threads (proxies/cell_shell.h).
+  arena.execute([&] { f = build_frame(scene); });
   f.kernel.settings.time_primary_march = options.time_primary_march;
   f.kernel.settings.record_primary_march = options.record_primary_march;
   const int w = scene.output.width, h = scene.output.height;
@@ -664,13 +705,11 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
   const int tile_count = tiles_x * tiles_y;
   const int report_every = std::max(1, tile_count / 50);
   std::atomic<int> tiles_done{0};
-  const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   if (options.record_primary_march && f.kernel.proxies != KernelProxies::kOff && f.kernel.roots.size() > 1)
     throw failure("recording the primary march needs render.proxies off for a scene of several objects");
   if (options.record_primary_march && threads != 1)
     throw failure("recording the primary march needs one render thread (asked for " +
                   std::to_string(threads) + ")");
-  tbb::task_arena arena(threads);
   double proxy_build_seconds = 0;
   arena.execute([&] {
     // Built in the arena, so that Embree's (TBB) threads are the render's.
@@ -708,7 +747,17 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
     stats->simd_target = kernel.name;
     stats->precision = f.use_double ? "double" : "float";
     stats->view_distance = f.kernel.settings.view_distance;
-    stats->proxies = f.kernel.proxies == KernelProxies::kOff ? "off" : "bounds";
+    stats->proxies = f.kernel.proxies == KernelProxies::kOff      ? "off"
+                     : f.kernel.proxies == KernelProxies::kBounds ? "bounds"
+                                                                  : "cells";
+    for (const KernelRoot& root : f.kernel.roots)
+      if (root.cells) {
+        ++stats->cell_roots;
+        stats->cells += root.cells->count;
+        stats->cell_bytes += root.cells->bytes;
+      }
+    stats->cell_shells_built = f.kernel.cell_shells_built;
+    stats->cell_build_seconds = f.kernel.cell_build_seconds;
     stats->proxy_roots = f.kernel.proxies == KernelProxies::kOff ? 0 : f.kernel.roots.size();
     stats->proxy_bvh = f.kernel.bvh != nullptr;
     stats->proxy_build_seconds = proxy_build_seconds;

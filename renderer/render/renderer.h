@@ -50,10 +50,16 @@ struct RenderStats {
   std::string simd_target;   // what actually ran: "scalar", "AVX2", ...
   std::string precision;     // "float" or "double"
   double view_distance = 0;  // what relative lengths multiplied (scene.h: Length)
-  std::string proxies;       // what render.proxies resolved to: "off" or "bounds"
+  std::string proxies;       // what render.proxies resolved to: "off", "bounds" or "cells"
   size_t proxy_roots = 0;    // roots with a proxy (0: proxies off)
   bool proxy_bvh = false;    // whether rays found their roots through Embree's BVH
   double proxy_build_seconds = 0;
+  // render.proxies "cells": the roots' shells of cells (proxies/cells.h), cached across frames.
+  size_t cell_roots = 0;          // roots with a shell
+  size_t cells = 0;               // their cells
+  size_t cell_bytes = 0;          // the shells' boxes and BVHs
+  size_t cell_shells_built = 0;   // shells this frame built (not from the cache)
+  double cell_build_seconds = 0;  // what building them took
 };
 
 // Throws Error(kBadInput) for an unknown --simd name or one this CPU cannot run.

@@ -147,7 +147,7 @@ enum class Precision { kAuto, kFloat, kDouble };
 
 // render.proxies: how rays meet the objects (kernel_scene.h: KernelProxies). kAuto decides from the scene
 // alone, never from timing, so that a frame stays a pure function of its input.
-enum class Proxies { kAuto, kOff, kBounds };
+enum class Proxies { kAuto, kOff, kBounds, kCells };
 
 struct RenderSettings {
   double detail = 1.0;           // epsilon = detail * t * pixel angle (in pixel footprints)

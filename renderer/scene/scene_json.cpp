@@ -439,13 +439,16 @@ RenderSettings parse_render(JsonReader& top) {
   s.precision = precision == "float"    ? Precision::kFloat
                 : precision == "double" ? Precision::kDouble
                                         : Precision::kAuto;
-  const std::string proxies = r->choice("proxies", "auto", {"auto", "off", "bounds"});
-  s.proxies = proxies == "off" ? Proxies::kOff : proxies == "bounds" ? Proxies::kBounds : Proxies::kAuto;
-  if (s.proxies == Proxies::kBounds && s.relaxation > 1)
-    throw r->error(
-        "proxies",
-        "proxies \"bounds\" cannot be used with over-relaxation (relaxation " + num(s.relaxation) + ")",
-        "set render.relaxation to 1, or render.proxies to \"auto\" or \"off\"");
+  const std::string proxies = r->choice("proxies", "auto", {"auto", "off", "bounds", "cells"});
+  s.proxies = proxies == "off"      ? Proxies::kOff
+              : proxies == "bounds" ? Proxies::kBounds
+              : proxies == "cells"  ? Proxies::kCells
+                                    : Proxies::kAuto;
+  if ((s.proxies == Proxies::kBounds || s.proxies == Proxies::kCells) && s.relaxation > 1)
+    throw r->error("proxies",
+                   "proxies \"" + proxies + "\" cannot be used with over-relaxation (relaxation " +
+                       num(s.relaxation) + ")",
+                   "set render.relaxation to 1, or render.proxies to \"auto\" or \"off\"");
   r->finish();
   return s;
 }
@@ -661,6 +664,7 @@ std::string describe_scene(const Scene& scene) {
       << ", proxies "
       << (r.proxies == Proxies::kOff      ? "off"
           : r.proxies == Proxies::kBounds ? "bounds"
+          : r.proxies == Proxies::kCells  ? "cells"
                                           : "auto")
       << "\n";
   out << "ambient occlusion: ";
