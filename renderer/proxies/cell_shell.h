@@ -19,9 +19,10 @@ namespace bulbfarm {
 // The DE of the fractals can overestimate the distance near their surface; the shell divides it by this
 // before comparing it with a cell's size. What it must cover: over cells of every size near the surface,
 // DE(centre) / (half-diagonal + the least DE found in the cell, or 0), which is at most 1 for a true
-// distance. Measured (128 points per cell, 10,000-20,000 cells per shape, tests/test_proxies.cpp
-// Cells.TheSafetyFactorCoversTheDe): the examples' Mandelboxes 1.01-1.05, their bulbs and Julias 1.0-1.8,
-// 24 fuzzed Mandelboxes 1.25-1.31, fuzzed Julias of power 3 and more up to 1.6; power 2 reaches 3.6-4.0
+// distance. Measured with 128 points per cell and 10,000-20,000 cells per shape (a scratch probe; the
+// suite's Cells.TheSafetyFactorCoversTheDe checks 64 points in 2,000 cells per shape, at most 1.66): the
+// examples' Mandelboxes 1.01-1.05, their bulbs and Julias 1.0-1.8, 24 fuzzed Mandelboxes 1.25-1.31, fuzzed
+// Julias of power 3 and more up to 1.6; power 2 reaches 3.6-4.0
 // and power 2.5 2.2-2.6, so bulbs and Julias below power 3 get no shell.
 constexpr double kCellSafety = 3;
 constexpr double kCellMinPower = 3;
