@@ -48,7 +48,7 @@ struct KernelNode {
   }
 };
 
-class CellShell;  // renderer/proxies/cells.h
+struct CellShell;  // renderer/proxies/cells.h
 
 struct BoundSphere {
   double center[3];
