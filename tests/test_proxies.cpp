@@ -312,17 +312,28 @@ TEST(Proxies, BoxProxiesAreAPureFunctionOfTheirInput) {
 
 // A single root with cells (the march jumps the gaps between its runs of cells, shadow rays end at the last
 // exit) and many (each root several candidates): every thread count and SIMD path, in float and double.
+// The shells are built afresh inside each thread count's render (the first SIMD path's), not only taken
+// from the cache.
 TEST(Cells, FrameIsAPureFunctionOfItsInput) {
+  const std::vector<std::string> targets = available_simd_targets();
   for (const char* name : {"still", "julia-field"})
     for (const Precision precision : {Precision::kFloat, Precision::kDouble}) {
       Scene s = example(name, 1, 128, 72, Proxies::kCells);
       s.render.precision = precision;
+      clear_cell_shell_cache();
       const std::string reference = hash_of(s, 1, "scalar", SIZE_MAX);
-      for (const std::string& simd : available_simd_targets())
+      for (const std::string& simd : targets)
         for (int threads : {1, 2, 7}) {
           SCOPED_TRACE(std::string(name) + " " + simd + " threads " + std::to_string(threads) +
                        (precision == Precision::kDouble ? " double" : " float"));
-          EXPECT_EQ(hash_of(s, threads, simd, 1), reference);
+          if (simd == targets.front()) {
+            clear_cell_shell_cache();
+            const uint64_t built = cell_shell_builds();
+            EXPECT_EQ(hash_of(s, threads, simd, 1), reference);
+            EXPECT_GT(cell_shell_builds(), built);
+          } else {
+            EXPECT_EQ(hash_of(s, threads, simd, 1), reference);
+          }
         }
     }
 }
@@ -345,7 +356,7 @@ TEST(Cells, ShellsAreCachedAcrossFramesWhileTheShapeStays) {
     s.output.width = 48;
     s.output.height = 27;
     s.render.proxies = Proxies::kCells;
-    std::get<Mandelbox>(std::get<ShapeParams>(s.objects[0].node)).scale = scale;  // a key no test used
+    std::get<Mandelbox>(std::get<ShapeParams>(s.objects[0].node)).scale = scale;
     RenderStats stats;
     render_frame(s, 0, RenderOptions{1}, &stats);
     EXPECT_EQ(stats.proxies, "cells");
@@ -353,6 +364,7 @@ TEST(Cells, ShellsAreCachedAcrossFramesWhileTheShapeStays) {
     EXPECT_GT(stats.cells, 0u);
     return stats.cell_shells_built;
   };
+  clear_cell_shell_cache();
   const uint64_t before = cell_shell_builds();
   EXPECT_EQ(frame(0, 2.03125), 1u);
   EXPECT_EQ(frame(100, 2.03125), 0u);

@@ -2,9 +2,9 @@
 // its own frame that may hold surface, so that a ray marches only where it crosses them. Built by
 // subdividing the root's cube: a cell is empty when the scalar double DE at its centre, divided by
 // kCellSafety, exceeds its half-diagonal plus the epsilon halo. Each decision is a pure function of the
-// cell, so the shell does not depend on threads or on the BVH. Shells are cached in the process, keyed by
-// the shape's parameters and the halo: the leaf's transform is applied outside, so a camera or transform
-// animation builds once.
+// cell, so the shell does not depend on threads or on the BVH. Shells are cached in the process (at most
+// 128 shells and 512 MB), keyed by the shape's parameters and the halo: the leaf's transform is applied
+// outside, so a camera or transform animation builds once.
 #pragma once
 
 #include <cstdint>
@@ -44,6 +44,9 @@ std::shared_ptr<const CellShell> cell_shell(const ShapeParams& shape, double roo
 
 // Shells built so far in the process (the cache's misses), for tests.
 uint64_t cell_shell_builds();
+
+// Empties the process's cache (frames in flight keep their shells), so that a test builds afresh.
+void clear_cell_shell_cache();
 
 // The decisions alone, without the cache or Embree: the boxes (as CellShell::boxes_d), for tests.
 std::vector<double> build_cell_boxes(const ShapeParams& shape, double root_half, double halo, int threads);

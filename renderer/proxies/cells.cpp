@@ -148,12 +148,22 @@ float up(double v) {
   return static_cast<double>(f) < v ? std::nextafter(f, INFINITY) : f;
 }
 
-// A scene's fractals (julia-field has 49 different ones) and an animation's last few parameter sets; past
-// that the least recently used goes.
+// A scene's fractals (julia-field has 49 different ones, 98 MB) and an animation's last few parameter
+// sets; past either limit the least recently used goes (a frame still using it keeps its shared_ptr).
 constexpr size_t kCacheEntries = 128;
-std::mutex g_mutex;
-std::map<std::vector<double>, std::pair<uint64_t, std::shared_ptr<const CellShell>>> g_cache;
-uint64_t g_clock = 0;
+constexpr size_t kCacheBytes = size_t{512} << 20;
+struct ShellCache {
+  std::mutex mutex;
+  std::map<std::vector<double>, std::pair<uint64_t, std::shared_ptr<const CellShell>>> shells;
+  size_t bytes = 0;
+  uint64_t clock = 0;
+};
+// Never destroyed: a shell's BVH released at exit would call into Embree's device (proxy_bvh.cpp), a
+// function-local static that may already be gone by then.
+ShellCache& cache() {
+  static ShellCache* const c = new ShellCache;
+  return *c;
+}
 
 }  // namespace
 
@@ -177,11 +187,12 @@ std::vector<double> build_cell_boxes(const ShapeParams& shape, double root_half,
 std::shared_ptr<const CellShell> cell_shell(const ShapeParams& shape, double root_half, double halo,
                                             double reach, bool* built) {
   const std::vector<double> key = key_of(shape, root_half, halo, reach);
-  std::lock_guard lock(g_mutex);  // one build at a time; another frame's thread waits for it
+  ShellCache& c = cache();
+  std::lock_guard lock(c.mutex);  // one build at a time; another frame's thread waits for it
   if (built) *built = false;
-  const auto found = g_cache.find(key);
-  if (found != g_cache.end()) {
-    found->second.first = ++g_clock;
+  const auto found = c.shells.find(key);
+  if (found != c.shells.end()) {
+    found->second.first = ++c.clock;
     return found->second.second;
   }
   const auto start = std::chrono::steady_clock::now();
@@ -208,14 +219,23 @@ std::shared_ptr<const CellShell> cell_shell(const ShapeParams& shape, double roo
   shell->build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ++g_builds;
   if (built) *built = true;
-  if (g_cache.size() >= kCacheEntries) {
-    auto oldest = g_cache.begin();
-    for (auto it = g_cache.begin(); it != g_cache.end(); ++it)
+  while (!c.shells.empty() && (c.shells.size() >= kCacheEntries || c.bytes + shell->bytes > kCacheBytes)) {
+    auto oldest = c.shells.begin();
+    for (auto it = c.shells.begin(); it != c.shells.end(); ++it)
       if (it->second.first < oldest->second.first) oldest = it;
-    g_cache.erase(oldest);
+    c.bytes -= oldest->second.second->bytes;
+    c.shells.erase(oldest);
   }
-  g_cache.emplace(key, std::make_pair(++g_clock, shell));
+  c.bytes += shell->bytes;
+  c.shells.emplace(key, std::make_pair(++c.clock, shell));
   return shell;
+}
+
+void clear_cell_shell_cache() {
+  ShellCache& c = cache();
+  std::lock_guard lock(c.mutex);
+  c.shells.clear();
+  c.bytes = 0;
 }
 
 uint64_t cell_shell_builds() { return g_builds.load(); }
