@@ -647,16 +647,28 @@ std::vector<std::string> available_simd_targets() {
 
 std::string best_simd_target() { return kernel_entries().front().name; }
 
-bool renders_in_double(const Scene& scene) { return build_frame(scene).use_double; }
+// The scene's frame without proxies, for questions about the camera and precision, which proxies do not
+// change: "cells" would build shells here (check, timeline loading), outside any render's thread budget.
+namespace {
+Frame frame_without_proxies(const Scene& scene) {
+  Scene plain = scene;
+  plain.render.proxies = Proxies::kOff;
+  return build_frame(plain);
+}
+}  // namespace
 
-double view_distance(const Scene& scene) { return build_kernel_scene(scene).settings.view_distance; }
+bool renders_in_double(const Scene& scene) { return frame_without_proxies(scene).use_double; }
+
+double view_distance(const Scene& scene) {
+  return frame_without_proxies(scene).kernel.settings.view_distance;
+}
 
 double epsilon_at(const Scene& scene, double t) {
   return std::max(scene.render.detail * pixel_angle_of(scene) * t, scene.render.epsilon_floor);
 }
 
 Vec3d pixel_direction(const Scene& scene, double x, double y) {
-  return ray_direction(build_frame(scene), x / scene.output.width, y / scene.output.height);
+  return ray_direction(frame_without_proxies(scene), x / scene.output.width, y / scene.output.height);
 }
 
 std::optional<double> cast_ray(const Scene& scene, const Vec3d& origin, const Vec3d& dir, double epsilon) {
