@@ -3,62 +3,20 @@
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
-#include <ImfIO.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <OpenColorIO/OpenColorIO.h>
 #include <half.h>
 
-#include <cstring>
 #include <vector>
 
 #include "renderer/core/sha1.h"
+#include "renderer/image/exr_memory.h"
 #include "renderer/image/image_io.h"
 
 namespace bulbfarm::bench {
 
-namespace {
-
 namespace OCIO = OCIO_NAMESPACE;
-
-class MemoryOut : public Imf::OStream {
- public:
-  MemoryOut() : Imf::OStream("memory") {}
-  void write(const char c[], int n) override {
-    if (at_ + n > bytes.size()) bytes.resize(at_ + n);
-    std::memcpy(bytes.data() + at_, c, static_cast<size_t>(n));
-    at_ += static_cast<size_t>(n);
-  }
-  uint64_t tellp() override { return at_; }
-  void seekp(uint64_t pos) override { at_ = pos; }
-  std::vector<char> bytes;
-
- private:
-  size_t at_ = 0;
-};
-
-class MemoryIn : public Imf::IStream {
- public:
-  explicit MemoryIn(const std::vector<char>& bytes) : Imf::IStream("memory"), bytes_(bytes) {}
-  bool isMemoryMapped() const override { return true; }
-  bool read(char c[], int n) override {
-    std::memcpy(c, readMemoryMapped(n), static_cast<size_t>(n));
-    return at_ < bytes_.size();
-  }
-  char* readMemoryMapped(int n) override {
-    char* p = const_cast<char*>(bytes_.data()) + at_;
-    at_ += static_cast<size_t>(n);
-    return p;
-  }
-  uint64_t tellg() override { return at_; }
-  void seekg(uint64_t pos) override { at_ = pos; }
-
- private:
-  const std::vector<char>& bytes_;
-  size_t at_ = 0;
-};
-
-}  // namespace
 
 OutputFloor measure_output_floor(const Film& film, int repetitions) {
   OutputFloor floor;
@@ -92,20 +50,19 @@ OutputFloor measure_output_floor(const Film& film, int repetitions) {
   }
   std::vector<char> file;
   floor.exr_encode = best_of(repetitions, [&] {
-    MemoryOut out;
-    out.bytes.reserve(bytes_per_pixel * n + 16 * film.height + 65536);
+    MemoryOStream out(bytes_per_pixel * n + 16 * film.height + 65536);
     {
       Imf::OutputFile exr(out, header, 0);
       exr.setFrameBuffer(source);
       exr.writePixels(film.height);
     }
-    file = std::move(out.bytes);
+    file = std::move(out).take_bytes();
   });
 
   // Decoded into buffers of the file's own types: no conversion beyond what the method needs.
   std::vector<std::vector<char>> decoded(Film::kChannelCount);
   floor.exr_decode = best_of(repetitions, [&] {
-    MemoryIn in(file);
+    MemoryIStream in(file);
     Imf::InputFile exr(in, 0);
     Imf::FrameBuffer target;
     for (int c = 0; c < Film::kChannelCount; ++c) {
