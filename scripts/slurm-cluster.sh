@@ -57,6 +57,17 @@ alive() {
   [ -n "$state" ] && [ "$state" != Z ] && [ "$state" != X ]
 }
 
+# Prints the start time of live process $1 (field 22 of its stat, in clock ticks since boot), which tells it
+# from a later process that reuses its pid; fails if it has ended (zombies included).
+start_time() {
+  local stat
+  stat=$(cat "/proc/$1/stat" 2>/dev/null) || return 1
+  stat=${stat##*) } # fields from the third (state) on, after "(comm) ", which may contain spaces
+  # shellcheck disable=SC2086 # split into the fields on purpose
+  set -- $stat
+  [ "$1" != Z ] && [ "$1" != X ] && echo "${20}"
+}
+
 # Pids of live processes that belong to this cluster, so `stop` leaves nothing behind even without pid files:
 #  - daemons started with $MARK=DIR in their environment, or with DIR's exact paths as arguments;
 #  - slurmstepd/slurmscriptd, which Slurm starts with a cleaned environment that keeps only SLURM_CONF;
@@ -273,11 +284,14 @@ do_start() {
     die "this machine's name '$(hostname -s)' does not resolve: add '127.0.1.1 $(hostname -s)' to /etc/hosts"
   if ctld_answers && node_up; then
     log "already running in $dir"
+    [ -z "$owner" ] || watch_owner
     print_env >&3
     return 0
   fi
   [ -f "$conf" ] && do_stop # clear what a previous, half-started run left
   make_layout
+  # Before any daemon starts: an owner killed while the cluster comes up must not leave daemons behind.
+  [ -z "$owner" ] || watch_owner
   make_munge_key
   local t0=$SECONDS
   {
@@ -297,17 +311,20 @@ do_start() {
   wait_for "$START_TIMEOUT" node_idle ||
     fail_start "node not idle after ${START_TIMEOUT}s (state: $(node_state))"
   log "up after $((SECONDS - t0))s"
-  [ -z "$owner" ] || watch_owner
   print_env >&3
 }
 
-# A detached watcher that runs `stop DIR` once $owner has ended. It carries no cluster mark (stop would kill
-# it), keeps no caller's fd open, and is not a child of the caller's process group (a killed test's group
-# must not take it along).
+# A detached watcher that runs `stop DIR` once $owner has ended: a zombie counts as ended (kill -0 would
+# wait for a late reaper forever), and so does a new process that took its pid. It carries no cluster mark
+# (stop would kill it), keeps no caller's fd open, and is not a child of the caller's process group (a
+# killed test's group must not take it along).
 watch_owner() {
   # shellcheck disable=SC2016 # the watcher's own positional parameters, expanded by its bash
-  setsid bash -c 'while kill -0 "$1" 2>/dev/null; do sleep 1; done; exec "$2" stop "$3"' \
-    slurm-cluster-owner "$owner" "$(realpath -- "$0")" "$dir" </dev/null >>"$logdir/daemons.out" 2>&1 3>&- 9>&- &
+  setsid bash -c "$(declare -f start_time)"'
+    while [ "$(start_time "$1")" = "$2" ]; do sleep 1; done
+    exec "$3" stop "$4"' \
+    slurm-cluster-owner "$owner" "$owner_start" "$(realpath -- "$0")" "$dir" \
+    </dev/null >>"$logdir/daemons.out" 2>&1 3>&- 9>&- &
   log "stops itself when process $owner ends"
 }
 
@@ -380,9 +397,9 @@ do_status() {
 
 # ---- main --------------------------------------------------------------------------------------------------
 
-owner=""
+owner="" owner_start=""
 if (($# == 4)) && [ "$1" = start ] && [ "$3" = --owner ]; then
-  if ! [[ $4 =~ ^[0-9]+$ ]] || ! kill -0 "$4" 2>/dev/null; then die "--owner $4 is not a running process"; fi
+  if ! [[ $4 =~ ^[0-9]+$ ]] || ! owner_start=$(start_time "$4"); then die "--owner $4 is not a running process"; fi
   owner=$4
 else
   (($# == 2)) || usage
