@@ -65,6 +65,19 @@ Json figures_of(const Measured& m) {
           {"cell_build_seconds", m.cell_build_seconds}};
 }
 
+// The four modes' figures (measure_modes' order) and each mode's speed-up over off, added to `entry`.
+Json with_modes(Json entry, const std::array<Measured, 4>& m) {
+  const double off = median_of(m[0].seconds);
+  entry["off"] = figures_of(m[0]);
+  entry["bounds"] = figures_of(m[1]);
+  entry["cells"] = figures_of(m[2]);
+  entry["auto"] = figures_of(m[3]);
+  entry["bounds_speedup"] = off / median_of(m[1].seconds);
+  entry["cells_speedup"] = off / median_of(m[2].seconds);
+  entry["auto_speedup"] = off / median_of(m[3].seconds);
+  return entry;
+}
+
 // The scene with render.proxies off, bounds, cells and auto (in that order), alternated for `reps` rounds.
 std::array<Measured, 4> measure_modes(Scene scene, int reps, int threads) {
   const Proxies modes[] = {Proxies::kOff, Proxies::kBounds, Proxies::kCells, Proxies::kAuto};
@@ -174,17 +187,10 @@ Json run_proxy_benchmark(const BenchOptions& opt) {
     scene.output.height = height;
     say(name + ": off, bounds, cells, auto x" + std::to_string(reps));
     const std::array<Measured, 4> m = measure_modes(scene, reps, 0);
-    const double off = median_of(m[0].seconds);
-    Json e = {{"name", name},
-              {"frame", name == "zoom-in" ? timeline.first_frame() : frame},
-              {"roots", build_kernel_scene(scene).roots.size()},
-              {"off", figures_of(m[0])},
-              {"bounds", figures_of(m[1])},
-              {"cells", figures_of(m[2])},
-              {"auto", figures_of(m[3])},
-              {"auto_speedup", off / median_of(m[3].seconds)},
-              {"bounds_speedup", off / median_of(m[1].seconds)},
-              {"cells_speedup", off / median_of(m[2].seconds)}};
+    Json e = with_modes({{"name", name},
+                         {"frame", name == "zoom-in" ? timeline.first_frame() : frame},
+                         {"roots", build_kernel_scene(scene).roots.size()}},
+                        m);
     if (e["roots"].get<size_t>() >= 2) e["embree"] = embree_query_figures(scene);
     // "Never slower": within the larger of the two configurations' run-to-run spreads.
     const double spread = std::max(spread_of(m[0].seconds), spread_of(m[3].seconds));
@@ -222,16 +228,7 @@ Json run_proxy_benchmark(const BenchOptions& opt) {
       Scene scene = timeline.evaluate(f);
       scene.output.width = width;
       scene.output.height = height;
-      const std::array<Measured, 4> m = measure_modes(scene, reps, 1);
-      const double off = median_of(m[0].seconds);
-      flight.push_back({{"frame", f},
-                        {"off", figures_of(m[0])},
-                        {"bounds", figures_of(m[1])},
-                        {"cells", figures_of(m[2])},
-                        {"auto", figures_of(m[3])},
-                        {"bounds_speedup", off / median_of(m[1].seconds)},
-                        {"cells_speedup", off / median_of(m[2].seconds)},
-                        {"auto_speedup", off / median_of(m[3].seconds)}});
+      flight.push_back(with_modes({{"frame", f}}, measure_modes(scene, reps, 1)));
     }
   }
   report["flight_one_thread"] = flight;
