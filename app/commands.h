@@ -6,7 +6,7 @@
 
 namespace bulbfarm::cli {
 
-void add_render_commands(CLI::App& app);   // render, check (commands_render.cpp)
+void add_render_commands(CLI::App& app);   // render, check, formulas (commands_render.cpp)
 void add_farm_commands(CLI::App& app);     // run, resume, status, verify, hashes, worker (commands_farm.cpp)
 void add_bench_commands(CLI::App& app);    // bench (commands_bench.cpp)
 void add_zoom_commands(CLI::App& app);     // find-zoom, look (commands_zoom.cpp)

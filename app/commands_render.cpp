@@ -10,6 +10,7 @@
 #include "renderer/render/renderer.h"
 #include "renderer/scene/scene_json.h"
 #include "renderer/scene/timeline.h"
+#include "renderer/shapes/fractal.h"
 
 namespace bulbfarm::cli {
 namespace {
@@ -62,6 +63,32 @@ void run_render(const RenderArgs& a) {
   if (stored_hash != render_hash) std::printf("file pixel sha1 %s (%s)\n", stored_hash.c_str(), out.c_str());
 }
 
+// The formula library as a table for people, or as JSON (the catalogue the scene reference is made from).
+void run_formulas(bool json) {
+  const Json catalog = formula_catalog();
+  if (json) {
+    std::printf("%s\n", pretty_json(catalog).c_str());
+    return;
+  }
+  for (const Json& f : catalog) {
+    std::printf("%s: %s (DE %s%s)\n", f["name"].get<std::string>().c_str(),
+                f["doc"].get<std::string>().c_str(), f["derivative"].get<std::string>().c_str(),
+                f["julia"].get<bool>() ? ", Julia mode" : "");
+    if (f.contains("mandelbulber2"))
+      std::printf("  Mandelbulber2: %s\n", f["mandelbulber2"].get<std::string>().c_str());
+    std::printf("  iterations %d, bailout %g by default\n", f["iterations"].get<int>(),
+                f["bailout"].get<double>());
+    for (const Json& p : f["parameters"])
+      std::printf("  %-14s %-8s default %s: %s\n", p["name"].get<std::string>().c_str(),
+                  p["type"].get<std::string>().c_str(), p["default"].dump().c_str(),
+                  p["doc"].get<std::string>().c_str());
+  }
+  std::printf(
+      "Every fractal object also takes iterations, bailout, julia, c and bound_radius; a \"hybrid\" "
+      "takes a \"sequence\" of {\"formula\", \"iterations\", \"start\", \"stop\", ...parameters} and "
+      "repeat_from.\n");
+}
+
 }  // namespace
 
 void add_render_commands(CLI::App& app) {
@@ -82,6 +109,12 @@ void add_render_commands(CLI::App& app) {
   render->add_option("--display", args->display, "OCIO display for PNG output (default: sRGB)");
   render->add_option("--view", args->view, "OCIO view for PNG output (default: ACES SDR)");
   render->callback([args] { run_render(*args); });
+
+  auto formulas_json = std::make_shared<bool>(false);
+  CLI::App* formulas =
+      app.add_subcommand("formulas", "List the fractal formulas with their parameters and defaults");
+  formulas->add_flag("--json", *formulas_json, "Print the catalogue as JSON");
+  formulas->callback([formulas_json] { run_formulas(*formulas_json); });
 
   auto check_file = std::make_shared<std::string>();
   CLI::App* check = app.add_subcommand("check", "Validate a scene or timeline and print a summary");

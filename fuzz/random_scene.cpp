@@ -6,6 +6,7 @@
 
 #include "renderer/scene/json_doc.h"
 #include "renderer/scene/limits.h"
+#include "renderer/shapes/fractal.h"
 
 namespace bulbfarm::fuzz {
 
@@ -129,9 +130,77 @@ class Generator {
     return 1 + static_cast<int>(c_.below(static_cast<uint32_t>(typical)));
   }
 
+  // A formula of the library with parameters drawn from their catalogue ranges (clamped to +-10, where
+  // they stay meaningful), into `o` (a one-formula object or a hybrid's slot). The polar bulb and the
+  // Mandelbox keep their defaults here: their own cases above draw them within their cross-field rules.
+  void formula_parameters(const Json& f, Json& o) {
+    const std::string name = f["name"];
+    if (name == "mandelbulb" || name == "mandelbox") return;
+    for (const Json& p : f["parameters"]) {
+      if (!c_.percent(50)) continue;
+      const std::string type = p["type"];
+      const std::string key = p["name"];
+      if (type == "choice") {
+        o[key] = p["choices"][c_.below(static_cast<uint32_t>(p["choices"].size()))];
+      } else if (type == "boolean") {
+        o[key] = c_.percent(50);
+      } else {
+        const double lo = std::max(p["min"].get<double>(), -10.0),
+                     hi = std::min(p["max"].get<double>(), 10.0);
+        if (type == "vec3")
+          o[key] = Json::array({c_.uniform(lo, hi), c_.uniform(lo, hi), c_.uniform(lo, hi)});
+        else if (type == "integer")
+          o[key] = static_cast<int>(c_.uniform(lo, hi));
+        else
+          o[key] = c_.uniform(lo, hi);
+      }
+    }
+  }
+
+  Json library_formula() {
+    static const Json catalog = formula_catalog();
+    Json o = Json::object();
+    const int n = iterations(16);
+    bool delta = false, julia_ok = false;
+    if (c_.percent(30)) {  // a hybrid of two or three formulas
+      o["type"] = "hybrid";
+      const uint32_t slots = 2 + c_.below(2);
+      Json sequence = Json::array();
+      for (uint32_t k = 0; k < slots; ++k) {
+        const Json& f = catalog[c_.below(static_cast<uint32_t>(catalog.size()))];
+        Json slot = {{"formula", f["name"]}};
+        if (c_.percent(50)) slot["iterations"] = 1 + c_.below(3);
+        formula_parameters(f, slot);
+        delta = delta || f["derivative"] == "none";
+        julia_ok = julia_ok || f["julia"].get<bool>();
+        sequence.push_back(slot);
+      }
+      o["sequence"] = sequence;
+      if (c_.percent(40)) o["repeat_from"] = c_.below(slots);
+    } else {
+      const Json& f = catalog[c_.below(static_cast<uint32_t>(catalog.size()))];
+      o["type"] = f["name"];
+      formula_parameters(f, o);
+      delta = f["derivative"] == "none";
+      julia_ok = f["julia"].get<bool>();
+    }
+    o["iterations"] = n;
+    if (julia_ok && c_.percent(30)) {
+      o["julia"] = true;
+      o["c"] = vec(-1, 1);
+    }
+    if (c_.percent(20)) o["bailout"] = c_.log_uniform(1.5, 1e4);
+    de_cost_ += n * (delta ? 4 : 1);
+    return o;
+  }
+
   Json leaf() {
     ++leaves_;
     Json o = Json::object();
+    if (c_.percent(25)) {
+      o = library_formula();
+      return o;
+    }
     switch (c_.below(5)) {
       case 0:
         o["type"] = "sphere";

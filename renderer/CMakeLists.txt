@@ -2,6 +2,7 @@
 # Sources are globbed per module folder so that a new formula or module is one new file.
 file(GLOB BULBFARM_RENDERER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/shapes/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/proxies/*.cpp

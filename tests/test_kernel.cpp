@@ -23,11 +23,11 @@ Scene scene_of(ShapeParams shape) {
   return s;
 }
 
-Mandelbulb bulb(double power, int iterations = 10) {
+Fractal bulb(double power, int iterations = 10, int form = BulbForm::kAuto) {
   Mandelbulb b;
   b.power = power;
-  b.iterations = iterations;
-  return b;
+  b.form = form;
+  return make_fractal(b, iterations);
 }
 
 struct Points {
@@ -64,14 +64,13 @@ struct NamedShape {
 };
 
 std::vector<NamedShape> fractals() {
-  MandelbulbJulia julia;
-  julia.power = 8;
-  julia.iterations = 10;
+  Fractal julia = bulb(8);
+  julia.julia = true;
   julia.c = {-0.2, 0.6, 0.2};
-  Mandelbulb trig8 = bulb(8);
-  trig8.form = BulbForm::kTrig;
-  return {{"bulb2", bulb(2)},   {"bulb3", bulb(3)}, {"bulb8", bulb(8)},
-          {"bulb8trig", trig8}, {"julia8", julia},  {"mandelbox", Mandelbox{}}};
+  julia.finish();
+  return {{"bulb2", bulb(2)}, {"bulb3", bulb(3)},
+          {"bulb8", bulb(8)}, {"bulb8trig", bulb(8, 10, BulbForm::kTrig)},
+          {"julia8", julia},  {"mandelbox", make_fractal(Mandelbox{})}};
 }
 
 // The DE is a lower bound: from any point on a ray, the DE never exceeds the distance to the first
@@ -134,7 +133,7 @@ TEST(DistanceEstimator, KnownInsideAndOutsidePoints) {
   EXPECT_LT(de_at(b8, 0.3, 0.2, 0.1), 0.0);
   EXPECT_GT(de_at(b8, 0, 0, 2), 0.5) << "far outside";
   EXPECT_GT(de_at(b8, 1.5, 0, 0), 0.2);
-  const KernelScene box = build_kernel_scene(scene_of(Mandelbox{}));
+  const KernelScene box = build_kernel_scene(scene_of(make_fractal(Mandelbox{})));
   EXPECT_LT(de_at(box, 0, 0, 0), 1e-3) << "the origin is in the Mandelbox";
   EXPECT_GT(de_at(box, 20, 0, 0), 5.0);
   const KernelScene b2 = build_kernel_scene(scene_of(bulb(2)));
@@ -160,10 +159,8 @@ TEST(DistanceEstimator, IsPositiveOnEveryBoundingSphere) {
 }
 
 // The Mandelbulb of `power` in one of its forms, as a kernel scene.
-KernelScene bulb_in_form(double power, BulbForm form) {
-  Mandelbulb b = bulb(power);
-  b.form = form;
-  return build_kernel_scene(scene_of(b));
+KernelScene bulb_in_form(double power, int form) {
+  return build_kernel_scene(scene_of(bulb(power, 10, form)));
 }
 
 // The polynomial form against the trig form (double, the scalar path) at `count` random points.

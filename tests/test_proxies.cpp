@@ -340,7 +340,10 @@ TEST(Cells, FrameIsAPureFunctionOfItsInput) {
 
 // A shell's decisions are each a pure function of the cell: the same cells on 1 and 2 threads.
 TEST(Cells, TheShellDoesNotDependOnThreads) {
-  const ShapeParams shapes[] = {ShapeParams(Mandelbulb{}), ShapeParams(MandelbulbJulia{})};
+  Fractal julia = make_fractal(Mandelbulb{});
+  julia.julia = true;
+  julia.finish();
+  const ShapeParams shapes[] = {ShapeParams(make_fractal(Mandelbulb{})), ShapeParams(julia)};
   for (const ShapeParams& shape : shapes) {
     const std::vector<double> one = build_cell_boxes(shape, 1.6, 0.01, 1);
     EXPECT_GT(one.size(), 6u * 1000);  // many cells, not the root's cube
@@ -356,7 +359,7 @@ TEST(Cells, ShellsAreCachedAcrossFramesWhileTheShapeStays) {
     s.output.width = 48;
     s.output.height = 27;
     s.render.proxies = Proxies::kCells;
-    std::get<Mandelbox>(std::get<ShapeParams>(s.objects[0].node)).scale = scale;
+    std::get<Fractal>(std::get<ShapeParams>(s.objects[0].node)).single<Mandelbox>()->scale = scale;
     RenderStats stats;
     render_frame(s, 0, RenderOptions{1}, &stats);
     EXPECT_EQ(stats.proxies, "cells");
@@ -393,12 +396,13 @@ TEST(Cells, TheSafetyFactorCoversTheDe) {
     b.scale = (unit(rng) < 0.5 ? -1 : 1) * (1.3 + 2.5 * unit(rng));
     b.min_radius = 0.2 + 0.5 * unit(rng);
     b.fixed_radius = b.min_radius + 0.6 * unit(rng);
-    b.iterations = 4 + static_cast<int>(12 * unit(rng));
-    shapes.push_back(ShapeParams(b));
-    MandelbulbJulia j;
-    j.power = kCellMinPower + 9 * unit(rng);
-    j.iterations = 4 + static_cast<int>(12 * unit(rng));
+    shapes.push_back(ShapeParams(make_fractal(b, 4 + static_cast<int>(12 * unit(rng)))));
+    Mandelbulb bulb;
+    bulb.power = kCellMinPower + 9 * unit(rng);
+    Fractal j = make_fractal(bulb, 4 + static_cast<int>(12 * unit(rng)));
+    j.julia = true;
     j.c = {unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5};
+    j.finish();
     shapes.push_back(ShapeParams(j));
   }
   constexpr int kCells = 2000, kPoints = 64;

@@ -268,10 +268,8 @@ TEST(Render, HighPowerBulbsWhoseLastIterateOverflowsStayFinite) {
     Scene s = small(sphere_scene(), 24, 16);
     Mandelbulb b;
     b.power = power;
-    b.bailout = bailout;
     b.form = form;
-    b.iterations = 6;
-    s.objects[0].node = ShapeParams{b};
+    s.objects[0].node = ShapeParams{make_fractal(b, 6, bailout)};
     s.render.precision = Precision::kFloat;
     SCOPED_TRACE("power " + std::to_string(power) + ", bailout " + std::to_string(bailout));
     expect_a_picture(s);

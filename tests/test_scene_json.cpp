@@ -71,11 +71,12 @@ TEST(SceneJson, MinimalSceneTakesEveryDefault) {
   const Object& o = s.objects[0];
   EXPECT_EQ(o.type, "mandelbulb");
   ASSERT_TRUE(std::holds_alternative<ShapeParams>(o.node));
-  const auto& bulb = std::get<Mandelbulb>(std::get<ShapeParams>(o.node));
-  EXPECT_EQ(bulb.power, 8);
-  EXPECT_EQ(bulb.iterations, 12);
-  EXPECT_EQ(bulb.bailout, 2);
-  EXPECT_EQ(bulb.form, BulbForm::kAuto);
+  const Fractal& fractal = std::get<Fractal>(std::get<ShapeParams>(o.node));
+  ASSERT_NE(fractal.single<Mandelbulb>(), nullptr);
+  EXPECT_EQ(fractal.single<Mandelbulb>()->power, 8);
+  EXPECT_EQ(fractal.iterations, 12);
+  EXPECT_EQ(fractal.bailout, 2);
+  EXPECT_EQ(fractal.single<Mandelbulb>()->form, BulbForm::kAuto);
   EXPECT_EQ(o.transform.scale, 1);
   EXPECT_EQ(o.material.color, Material{}.color);
   EXPECT_TRUE(o.material.palette.empty());
@@ -106,10 +107,11 @@ TEST(SceneJson, FullSceneReadsEveryField) {
   ASSERT_EQ(s.objects.size(), 2u);
 
   const Object& julia_object = s.objects[0];
-  const auto& julia = std::get<MandelbulbJulia>(std::get<ShapeParams>(julia_object.node));
+  const Fractal& julia = std::get<Fractal>(std::get<ShapeParams>(julia_object.node));
+  EXPECT_TRUE(julia.julia);
   EXPECT_EQ(julia.iterations, 10);
   EXPECT_EQ(julia.bailout, 4);
-  EXPECT_EQ(julia.form, BulbForm::kTrig);
+  EXPECT_EQ(julia.single<Mandelbulb>()->form, BulbForm::kTrig);
   EXPECT_EQ(julia.c, (Vec3d{-0.2, 0.6, 0.2}));
   EXPECT_EQ(julia_object.transform.position, (Vec3d{0.1, 0.2, 0.3}));
   EXPECT_EQ(julia_object.transform.rotation, (Vec3d{10, 20, 30}));
@@ -123,9 +125,9 @@ TEST(SceneJson, FullSceneReadsEveryField) {
   EXPECT_EQ(m.ks, 0.2);
   EXPECT_EQ(m.shininess, 16);
 
-  const auto& box = std::get<Mandelbox>(std::get<ShapeParams>(s.objects[1].node));
-  EXPECT_EQ(box.scale, -1.5);
-  EXPECT_EQ(box.min_radius, 0.25);
+  const Fractal& box = std::get<Fractal>(std::get<ShapeParams>(s.objects[1].node));
+  EXPECT_EQ(box.single<Mandelbox>()->scale, -1.5);
+  EXPECT_EQ(box.single<Mandelbox>()->min_radius, 0.25);
   EXPECT_EQ(box.iterations, 15);
   EXPECT_EQ(box.bailout, 50);
 
@@ -173,7 +175,8 @@ TEST(SceneJson, CsgTreeWithInheritedMaterials) {
 
   const Csg& intersection = std::get<Csg>(s.objects[2].node);
   EXPECT_EQ(intersection.op, CsgOp::kIntersection);
-  EXPECT_EQ(std::get<Mandelbulb>(std::get<ShapeParams>(intersection.children[0].node)).power, 3);
+  EXPECT_EQ(
+      std::get<Fractal>(std::get<ShapeParams>(intersection.children[0].node)).single<Mandelbulb>()->power, 3);
 
   ASSERT_EQ(s.lights.size(), 2u);
   EXPECT_EQ(s.lights[0].softness, 0.1);
@@ -189,7 +192,7 @@ TEST(SceneJson, StillIsThePaperFigureSetUp) {
   EXPECT_EQ(s.output.height, 720);
   EXPECT_EQ(s.output.samples, 4);
   ASSERT_EQ(s.objects.size(), 1u);
-  EXPECT_EQ(std::get<Mandelbulb>(std::get<ShapeParams>(s.objects[0].node)).power, 8);
+  EXPECT_EQ(std::get<Fractal>(std::get<ShapeParams>(s.objects[0].node)).single<Mandelbulb>()->power, 8);
   ASSERT_EQ(s.lights.size(), 1u);
   EXPECT_EQ(s.lights[0].type, LightType::kDirectional);
   EXPECT_TRUE(s.lights[0].shadows);
@@ -227,11 +230,12 @@ TEST(SceneJson, ParseObjectAlone) {
 
 TEST(SceneJson, DescribeSummarisesTheScene) {
   const std::string text = describe_scene(load(kScenes + "/csg.json"));
-  for (const char* part : {"resolution: 64x36, 1 sample per pixel", "frames: 0..0 (1 frame", "fov 45",
-                           "objects (3):", "  difference of 2", "    box: half_size (0.8, 0.8, 0.8)",
-                           "    sphere: radius 1", "  smooth_union of 2, smoothness 0.2", "scale 0.5",
-                           "mandelbulb: power 3, iterations 12", "lights (2):", "point, position (0, 3, -2)",
-                           "shadows soft (0.1)", "shadows off", "fog: off", "ambient occlusion: 5 samples"}) {
+  for (const char* part :
+       {"resolution: 64x36, 1 sample per pixel", "frames: 0..0 (1 frame", "fov 45",
+        "objects (3):", "  difference of 2", "    box: half_size (0.8, 0.8, 0.8)", "    sphere: radius 1",
+        "  smooth_union of 2, smoothness 0.2", "scale 0.5", "mandelbulb: power 3, form auto, iterations 12",
+        "lights (2):", "point, position (0, 3, -2)", "shadows soft (0.1)", "shadows off", "fog: off",
+        "ambient occlusion: 5 samples"}) {
     EXPECT_NE(text.find(part), std::string::npos) << "missing '" << part << "' in:\n" << text;
   }
   const std::string still = describe_scene(load(kTimelines + "/still.json"));
@@ -399,7 +403,7 @@ TEST(SceneJson, ObjectErrors) {
   expect_bad_text(scene(R"({"type": 3})"), {1, 23, "/objects/0/type", "expected a string, got a number"});
   expect_bad_text(scene(R"({"type": "cube"})"),
                   {1, 23, "/objects/0/type", "unknown object type 'cube'",
-                   "the object types are: sphere, box, mandelbulb, julia, mandelbox"});
+                   "the object types are: sphere, box, mandelbulb, mandelbulb_latitude"});
   expect_bad_text(scene(R"({"type": "Sphere"})"),
                   {1, 23, "/objects/0/type", "unknown object type", "did you mean 'sphere'?"});
   expect_bad_text(scene(R"({"type": "sphere", "power": 8})"),

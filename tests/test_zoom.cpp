@@ -261,7 +261,7 @@ TEST(FindZoom, ThePlanPassesCheckAndIsTheSameForTheSameSeed) {
   EXPECT_NEAR(distance(plan.evaluate(15)) / distance(plan.evaluate(0)), 1e-3, 1e-6);
   // Iterations ramp with depth: 10 + log(1000) / log(8), rounded up.
   const Scene last = plan.evaluate(15);  // kept: a reference into a temporary Scene dangles (ASan)
-  const Mandelbulb& bulb = std::get<Mandelbulb>(std::get<ShapeParams>(last.objects[0].node));
+  const Fractal& bulb = std::get<Fractal>(std::get<ShapeParams>(last.objects[0].node));
   EXPECT_EQ(bulb.iterations, 14);
 }
 

@@ -15,8 +15,7 @@
 #include "renderer/kernel/types.h"
 // Every shape's kernel section (registry.h includes them all; re-included here per SIMD target).
 #include "renderer/shapes/box.h"
-#include "renderer/shapes/mandelbox.h"
-#include "renderer/shapes/mandelbulb.h"
+#include "renderer/shapes/fractal.h"
 #include "renderer/shapes/sphere.h"
 
 HWY_BEFORE_NAMESPACE();

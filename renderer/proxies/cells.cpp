@@ -122,19 +122,15 @@ std::vector<double> build_boxes(const ShapeParams& shape, double root_half, doub
 // the reach.
 std::vector<double> key_of(const ShapeParams& shape, double root_half, double halo, double reach) {
   std::vector<double> key{static_cast<double>(shape.index())};
-  std::visit(
-      [&key](const auto& s) {
-        using S = std::decay_t<decltype(s)>;
-        if constexpr (std::is_same_v<S, Mandelbox>) {
-          key.insert(key.end(), {s.scale, s.fold_limit, s.min_radius, s.fixed_radius,
-                                 static_cast<double>(s.iterations), s.bailout});
-        } else if constexpr (std::is_base_of_v<Mandelbulb, S>) {
-          key.insert(key.end(), {s.power, static_cast<double>(s.iterations), s.bailout,
-                                 static_cast<double>(static_cast<int>(s.form))});
-          if constexpr (std::is_same_v<S, MandelbulbJulia>) key.insert(key.end(), {s.c.x, s.c.y, s.c.z});
-        }
-      },
-      shape);
+  if (const auto* f = std::get_if<Fractal>(&shape)) {
+    const double its = f->iterations;
+    if (const auto* s = f->single<Mandelbox>()) {
+      key.insert(key.end(), {0, s->scale, s->fold_limit, s->min_radius, s->fixed_radius, its, f->bailout});
+    } else if (const auto* b = f->single<Mandelbulb>()) {
+      key.insert(key.end(), {1, b->power, its, f->bailout, static_cast<double>(b->form)});
+      if (f->julia) key.insert(key.end(), {f->c.x, f->c.y, f->c.z});
+    }
+  }
   key.insert(key.end(), {root_half, halo, reach, kCellSafety, static_cast<double>(kCellDepth)});
   return key;
 }
@@ -170,10 +166,12 @@ ShellCache& cache() {
 CellShell::~CellShell() = default;
 
 bool shape_has_cells(const ShapeParams& shape) {
-  if (std::holds_alternative<Mandelbox>(shape)) return true;
-  if (const auto* b = std::get_if<Mandelbulb>(&shape)) return b->power >= kCellMinPower;
-  if (const auto* j = std::get_if<MandelbulbJulia>(&shape)) return j->power >= kCellMinPower;
-  return false;
+  // The formulas whose shells were measured (cell_shell.h's safety factor): the plain Mandelbox and the
+  // polar bulb, alone or in Julia mode.
+  const auto* f = std::get_if<Fractal>(&shape);
+  if (!f || f->fast == Fractal::Fast::kNone) return false;
+  if (f->single<Mandelbox>()) return true;
+  return f->single<Mandelbulb>()->power >= kCellMinPower;
 }
 
 std::vector<double> build_cell_boxes(const ShapeParams& shape, double root_half, double halo, int threads) {

@@ -381,9 +381,7 @@ Json run_benchmark(const BenchOptions& opt) {
     Scene bulb_only;
     Object o;
     o.type = "mandelbulb";
-    Mandelbulb b;
-    b.iterations = kIterations;
-    o.node = ShapeParams{b};
+    o.node = ShapeParams{make_fractal(Mandelbulb{}, kIterations)};
     bulb_only.objects.push_back(o);
     const KernelScene ks = build_kernel_scene(bulb_only);
     const size_t n = opt.quick ? 4096 : 1u << 16;

@@ -860,8 +860,12 @@ std::string JsonReader::string(const std::string& key, const std::string& fallba
 
 std::string JsonReader::choice(const std::string& key, const std::string& fallback,
                                std::initializer_list<const char*> choices) {
+  return choice(key, fallback, std::vector<std::string>(choices.begin(), choices.end()));
+}
+
+std::string JsonReader::choice(const std::string& key, const std::string& fallback,
+                               const std::vector<std::string>& options) {
   const std::string s = string(key, fallback);
-  std::vector<std::string> options(choices.begin(), choices.end());
   if (std::find(options.begin(), options.end(), s) != options.end()) return s;
   const std::string best = closest_match(s, options);
   throw error(key, "'" + s + "' is not one of " + join(options, ""),

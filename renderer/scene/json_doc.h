@@ -88,6 +88,8 @@ class JsonReader {
   // A string that must be one of `choices`; the message lists them.
   std::string choice(const std::string& key, const std::string& fallback,
                      std::initializer_list<const char*> choices);
+  std::string choice(const std::string& key, const std::string& fallback,
+                     const std::vector<std::string>& choices);
   // [a, b] of two integers.
   std::pair<int, int> int_pair(const std::string& key, std::pair<int, int> fallback);
   std::vector<Vec3d> colors(const std::string& key);  // an array of colours; empty if absent

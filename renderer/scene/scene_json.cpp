@@ -47,25 +47,20 @@ Vec3d cross(const Vec3d& a, const Vec3d& b) {
 }
 double length(const Vec3d& v) { return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z); }
 
-// ---- shapes: the registry's variant is the list of types; nothing here names a shape.
+// ---- shapes: the analytic shapes by their kType, the fractals by the formula library (fractal.h).
 
-template <size_t... I>
-std::vector<std::string> shape_types(std::index_sequence<I...>) {
-  return {std::string(std::variant_alternative_t<I, ShapeParams>::kType)...};
+bool parse_shape(const std::string& type, JsonReader& r, ShapeParams& out) {
+  if (type == Sphere::kType) {
+    out = Sphere::parse(r);
+  } else if (type == Box::kType) {
+    out = Box::parse(r);
+  } else if (is_fractal_type(type)) {
+    out = parse_fractal(type, r);
+  } else {
+    return false;
+  }
+  return true;
 }
-
-template <size_t... I>
-bool parse_shape(const std::string& type, JsonReader& r, ShapeParams& out, std::index_sequence<I...>) {
-  auto try_one = [&]<size_t K>(std::integral_constant<size_t, K>) {
-    using T = std::variant_alternative_t<K, ShapeParams>;
-    if (type != T::kType) return false;
-    out.template emplace<K>(T::parse(r));
-    return true;
-  };
-  return (try_one(std::integral_constant<size_t, I>{}) || ...);
-}
-
-constexpr auto kShapeIndices = std::make_index_sequence<std::variant_size_v<ShapeParams>>{};
 
 struct CsgKind {
   const char* type;
@@ -78,7 +73,8 @@ constexpr CsgKind kCsgKinds[] = {{"union", CsgOp::kUnion, 1},
                                  {"smooth_union", CsgOp::kSmoothUnion, 1}};
 
 std::vector<std::string> all_object_types() {
-  std::vector<std::string> types = shape_types(kShapeIndices);
+  std::vector<std::string> types = {Sphere::kType, Box::kType};
+  for (const std::string& t : fractal_types()) types.push_back(t);
   for (const CsgKind& k : kCsgKinds) types.push_back(k.type);
   return types;
 }
@@ -203,7 +199,7 @@ Object parse_node(const JsonDoc& doc, const std::string& pointer, const Material
   }
 
   ShapeParams shape;
-  if (!parse_shape(object.type, r, shape, kShapeIndices)) {
+  if (!parse_shape(object.type, r, shape)) {
     throw r.error("type", "unknown object type '" + object.type + "'",
                   suggestion_hint(object.type, types, "the object types are"));
   }
@@ -457,25 +453,7 @@ RenderSettings parse_render(JsonReader& top) {
 
 std::string shape_summary(const Sphere& s) { return "radius " + num(s.radius); }
 std::string shape_summary(const Box& b) { return "half_size " + vec(b.half_size); }
-std::string shape_summary(const Mandelbulb& b) {
-  const char* form = b.form == BulbForm::kTrig         ? "trig"
-                     : b.form == BulbForm::kPolynomial ? "polynomial"
-                                                       : "auto";
-  return "power " + num(b.power) + ", iterations " + std::to_string(b.iterations) + ", bailout " +
-         num(b.bailout) + ", form " + form + (b.polynomial() ? " (polynomial)" : " (trig)");
-}
-std::string shape_summary(const MandelbulbJulia& j) {
-  return shape_summary(static_cast<const Mandelbulb&>(j)) + ", c " + vec(j.c);
-}
-std::string shape_summary(const Mandelbox& m) {
-  return "scale " + num(m.scale) + ", fold_limit " + num(m.fold_limit) + ", min_radius " + num(m.min_radius) +
-         ", fixed_radius " + num(m.fixed_radius) + ", iterations " + std::to_string(m.iterations);
-}
-// A shape added to the registry without a summary here is still listed, by type.
-template <class T>
-std::string shape_summary(const T&) {
-  return {};
-}
+std::string shape_summary(const Fractal& f) { return f.summary(); }
 
 std::string length_text(const Length& l) {
   switch (l.unit) {

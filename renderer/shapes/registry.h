@@ -1,17 +1,17 @@
-// Every shape the scene can name. A new formula is one new file in this folder plus one line here.
-// Each alternative is a plain parameter struct with kType (its JSON "type"), parse(JsonReader&) and
-// bound_radius(); its distance estimator lives in the same file, in the per-SIMD-target kernel section.
+// Every shape the scene can name: the analytic shapes, and the fractals, whose formulas are listed in
+// formulas.h (a new formula is one new file in formulas/ plus one line there). Each alternative is a
+// plain parameter struct with bound_radius(); its distance estimator lives in the same file, in the
+// per-SIMD-target kernel section.
 #pragma once
 
 #include <variant>
 
 #include "renderer/shapes/box.h"
-#include "renderer/shapes/mandelbox.h"
-#include "renderer/shapes/mandelbulb.h"
+#include "renderer/shapes/fractal.h"
 #include "renderer/shapes/sphere.h"
 
 namespace bulbfarm {
 
-using ShapeParams = std::variant<Sphere, Box, Mandelbulb, MandelbulbJulia, Mandelbox>;
+using ShapeParams = std::variant<Sphere, Box, Fractal>;
 
 }  // namespace bulbfarm

@@ -46,15 +46,8 @@ void collect_fractals(const Object& o, const std::string& pointer, std::vector<F
       collect_fractals(csg->children[i], pointer + "/objects/" + std::to_string(i), out);
     return;
   }
-  std::visit(
-      [&](const auto& s) {
-        using S = std::decay_t<decltype(s)>;
-        if constexpr (std::is_base_of_v<Mandelbulb, S>)
-          out->push_back({pointer + "/iterations", s.iterations, s.power});
-        else if constexpr (std::is_same_v<S, Mandelbox>)
-          out->push_back({pointer + "/iterations", s.iterations, std::fabs(s.scale)});
-      },
-      std::get<ShapeParams>(o.node));
+  if (const auto* f = std::get_if<Fractal>(&std::get<ShapeParams>(o.node)))
+    out->push_back({pointer + "/iterations", f->iterations, f->growth()});
 }
 
 std::vector<FractalLeaf> fractals_of(const Scene& scene) {
@@ -75,15 +68,10 @@ void set_iterations(Object& o, double scale) {
     for (Object& child : csg->children) set_iterations(child, scale);
     return;
   }
-  std::visit(
-      [&](auto& s) {
-        using S = std::decay_t<decltype(s)>;
-        if constexpr (std::is_base_of_v<Mandelbulb, S>)
-          s.iterations = iterations_at({"", s.iterations, s.power}, scale);
-        else if constexpr (std::is_same_v<S, Mandelbox>)
-          s.iterations = iterations_at({"", s.iterations, std::fabs(s.scale)}, scale);
-      },
-      std::get<ShapeParams>(o.node));
+  if (auto* f = std::get_if<Fractal>(&std::get<ShapeParams>(o.node))) {
+    f->iterations = iterations_at({"", f->iterations, f->growth()}, scale);
+    f->finish();
+  }
 }
 
 // splitmix64: the candidates' jitter, a pure function of (seed, level, candidate).

@@ -1,69 +1,68 @@
-// The Mandelbulb of any power >= 2 (White/Nylander) and its Julia variant (c fixed instead of c = p).
+// The Mandelbulb of any power >= 2 (White/Nylander) in the paper's polar angles (theta = acos(z/r)).
 // Distance estimate: 0.5 |z| log|z| / |dz| (the paper's Algorithm 1). Two forms of one iteration:
 //  - trig: spherical coordinates with acos/atan2/sin/cos/pow, any real power (the paper's reference form);
 //  - polynomial: for integer powers, no trig at all. With rho = |(x, y)|, (z + i rho)^n gives
 //    r^n (cos n theta, sin n theta) and ((x + i y)/rho)^n gives (cos n phi, sin n phi), by repeated squaring.
-// "auto" picks the polynomial form when the power is an integer.
+// "auto" picks the polynomial form when the power is an integer. Mandelbulber2's "Mandelbulb" measures
+// theta from the equator instead (asin): a different surface, formulas/mandelbulb_latitude.h.
 #ifndef BULBFARM_SHAPES_MANDELBULB_H_
 #define BULBFARM_SHAPES_MANDELBULB_H_
 
 #include <cmath>
 #include <string>
 
-#include "renderer/core/vec3d.h"
 #include "renderer/scene/json_doc.h"
+#include "renderer/shapes/formula.h"
 
 namespace bulbfarm {
 
-enum class BulbForm { kAuto, kTrig, kPolynomial };
+enum BulbForm : int { kAuto, kTrig, kPolynomial };
 
 struct Mandelbulb {
-  static constexpr const char* kType = "mandelbulb";
+  static constexpr FormulaInfo kInfo{
+      "mandelbulb",
+      "Mandelbulb (polar)",
+      "The paper's Mandelbulb: z -> z^power + c in spherical coordinates with theta measured from the pole.",
+      "",
+      -1,
+      Derivative::kLog,
+      true,
+      12,
+      2};
   double power = 8;
-  int iterations = 12;
-  double bailout = 2;
-  BulbForm form = BulbForm::kAuto;
+  int form = BulbForm::kAuto;
+
+  static constexpr auto params() {
+    using S = Mandelbulb;
+    return std::array{
+        Param<S>{"power", &S::power, 2, 64, "the exponent n of z^n"},
+        Param<S>{"form",
+                 &S::form,
+                 0,
+                 2,
+                 "how an iteration is computed: trig (any power), polynomial (integer powers, no trig) or "
+                 "auto (polynomial where the power is an integer); the shapes agree to rounding",
+                 "",
+                 {"auto", "trig", "polynomial"}},
+    };
+  }
+  void validate(const JsonReader& r) const {
+    if (form == BulbForm::kPolynomial && !integer_power())
+      throw r.error("form",
+                    "the polynomial form needs an integer power (power is " + std::to_string(power) + ")",
+                    "use \"form\": \"trig\" or \"auto\" for fractional powers");
+  }
 
   bool integer_power() const { return power == std::floor(power) && power <= 64; }
   bool polynomial() const {
     return form == BulbForm::kPolynomial || (form == BulbForm::kAuto && integer_power());
   }
-
-  static void parse_into(JsonReader& r, Mandelbulb& b) {
-    b.power = r.number("power", b.power, 2, 64);
-    b.iterations = r.integer("iterations", b.iterations, 1, 1000);
-    b.bailout = r.positive("bailout", b.bailout, 1);
-    const std::string form = r.choice("form", "auto", {"auto", "trig", "polynomial"});
-    b.form = form == "trig"         ? BulbForm::kTrig
-             : form == "polynomial" ? BulbForm::kPolynomial
-                                    : BulbForm::kAuto;
-    if (b.form == BulbForm::kPolynomial && !b.integer_power())
-      throw r.error("form",
-                    "the polynomial form needs an integer power (power is " + std::to_string(b.power) + ")",
-                    "use \"form\": \"trig\" or \"auto\" for fractional powers");
-  }
-  static Mandelbulb parse(JsonReader& r) {
-    Mandelbulb b;
-    parse_into(r, b);
-    return b;
-  }
-  // Outside radius R with R^(n-1) > 2 every orbit grows without bound, so the set lies inside it.
-  // The margin covers the fattening that a finite iteration count gives the surface.
-  double bound_radius() const { return std::pow(2.0, 1.0 / (power - 1)) + 0.25; }
-};
-
-struct MandelbulbJulia : Mandelbulb {
-  static constexpr const char* kType = "julia";
-  Vec3d c{-0.2, 0.6, 0.2};
-
-  static MandelbulbJulia parse(JsonReader& r) {
-    MandelbulbJulia j;
-    parse_into(r, j);
-    j.c = r.vec3("c", j.c);
-    return j;
-  }
-  // |z|^n - |c| > |z| once |z| >= 1 and |z|^(n-1) >= 1 + |c|.
-  double bound_radius() const {
+  // Outside radius R with R^(n-1) > 2 every orbit grows without bound, so the set lies inside it; for a
+  // Julia set, |z|^n - |c| > |z| once |z| >= 1 and |z|^(n-1) >= 1 + |c|. The margin covers the fattening
+  // that a finite iteration count gives the surface.
+  double bound_radius(const Vec3d* julia_c) const {
+    if (!julia_c) return std::pow(2.0, 1.0 / (power - 1)) + 0.25;
+    const Vec3d& c = *julia_c;
     const double cn = std::sqrt(c.x * c.x + c.y * c.y + c.z * c.z);
     return std::fmax(1.0, std::pow(1.0 + cn, 1.0 / (power - 1))) + 0.25;
   }
@@ -131,9 +130,9 @@ HWY_INLINE void complex_powi(F a, F b, int n, F* re, F* im) {
   *im = ri;
 }
 
-// z -> z^n + c. Returns the new z; r = |z| (> 0) and r^(n-1) come back for the derivative.
+// z -> z^n. Returns the new z; r = |z| (> 0) and r^(n-1) come back for the derivative.
 template <class F>
-HWY_INLINE Vec3<F> bulb_step(const Mandelbulb& b, const Vec3<F>& z, F r, const Vec3<F>& c, F* r_pow_n1) {
+HWY_INLINE Vec3<F> bulb_power(const Mandelbulb& b, const Vec3<F>& z, F r, F* r_pow_n1) {
   using T = Elem<F>;
   if (b.polynomial()) {
     const int n = static_cast<int>(b.power);
@@ -154,7 +153,7 @@ HWY_INLINE Vec3<F> bulb_step(const Mandelbulb& b, const Vec3<F>& z, F r, const V
     const F cphi = select(on_axis, F(T(1)), wr * inv);
     const F sphi = select(on_axis, F(T(0)), wi * inv);
     *r_pow_n1 = powi(r, n - 1);
-    return {ai * cphi + c.x, ai * sphi + c.y, ar + c.z};
+    return {ai * cphi, ai * sphi, ar};
   }
   const F n(static_cast<T>(b.power));
   const F theta = acos(clamp(z.z / r, F(T(-1)), F(T(1)))) * n;
@@ -165,7 +164,7 @@ HWY_INLINE Vec3<F> bulb_step(const Mandelbulb& b, const Vec3<F>& z, F r, const V
   sincos(phi, &sp, &cp);
   const F rn = rn1 * r;
   *r_pow_n1 = rn1;
-  return {rn * st * cp + c.x, rn * st * sp + c.y, rn * ct + c.z};
+  return {rn * st * cp, rn * st * sp, rn * ct};
 }
 
 // Power 8 in closed form, the common case, with no trig and two square roots. With A = z^2 and
@@ -180,9 +179,9 @@ HWY_INLINE Vec3<F> bulb_step(const Mandelbulb& b, const Vec3<F>& z, F r, const V
 // ones). On the axis (B not a normal number) the azimuthal term is taken as 0, which is its limit.
 // Bounds and semantics are those of bulb_de below; the flop count is in benchmark.h.
 template <class F>
-HWY_INLINE DeSample<F> bulb8_de(const Mandelbulb& b, const Vec3<F>& p, const Vec3<F>& c) {
+HWY_INLINE DeSample<F> bulb8_de(int max_iterations, double bailout, const Vec3<F>& p, const Vec3<F>& c) {
   using T = Elem<F>;
-  const F bail2(static_cast<T>(b.bailout * b.bailout));
+  const F bail2(static_cast<T>(bailout * bailout));
   const F tiny(T(1e-30)), min_normal(std::numeric_limits<T>::min());
   const F k6(T(6)), k8(T(8)), k28(T(28)), k68(T(68)), one(T(1));
   Vec3<F> z = p;
@@ -192,7 +191,7 @@ HWY_INLINE DeSample<F> bulb8_de(const Mandelbulb& b, const Vec3<F>& p, const Vec
   F trap = r2;
   F iterations(T(0));
   auto alive = r2 <= bail2;
-  for (int i = 0; i < b.iterations && any(alive); ++i) {
+  for (int i = 0; i < max_iterations && any(alive); ++i) {
     const F A = z2, B = x2 + y2;
     const F r = max(sqrt(r2), tiny);
     const F rho = sqrt(B);
@@ -226,10 +225,11 @@ HWY_INLINE DeSample<F> bulb8_de(const Mandelbulb& b, const Vec3<F>& p, const Vec
 }
 
 template <class F>
-HWY_INLINE DeSample<F> bulb_de(const Mandelbulb& b, const Vec3<F>& p, const Vec3<F>& c) {
+HWY_INLINE DeSample<F> bulb_de(const Mandelbulb& b, int max_iterations, double bailout, const Vec3<F>& p,
+                               const Vec3<F>& c) {
   using T = Elem<F>;
-  if (b.power == 8 && b.polynomial()) return bulb8_de(b, p, c);
-  const F bail2(static_cast<T>(b.bailout * b.bailout));
+  if (b.power == 8 && b.polynomial()) return bulb8_de(max_iterations, bailout, p, c);
+  const F bail2(static_cast<T>(bailout * bailout));
   const F n(static_cast<T>(b.power));
   const F tiny(T(1e-30));
   Vec3<F> z = p;
@@ -238,10 +238,11 @@ HWY_INLINE DeSample<F> bulb_de(const Mandelbulb& b, const Vec3<F>& p, const Vec3
   F trap = r2;
   F iterations(T(0));
   auto alive = r2 <= bail2;
-  for (int i = 0; i < b.iterations && any(alive); ++i) {
+  for (int i = 0; i < max_iterations && any(alive); ++i) {
     const F r = max(sqrt(r2), tiny);
     F r_pow_n1;
-    const Vec3<F> zn = bulb_step(b, z, r, c, &r_pow_n1);
+    const Vec3<F> zp = bulb_power(b, z, r, &r_pow_n1);
+    const Vec3<F> zn(zp.x + c.x, zp.y + c.y, zp.z + c.z);
     z = select(alive, zn, z);
     dr = select(alive, n * r_pow_n1 * dr + F(T(1)), dr);
     r2 = dot(z, z);
@@ -254,16 +255,19 @@ HWY_INLINE DeSample<F> bulb_de(const Mandelbulb& b, const Vec3<F>& p, const Vec3
 
 }  // namespace bulb_detail
 
+// One object of this formula alone: the dedicated loop above (power 8's closed form, the main job's).
 template <class F>
-HWY_INLINE DeSample<F> de_shape(const Mandelbulb& b, const Vec3<F>& p) {
-  return bulb_detail::bulb_de(b, p, p);
+HWY_INLINE DeSample<F> de_single(const Mandelbulb& b, int max_iterations, double bailout, const Vec3<F>& p,
+                                 const Vec3<F>& c) {
+  return bulb_detail::bulb_de(b, max_iterations, bailout, p, c);
 }
 
+// One iteration of a hybrid: z -> z^n, dr -> n r^(n-1) dr + 1.
 template <class F>
-HWY_INLINE DeSample<F> de_shape(const MandelbulbJulia& j, const Vec3<F>& p) {
-  using T = Elem<F>;
-  const Vec3<F> c(F(static_cast<T>(j.c.x)), F(static_cast<T>(j.c.y)), F(static_cast<T>(j.c.z)));
-  return bulb_detail::bulb_de(static_cast<const Mandelbulb&>(j), p, c);
+HWY_INLINE void iterate(const Mandelbulb& b, Orbit<F>& o) {
+  F r_pow_n1;
+  o.z = bulb_detail::bulb_power(b, o.z, o.r, &r_pow_n1);
+  o.dr = lane<F>(b.power) * r_pow_n1 * o.dr + lane<F>(1);
 }
 
 }  // namespace bulbfarm::HWY_NAMESPACE

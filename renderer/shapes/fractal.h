@@ -1,0 +1,278 @@
+// A fractal object: one formula, or a hybrid that runs several formulas in turn (Mandelbulber2's formula
+// slots), with an optional Julia constant. Every formula and hybrid goes through the orbit loop here,
+// which adds c, tests the bailout, keeps the orbit trap and applies the distance estimate chosen by
+// Mandelbulber2's rules, so that both draw the same surface:
+//   - one formula: its own estimate (formula.h, Derivative), analytic, or the delta DE where it carries
+//     no derivative;
+//   - a hybrid: the delta DE if any formula carries no derivative, else analytic; the estimate's function
+//     is the one most iterations carry (log or linear; ties go to linear), and IFS formulas count as linear.
+// The delta DE takes |z| and its gradient by forward differences: four orbits instead of one.
+// `check` prints which estimate an object uses and why (summary()).
+#ifndef BULBFARM_SHAPES_FRACTAL_H_
+#define BULBFARM_SHAPES_FRACTAL_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "renderer/core/vec3d.h"
+#include "renderer/shapes/formulas.h"
+
+namespace bulbfarm {
+
+class JsonReader;
+
+// One slot of a hybrid: a formula with its parameters, run for `iterations` consecutive iterations each
+// time the sequence comes round to it.
+struct FormulaSlot {
+  FormulaParams formula;
+  int iterations = 1;
+  int start = 0;       // the slot takes part from this iteration on
+  int stop = 1 << 30;  // and up to this iteration, inclusive
+};
+
+// The estimate's function (chosen by Fractal::finish from the formulas); `delta` says how dr is found.
+enum class FractalDe : uint8_t { kLog, kLinear, kIfs, kPseudoKleinian };
+
+struct Fractal {
+  std::vector<FormulaSlot> sequence;  // one slot unless hybrid
+  bool hybrid = false;
+  int repeat_from = 0;  // after the last slot, the sequence continues from this slot
+  int iterations = 12;  // the orbit's length at most
+  double bailout = 2;
+  bool julia = false;
+  Vec3d c{-0.2, 0.6, 0.2};      // the Julia constant
+  std::optional<double> bound;  // "bound_radius": overrides the formulas' own bound
+
+  // Derived by finish():
+  std::vector<uint8_t> order;  // the slot of every iteration, [0, iterations)
+  FractalDe de = FractalDe::kLog;
+  bool delta = false;      // dr from forward differences of |z| (no formula's derivative)
+  double de_cylinder = 1;  // kPseudoKleinian: the estimate's cylinder radius
+  std::string de_reason;
+  // A one-formula object with a dedicated loop (the polar bulb, the plain Mandelbox): the kernel calls it
+  // inline, and its pixels are those it has always had.
+  enum class Fast : uint8_t { kNone, kMandelbulb, kMandelbox };
+  Fast fast = Fast::kNone;
+  std::vector<uint8_t> adds_c;  // per slot: whether c is added after its iterations
+
+  // Builds the derived fields; the parser calls it, and so must code that edits a Fractal's fields.
+  void finish();
+
+  // The one formula of a one-formula object if it is an S (for proxies, find-zoom and tests).
+  template <class S>
+  const S* single() const {
+    return !hybrid && sequence.size() == 1 ? std::get_if<S>(&sequence[0].formula) : nullptr;
+  }
+  template <class S>
+  S* single() {
+    return !hybrid && sequence.size() == 1 ? std::get_if<S>(&sequence[0].formula) : nullptr;
+  }
+
+  double bound_radius() const;
+  std::optional<Vec3d> bound_box() const;
+  // How fast detail shrinks per iteration (|scale| or the power), for find-zoom's iteration ramp.
+  double growth() const;
+  std::string summary() const;  // for `check`
+};
+
+// A one-formula object, the polar Mandelbulb by default (what tests and benchmarks build by hand).
+Fractal make_fractal(FormulaParams formula, int iterations = -1, double bailout = -1);
+
+// The JSON "type" names a fractal: a formula's name, "hybrid", or "julia" (the polar bulb in Julia mode).
+bool is_fractal_type(const std::string& type);
+std::vector<std::string> fractal_types();
+// Parses the object at r (its "type" already read) into a Fractal; throws Error(kBadInput) naming the field.
+Fractal parse_fractal(const std::string& type, JsonReader& r);
+
+// The formula library for people and tools: name, title, doc, Mandelbulber2 counterpart, derivative, and
+// every parameter with its type, default, range and doc (`bulbfarm formulas --json`, the scene reference).
+nlohmann::ordered_json formula_catalog();
+const char* derivative_name(Derivative d);
+
+}  // namespace bulbfarm
+#endif
+
+#if defined(BULBFARM_SHAPES_FRACTAL_KERNEL_) == defined(HWY_TARGET_TOGGLE)
+#ifdef BULBFARM_SHAPES_FRACTAL_KERNEL_
+#undef BULBFARM_SHAPES_FRACTAL_KERNEL_
+#else
+#define BULBFARM_SHAPES_FRACTAL_KERNEL_
+#endif
+#include <limits>
+#include <utility>
+
+#include "renderer/kernel/lane_math.h"
+#include "renderer/kernel/types.h"
+#include "renderer/shapes/formula.h"
+#include "renderer/shapes/formulas.h"  // every formula's kernel section, for this target
+HWY_BEFORE_NAMESPACE();
+namespace bulbfarm::HWY_NAMESPACE {
+
+namespace fractal_detail {
+
+template <class F, class S>
+HWY_INLINE void step_formula(const S& formula, bool adds_c, Orbit<F>& o) {
+  iterate(formula, o);
+  if (adds_c) add_c(formula, o);
+}
+
+template <class F, size_t... I>
+HWY_INLINE void step_any(const FormulaParams& f, bool adds_c, Orbit<F>& o, std::index_sequence<I...>) {
+  (void)((f.index() == I ? (step_formula(*std::get_if<I>(&f), adds_c, o), true) : false) || ...);
+}
+
+template <class F>
+struct OrbitEnd {
+  Vec3<F> z;
+  F dr;
+  F r2;
+  F trap;
+  F iterations;
+};
+
+// The orbit of p, Mandelbulber2's loop: at least one iteration; after each, c is added where the slot's
+// formula adds it, an iterate that is no longer finite is undone and ends the orbit, and |z| > bailout
+// ends it. A lane stops after `limit` iterations (the delta DE's neighbours stop where the centre did).
+// One is a template on the formula (a one-formula object: no dispatch, parameters hoisted), the other
+// dispatches per iteration (a hybrid).
+template <class F, class Step>
+HWY_INLINE OrbitEnd<F> run_orbit(const Fractal& f, const Vec3<F>& p, F limit, Step step) {
+  using T = Elem<F>;
+  const F bail2 = lane<F>(f.bailout * f.bailout);
+  const F finite = lane<F>(std::numeric_limits<T>::max());
+  Orbit<F> o{p, lane<F>(1), lane<F>(0), f.julia ? lane<F>(f.c) : p, p};
+  F r2 = dot(p, p);
+  F trap = r2;
+  F iterations = lane<F>(0);
+  auto alive = lane<F>(0) < limit;
+  for (int i = 0; i < f.iterations && any(alive); ++i) {
+    const size_t slot = f.order[static_cast<size_t>(i)];
+    Orbit<F> n = o;
+    n.r = max(sqrt(r2), lane<F>(1e-30));
+    step(slot, n);  // the formula's iteration, and c added where it adds c
+    const F n2 = dot(n.z, n.z);
+    const auto ok = n2 <= finite;  // false for inf and NaN
+    o.z = select(alive & ok, n.z, o.z);
+    o.dr = select(alive, n.dr, o.dr);
+    r2 = select(alive & ok, n2, r2);
+    trap = select(alive & ok & (r2 < trap), r2, trap);
+    iterations = iterations + ones_where<F>(alive);
+    alive = alive & ok & (r2 <= bail2) & (iterations < limit);
+  }
+  return {o.z, o.dr, r2, trap, iterations};
+}
+
+template <class F, class S>
+HWY_INLINE OrbitEnd<F> orbit_of(const Fractal& f, const S& formula, const Vec3<F>& p, F limit) {
+  const bool adds_c = f.adds_c[0];
+  return run_orbit(f, p, limit, [&](size_t, Orbit<F>& o) { step_formula(formula, adds_c, o); });
+}
+
+template <class F>
+HWY_INLINE OrbitEnd<F> orbit_hybrid(const Fractal& f, const Vec3<F>& p, F limit) {
+  constexpr auto kIndices = std::make_index_sequence<std::variant_size_v<FormulaParams>>{};
+  return run_orbit(f, p, limit, [&](size_t slot, Orbit<F>& o) {
+    step_any(f.sequence[slot].formula, f.adds_c[slot] != 0, o, kIndices);
+  });
+}
+
+template <class F>
+HWY_INLINE F analytic_distance(const Fractal& f, const OrbitEnd<F>& e) {
+  using T = Elem<F>;
+  const F r2 = min(e.r2, lane<F>(std::numeric_limits<T>::max()));
+  const F r = sqrt(r2);
+  const auto positive = e.dr > lane<F>(0);
+  const F dr = select(positive, e.dr, lane<F>(1));
+  F d;
+  switch (f.de) {
+    case FractalDe::kLog:
+      d = log(max(r2, lane<F>(std::numeric_limits<T>::min()))) * (r / (lane<F>(4) * dr));
+      break;
+    case FractalDe::kIfs:
+      d = (r - lane<F>(2)) / dr;
+      break;
+    case FractalDe::kPseudoKleinian: {
+      const F rxy = sqrt(e.z.x * e.z.x + e.z.y * e.z.y);
+      d = max(rxy - lane<F>(f.de_cylinder), abs(rxy * e.z.z) / max(r, lane<F>(1e-30))) / dr;
+      break;
+    }
+    default:
+      d = r / dr;
+  }
+  return select(positive, d, r);
+}
+
+// Forward differences of |z| over the centre's iteration count; h is relative to |p| and to the precision
+// (a step far below float's resolution would measure rounding, not the gradient).
+template <class F, class Orbiter>
+HWY_INLINE F delta_distance(const Fractal& f, const Vec3<F>& p, const OrbitEnd<F>& centre, Orbiter orbiter) {
+  using T = Elem<F>;
+  const F h = max(length(p), lane<F>(1)) * lane<F>(sizeof(T) == 4 ? 1e-4 : 1e-8);
+  const F r = sqrt(min(centre.r2, lane<F>(std::numeric_limits<T>::max())));
+  const F rx = sqrt(orbiter(Vec3<F>(p.x + h, p.y, p.z), centre.iterations).r2);
+  const F ry = sqrt(orbiter(Vec3<F>(p.x, p.y + h, p.z), centre.iterations).r2);
+  const F rz = sqrt(orbiter(Vec3<F>(p.x, p.y, p.z + h), centre.iterations).r2);
+  const F gx = (rx - r) / h, gy = (ry - r) / h, gz = (rz - r) / h;
+  const F g = sqrt(gx * gx + gy * gy + gz * gz);
+  const auto positive = g > lane<F>(0);
+  const F gs = select(positive, g, lane<F>(1));
+  // Mandelbulber2's delta estimates: 0.5 r ln r / |grad r|, or 0.5 r / |grad r| for the linear ones.
+  const F d = f.de == FractalDe::kLog
+                  ? log(max(r * r, lane<F>(std::numeric_limits<T>::min()))) * (r / (lane<F>(4) * gs))
+                  : lane<F>(0.5) * r / gs;
+  return select(positive, d, r);
+}
+
+template <class F, class Orbiter>
+HWY_INLINE DeSample<F> finish_de(const Fractal& f, const Vec3<F>& p, Orbiter orbiter) {
+  using T = Elem<F>;
+  const OrbitEnd<F> e = orbiter(p, lane<F>(static_cast<T>(f.iterations)));
+  const F d = f.delta ? delta_distance(f, p, e, orbiter) : analytic_distance(f, e);
+  return {d, sqrt(e.trap), e.iterations, lane<F>(0)};
+}
+
+template <class F, size_t... I>
+HWY_INLINE DeSample<F> single_de(const Fractal& f, const Vec3<F>& p, std::index_sequence<I...>) {
+  DeSample<F> out;
+  const FormulaParams& formula = f.sequence[0].formula;
+  (void)((formula.index() == I ? (out = finish_de(f, p,
+                                                  [&](const Vec3<F>& q, F limit) {
+                                                    return orbit_of(f, *std::get_if<I>(&formula), q, limit);
+                                                  }),
+                                  true)
+                               : false) ||
+         ...);
+  return out;
+}
+
+}  // namespace fractal_detail
+
+// The distance estimate of any fractal object, out of line: one copy per lane type whatever the number of
+// call sites (the formulas' code is large; the dedicated bulb and box loops are inlined by the caller).
+template <class F>
+HWY_NOINLINE DeSample<F> fractal_de(const Fractal& f, const Vec3<F>& p) {
+  if (!f.hybrid)
+    return fractal_detail::single_de(f, p, std::make_index_sequence<std::variant_size_v<FormulaParams>>{});
+  return fractal_detail::finish_de(
+      f, p, [&](const Vec3<F>& q, F limit) { return fractal_detail::orbit_hybrid(f, q, limit); });
+}
+
+template <class F>
+HWY_INLINE DeSample<F> de_shape(const Fractal& f, const Vec3<F>& p) {
+  const Vec3<F> c = f.julia ? lane<F>(f.c) : p;
+  switch (f.fast) {
+    case Fractal::Fast::kMandelbulb:
+      return de_single(*std::get_if<Mandelbulb>(&f.sequence[0].formula), f.iterations, f.bailout, p, c);
+    case Fractal::Fast::kMandelbox:
+      return de_single(*std::get_if<Mandelbox>(&f.sequence[0].formula), f.iterations, f.bailout, p, c);
+    default:
+      return fractal_de(f, p);
+  }
+}
+
+}  // namespace bulbfarm::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+#endif
