@@ -106,6 +106,7 @@ struct Rotation3 {
 #define BULBFARM_SHAPES_FORMULA_KERNEL_
 #endif
 #include <limits>
+#include <type_traits>
 
 #include "renderer/kernel/lane_math.h"
 #include "renderer/kernel/types.h"
@@ -130,8 +131,8 @@ HWY_INLINE void add_c(const S&, Orbit<F>& o) {
 }
 
 // A formula's scalar parameter as the lane type.
-template <class F>
-HWY_INLINE F lane(double v) {
+template <class F, class V, std::enable_if_t<std::is_arithmetic_v<V>, int> = 0>
+HWY_INLINE F lane(V v) {
   return F(static_cast<Elem<F>>(v));
 }
 template <class F>

@@ -19,6 +19,8 @@ template <class... T>
 struct Overload : T... {
   using T::operator()...;
 };
+template <class... T>
+Overload(T...) -> Overload<T...>;  // (Clang 14 deduces no aggregate's arguments by itself)
 
 std::string number_text(double v) {
   std::ostringstream s;
