@@ -81,6 +81,7 @@ struct Mandelbulb {
 
 #include "renderer/kernel/lane_math.h"
 #include "renderer/kernel/types.h"
+#include "renderer/shapes/formula.h"
 HWY_BEFORE_NAMESPACE();
 namespace bulbfarm::HWY_NAMESPACE {
 
@@ -101,35 +102,6 @@ HWY_INLINE F bulb_distance(F r2, F dr) {
   return log(max(r2, F(std::numeric_limits<T>::min()))) * (r / (F(T(4)) * dr));
 }
 
-// (a + ib)^n by repeated squaring; n >= 1 is uniform across lanes. The result starts at the lowest set bit's
-// power instead of multiplying 1 + 0i by it: the same values, six flops fewer.
-template <class F>
-HWY_INLINE void complex_powi(F a, F b, int n, F* re, F* im) {
-  bool started = false;
-  F rr = a, ri = b;
-  while (n > 0) {
-    if (n & 1) {
-      if (started) {
-        const F t = rr * a - ri * b;
-        ri = rr * b + ri * a;
-        rr = t;
-      } else {
-        rr = a;
-        ri = b;
-        started = true;
-      }
-    }
-    n >>= 1;
-    if (n) {
-      const F t = a * a - b * b;
-      b = (a + a) * b;
-      a = t;
-    }
-  }
-  *re = rr;
-  *im = ri;
-}
-
 // z -> z^n. Returns the new z; r = |z| (> 0) and r^(n-1) come back for the derivative.
 template <class F>
 HWY_INLINE Vec3<F> bulb_power(const Mandelbulb& b, const Vec3<F>& z, F r, F* r_pow_n1) {
@@ -145,8 +117,8 @@ HWY_INLINE Vec3<F> bulb_power(const Mandelbulb& b, const Vec3<F>& z, F r, F* r_p
     split_exponent(max(rho2, F(std::numeric_limits<T>::min())), &e);
     const F s = pow2i(-floor((e + F(T(1))) * F(T(0.5))));
     F ar, ai, wr, wi;
-    complex_powi(z.z, rho, n, &ar, &ai);
-    complex_powi(z.x * s, z.y * s, n, &wr, &wi);
+    complex_power(z.z, rho, n, &ar, &ai);
+    complex_power(z.x * s, z.y * s, n, &wr, &wi);
     const F wmag = sqrt(wr * wr + wi * wi);
     const auto on_axis = wmag == F(T(0));
     const F inv = F(T(1)) / select(on_axis, F(T(1)), wmag);
