@@ -16,7 +16,18 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_compile_options(-march=x86-64-v2)
 endif()
 # Highway 1.0.3: SSSE3 is superseded by SSE4 on every machine we target; skipping it saves compile time.
-add_compile_definitions(HWY_DISABLED_TARGETS=HWY_SSSE3)
+# The sanitizer build (scripts/test.sh --sanitize) compiles the baseline only: SSE4 vectors and the scalar
+# reference run the same kernel templates as AVX2 and AVX-512, which the release build compiles and
+# checks bit for bit; the kernels' instantiations for every target are most of a build's time.
+set(BULBFARM_SIMD "all" CACHE STRING "SIMD targets of the kernels: all (SSE4, AVX2, AVX-512) or baseline (SSE4)")
+set_property(CACHE BULBFARM_SIMD PROPERTY STRINGS all baseline)
+if(BULBFARM_SIMD STREQUAL "baseline")
+  add_compile_definitions("HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_AVX2|HWY_AVX3)")
+elseif(BULBFARM_SIMD STREQUAL "all")
+  add_compile_definitions(HWY_DISABLED_TARGETS=HWY_SSSE3)
+else()
+  message(FATAL_ERROR "BULBFARM_SIMD must be all or baseline, not '${BULBFARM_SIMD}'")
+endif()
 
 option(BULBFARM_TESTS "Build the tests" ON)
 option(BULBFARM_BENCH "Build the benchmark" ON)

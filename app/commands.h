@@ -10,6 +10,7 @@ void add_render_commands(CLI::App& app);   // render, check, formulas (commands_
 void add_farm_commands(CLI::App& app);     // run, resume, status, verify, hashes, worker (commands_farm.cpp)
 void add_bench_commands(CLI::App& app);    // bench (commands_bench.cpp)
 void add_zoom_commands(CLI::App& app);     // find-zoom, look (commands_zoom.cpp)
+void add_import_commands(CLI::App& app);   // import-fract (commands_import.cpp)
 void add_compare_commands(CLI::App& app);  // compare, report: run by bulbfarm-compare, bulbfarm-report
 
 }  // namespace bulbfarm::cli

@@ -113,8 +113,16 @@ void add_render_commands(CLI::App& app) {
   auto formulas_json = std::make_shared<bool>(false);
   CLI::App* formulas =
       app.add_subcommand("formulas", "List the fractal formulas with their parameters and defaults");
+  auto formulas_schema = std::make_shared<bool>(false);
   formulas->add_flag("--json", *formulas_json, "Print the catalogue as JSON");
-  formulas->callback([formulas_json] { run_formulas(*formulas_json); });
+  formulas->add_flag("--schema", *formulas_schema,
+                     "Print the JSON Schema of fractal objects (timelines/schema's generated $defs)");
+  formulas->callback([formulas_json, formulas_schema] {
+    if (*formulas_schema)
+      std::printf("%s\n", pretty_json(fractal_schema()).c_str());
+    else
+      run_formulas(*formulas_json);
+  });
 
   auto check_file = std::make_shared<std::string>();
   CLI::App* check = app.add_subcommand("check", "Validate a scene or timeline and print a summary");

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   bulbfarm::cli::add_farm_commands(app);
   bulbfarm::cli::add_bench_commands(app);
   bulbfarm::cli::add_zoom_commands(app);
+  bulbfarm::cli::add_import_commands(app);
   bulbfarm::cli::add_compare_commands(app);
 
   return bulbfarm::cli::run_cli(app, argc, argv, "run 'bulbfarm --help' or 'bulbfarm COMMAND --help'");

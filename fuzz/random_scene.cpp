@@ -145,8 +145,12 @@ class Generator {
       } else if (type == "boolean") {
         o[key] = c_.percent(50);
       } else {
-        const double lo = std::max(p["min"].get<double>(), -10.0),
-                     hi = std::min(p["max"].get<double>(), 10.0);
+        // Mostly near the default (a formula's bound is its own heuristic, measured over the ranges people
+        // use), sometimes anywhere in its legal range.
+        const double d = type == "vec3" ? p["default"][0].get<double>() : p["default"].get<double>();
+        const bool wide = c_.percent(10);
+        const double lo = std::max(p["min"].get<double>(), wide ? -10.0 : d - 0.25 * std::fabs(d) - 0.1);
+        const double hi = std::min(p["max"].get<double>(), wide ? 10.0 : d + 0.25 * std::fabs(d) + 0.1);
         if (type == "vec3")
           o[key] = Json::array({c_.uniform(lo, hi), c_.uniform(lo, hi), c_.uniform(lo, hi)});
         else if (type == "integer")
@@ -420,7 +424,8 @@ class Generator {
                           {"keys", Json::array({key(first, vec(-1, 1)), key(last, vec(-1, 1))})}});
         root["objects"][o]["c"] = Json::array({0, 0, 0});
       } else if (type == "mandelbox") {
-        const double sign = object["scale"].get<double>() < 0 ? -1 : 1;
+        const double sign = object.value("scale", 2.0) < 0 ? -1 : 1;
+        if (!object.contains("scale")) root["objects"][o]["scale"] = 2.0;  // a track's path must exist
         tracks.push_back({{"path", at + "scale"},
                           {"interp", interp()},
                           {"keys", Json::array({key(first, sign * c_.uniform(1.1, 4)),

@@ -30,4 +30,5 @@ target_compile_definitions(bulbfarm_renderer PUBLIC
   BULBFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The kernels must never compute a float expression in double behind our back (scalar vs SIMD identity).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/render/kernel_dispatch.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/render/fractal_dispatch.cpp
   PROPERTIES COMPILE_OPTIONS "-Werror=double-promotion")

@@ -16,6 +16,8 @@ packages=(
   clang
   chromium chromium-driver  # the job report's browser tests: headless Chromium driven over WebDriver
   slurm-wlm munge iproute2  # iproute2: ss, for scripts/slurm-cluster.sh's free ports
+  mandelbulber2  # the peer: test_mandelbulber2_match and the benchmarks render the same .fract with it
+  fonts-dejavu-core  # scripts/gallery.sh's tile titles (OpenImageIO finds no font of its own)
 )
 
 missing=()

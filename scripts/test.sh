@@ -18,8 +18,9 @@ shift
 # The second compiler and the sanitizers in one build: the pinned golden hashes are checked from Clang's
 # pixels too, and every test runs under ASan + UBSan.
 build="$here/build-sanitize"
+# The SSE4 baseline only (see CMakeLists.txt: BULBFARM_SIMD): the release build checks the other targets.
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DBULBFARM_SANITIZE=address,undefined -DBULBFARM_BENCH=OFF
+  -DBULBFARM_SANITIZE=address,undefined -DBULBFARM_BENCH=OFF -DBULBFARM_SIMD=baseline
 cmake --build "$build" -j "$jobs"
 
 # Reports go to files, one per process, because a worker's report would otherwise reach only its log and

@@ -31,3 +31,9 @@ add_test(NAME test_report_browser
                  $<TARGET_FILE:bulbfarm> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(test_report_browser PROPERTIES TIMEOUT 300 LABELS test_report_browser)
 target_link_libraries(test_output_options PRIVATE PkgConfig::OIIO)
+# The formula library against Mandelbulber2 itself (the Debian package, headless): each shared formula and
+# two hybrids, imported from one .fract and drawn by both; silhouettes' intersection over union >= 0.97.
+add_test(NAME test_mandelbulber2_match
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/mandelbulber2-match.py --check
+                 --bulbfarm $<TARGET_FILE:bulbfarm>)
+set_tests_properties(test_mandelbulber2_match PROPERTIES TIMEOUT 600 LABELS test_mandelbulber2_match)

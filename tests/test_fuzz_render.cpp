@@ -14,6 +14,7 @@
 #include "fuzz/random_scene.h"
 #include "fuzz/render_input.h"
 #include "renderer/scene/json_doc.h"
+#include "renderer/shapes/fractal.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {
@@ -100,6 +101,10 @@ TEST(RenderFuzz, TheGeneratorReachesEveryPartOfTheGrammar) {
     if (output["width"].get<int>() * output["height"].get<int>() * output.value("samples", 1) >= 1024)
       seen["1024+ samples per frame"] += 1;
   }
+  for (const Json& f : formula_catalog())
+    EXPECT_GT(seen["type " + f["name"].get<std::string>()], 0)
+        << "formula " << f["name"] << " never generated";
+  EXPECT_GT(seen["type hybrid"], 0);
   for (const char* part : {"type sphere",
                            "type box",
                            "type mandelbulb",

@@ -3,6 +3,8 @@
 // scenes of many objects.
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -200,17 +202,10 @@ Scene random_scene(uint64_t seed, const std::string& dir) {
 bool cheap_fractal(const Object& o) {
   if (const auto* csg = std::get_if<Csg>(&o.node))
     return std::all_of(csg->children.begin(), csg->children.end(), cheap_fractal);
-  return std::visit(
-      [](const auto& shape) {
-        using S = std::decay_t<decltype(shape)>;
-        if constexpr (std::is_same_v<S, Mandelbox>)
-          return shape.iterations <= 24;
-        else if constexpr (std::is_base_of_v<Mandelbulb, S>)
-          return shape.iterations <= 24 && shape.polynomial();
-        else
-          return true;
-      },
-      std::get<ShapeParams>(o.node));
+  const auto* f = std::get_if<Fractal>(&std::get<ShapeParams>(o.node));
+  if (!f) return true;
+  const auto* bulb = f->single<Mandelbulb>();
+  return f->iterations <= 24 && (!bulb || bulb->polynomial());
 }
 bool cheap_fractals(const Scene& s) { return std::all_of(s.objects.begin(), s.objects.end(), cheap_fractal); }
 
@@ -233,7 +228,14 @@ TEST(Proxies, NoSurfaceOutsideTheProxiesOfRandomScenes) {
     s.render.relaxation = 1;
     s.render.proxies = Proxies::kBounds;
     if (build_kernel_scene(s).roots.size() < 2) continue;
-    SCOPED_TRACE("seed " + std::to_string(seed));
+    std::string types;
+    std::function<void(const Object&)> list = [&](const Object& o) {
+      types += o.type + " ";
+      if (const auto* csg = std::get_if<Csg>(&o.node))
+        for (const Object& c : csg->children) list(c);
+    };
+    for (const Object& o : s.objects) list(o);
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + types);
     ++tested;
     EXPECT_EQ(surface_outside_proxies(s, 16, 9, 1000), 0);
     // And with cells where the fractals are cheap: a shell decides up to 300,000 cells with the scalar DE,

@@ -481,8 +481,8 @@ TEST(SceneJson, RenderBackgroundFogErrors) {
   expect_bad_text(head + R"("render": {"max_steps": 0}})",
                   {1, 59, "/render/max_steps", "between 1 and 100000"});
   expect_bad_text(head + R"("render": {"relaxation": 2}})", {1, 60, "/render/relaxation", "below 2"});
-  expect_bad_text(head + R"("render": {"relaxation": 0.5}})",
-                  {1, 60, "/render/relaxation", "between 1 and 2"});
+  expect_bad_text(head + R"("render": {"relaxation": 0.01}})",
+                  {1, 60, "/render/relaxation", "between 0.05 and 2"});
   expect_bad_text(head + R"("render": {"refine_steps": 65}})",
                   {1, 62, "/render/refine_steps", "between 0 and 64"});
   expect_bad_text(head + R"("render": {"ao_samples": -1}})",

@@ -14,6 +14,7 @@
 
 #include "renderer/core/error.h"
 #include "renderer/scene/timeline.h"
+#include "renderer/shapes/fractal.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {
@@ -80,6 +81,16 @@ TEST(TimelineSchema, ExamplesAreValidAndLoad) {
     EXPECT_EQ(verdicts.at(f).first, "OK") << verdicts.at(f).second;
     EXPECT_EQ(parser_error(f), "");
   }
+}
+
+// The schema's fractal objects are generated from the formula library (fractal_schema()): a formula added
+// or changed without running scripts/update-schema.py fails here.
+TEST(TimelineSchema, FractalDefsAreTheRegistrys) {
+  const JsonDoc doc = JsonDoc::parse_file(kSource + "/timelines/schema/timeline.schema.json");
+  const nlohmann::json generated = nlohmann::json::parse(fractal_schema().dump());
+  const nlohmann::json defs = nlohmann::json::parse(doc.root()["$defs"].dump());
+  for (const char* name : {"fractal_types", "fractal"})
+    EXPECT_EQ(defs[name], generated[name]) << "$defs/" << name << " is stale: run scripts/update-schema.py";
 }
 
 TEST(TimelineSchema, BadFilesAreRejectedByBoth) {

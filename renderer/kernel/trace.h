@@ -369,6 +369,7 @@ struct Tracer {
     F steps;
     F iterations;
     DeSample<F> last;
+    F t_before;  // where the step that reached t started: outside the epsilon surface
   };
 
   // One packet's sphere trace in progress (see march). Stepping several of them in turn keeps independent
@@ -391,7 +392,7 @@ struct Tracer {
           d(d_),
           t_exit(t_exit_),
           fixed_eps(fixed),
-          r{t_enter, k(0) > k(0), k(0), k(0), {}},  // hit starts all-false
+          r{t_enter, k(0) > k(0), k(0), k(0), {}, t_enter},  // hit starts all-false
           done(!active | (t_enter >= t_exit_)),
           omega(k(relaxation)),
           prev_radius(k(0)),
@@ -490,7 +491,8 @@ struct Tracer {
     r.hit = r.hit | now_hit;
     r.last = select(now_hit, acc, r.last);
     m.done = m.done | now_hit;
-    r.t = select(m.done, r.t, min(r.t + acc.d, next));
+    r.t_before = select(m.done, r.t_before, r.t);
+    r.t = select(m.done, r.t, min(r.t + (scene.settings.relaxation < 1 ? acc.d * m.omega : acc.d), next));
     m.done = m.done | (r.t > m.t_exit);
   }
 
@@ -513,6 +515,7 @@ struct Tracer {
       r.hit = r.hit | now_hit;
       r.last = select(now_hit, s, r.last);
       m.done = m.done | now_hit;
+      r.t_before = select(m.done | fail, r.t_before, r.t);
       r.t = select(m.done, r.t, r.t + m.step);
       m.done = m.done | (!fail & (r.t > m.t_exit));
     } else {
@@ -520,7 +523,9 @@ struct Tracer {
       r.hit = r.hit | now_hit;
       r.last = select(now_hit, s, r.last);
       m.done = m.done | now_hit;
-      r.t = select(m.done, r.t, r.t + s.d);
+      r.t_before = select(m.done, r.t_before, r.t);
+      // Under-relaxation (Mandelbulber2's DE factor below 1) for estimates that overestimate.
+      r.t = select(m.done, r.t, r.t + (scene.settings.relaxation < 1 ? s.d * m.omega : s.d));
       m.done = m.done | (r.t > m.t_exit);
     }
   }
@@ -648,6 +653,22 @@ struct Tracer {
     const Vec3<F>& o = primary.o;
     const Vec3<F>& d = primary.d;
     const M hit = m.hit;
+
+    // A step that a DE's overestimate carried deep inside (below -epsilon: a fold's or a non-conformal
+    // map's estimate, where a lower bound would have stopped at the surface) is bisected back to the
+    // epsilon surface between where it started, outside, and where it landed (Mandelbulber2's binary
+    // search, which is what draws its surfaces): shading a point deep inside gives black pixels.
+    M deep = hit & (m.last.d < -epsilon(m.t)) & (m.t_before < m.t);
+    F outside = m.t_before;
+    for (int i = 0; i < 40 && any(deep); ++i) {
+      const F mid = (outside + m.t) * k(0.5);
+      const DeSample<F> s = de(along(o, d, mid), deep);
+      const M in = s.d < epsilon(mid);
+      m.t = select(deep & in, mid, m.t);
+      m.last = select(deep & in, s, m.last);
+      outside = select(deep & !in, mid, outside);
+      deep = deep & (m.t - outside > epsilon(outside));
+    }
 
     // Refinement: a few steps onto the epsilon surface, so hits do not band at step boundaries. Never
     // behind the camera: from a camera inside a surface (DE < 0 at t = 0) the steps would walk backwards.

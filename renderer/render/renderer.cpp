@@ -343,7 +343,12 @@ KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>*
   ks.max_steps = rs.max_steps;
   ks.max_distance = resolve_world(rs.max_distance, view);
   ks.refine_steps = rs.refine_steps;
+  // A scene at the classic step takes the shortest step any of its formulas asks for (FormulaInfo).
   ks.relaxation = rs.relaxation;
+  if (rs.relaxation == 1)
+    for (const KernelNode& node : ks_out.program)
+      if (const auto* f = node.kind == KernelNode::kShape ? std::get_if<Fractal>(&node.shape) : nullptr)
+        ks.relaxation = std::min(ks.relaxation, f->step_factor());
   ks.normal_offset = rs.normal_offset;
   ks.ao_samples = rs.ao_samples;
   const ResolvedLength ao = resolve(rs.ao_radius, view, pixel_angle);

@@ -155,7 +155,7 @@ struct RenderSettings {
   int max_steps = 300;
   Length max_distance = Length::world(100);  // world or relative
   int refine_steps = 4;                      // steps toward the epsilon surface after a hit, against banding
-  double relaxation = 1.0;                   // over-relaxation factor for sphere tracing (1 = classic)
+  double relaxation = 1.0;  // step factor: 1 classic, (1, 2) over-relaxation, below 1 shorter steps
   double normal_offset = 0.5;                // central-difference offset, in units of epsilon at the hit
   int ao_samples = 5;                        // 0 disables ambient occlusion
   Length ao_radius = Length::hit(0.02);      // AO reach; a bare number in the file is a fraction of the hit

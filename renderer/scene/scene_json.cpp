@@ -417,7 +417,9 @@ RenderSettings parse_render(JsonReader& top) {
   s.max_distance =
       parse_length(*r, "max_distance", s.max_distance, Length::Unit::kWorld, LengthKind::kPerFrame);
   s.refine_steps = r->integer("refine_steps", s.refine_steps, 0, 64);
-  s.relaxation = r->number("relaxation", s.relaxation, 1, 2);
+  // Below 1 shortens every step (for estimates that overestimate, Mandelbulber2's DE factor); above 1
+  // over-relaxes with fallback.
+  s.relaxation = r->number("relaxation", s.relaxation, 0.05, 2);
   if (s.relaxation >= 2)
     throw r->error("relaxation", "relaxation must be below 2, got " + num(s.relaxation),
                    "over-relaxation of 2 or more skips surfaces; 1.2 to 1.6 is typical");

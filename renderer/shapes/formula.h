@@ -63,6 +63,9 @@ struct FormulaInfo {
   bool adds_c;     // escape-time: c (the point, or the Julia constant) is added after each iteration
   int iterations;  // default iteration count of a one-formula object
   double bailout;  // default bailout radius of a one-formula object
+  // The march's step as a fraction of the estimate, where the estimate overestimates too much for full
+  // steps to find the surface Mandelbulber2 draws (measured against it: scripts/mandelbulber2-match.py).
+  double step_factor = 1;
 };
 
 // A rotation a formula applies per iteration, built once when the formula is prepared (never in the

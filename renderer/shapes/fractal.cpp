@@ -267,10 +267,14 @@ void Fractal::finish() {
     }
   };
   delta = false;
+  stop_at_cycles = false;
   for (const FormulaSlot& slot : sequence) {
     const Derivative d = info_of(slot.formula).derivative;
     if (d == Derivative::kNone) delta = true;
-    if (const auto* pk = std::get_if<PseudoKleinian>(&slot.formula)) de_cylinder = pk->de_cylinder;
+    if (const auto* pk = std::get_if<PseudoKleinian>(&slot.formula)) {
+      de_cylinder = pk->de_cylinder;
+      stop_at_cycles = true;
+    }
   }
   if (!hybrid) {
     const FormulaInfo& i = info_of(sequence[0].formula);
@@ -302,12 +306,20 @@ void Fractal::finish() {
   }
 }
 
+double Fractal::step_factor() const {
+  double f = 1;
+  for (const FormulaSlot& slot : sequence) f = std::min(f, info_of(slot.formula).step_factor);
+  return f;
+}
+
 double Fractal::bound_radius() const {
   if (bound) return *bound;
   const Vec3d* jc = julia ? &c : nullptr;
   double r = 0;
   for (const FormulaSlot& slot : sequence) r = std::max(r, formula_bound(slot.formula, jc));
-  return r;
+  // A hybrid's set is no formula's: measured on fuzzed hybrids, twice the largest of its formulas' bounds
+  // holds it (bound_radius overrides).
+  return hybrid ? 2 * r : r;
 }
 
 std::optional<Vec3d> Fractal::bound_box() const {
@@ -434,5 +446,88 @@ Fractal parse_fractal(const std::string& type, JsonReader& r) {
 }
 
 nlohmann::ordered_json formula_catalog() { return catalog(kFormulaIndices); }
+
+namespace {
+
+Json number_schema(const Json& p, const char* type) {
+  Json s = {{"type", type}};
+  if (p.contains("min") && p["min"].get<double>() > -1e300) s["minimum"] = p["min"];
+  if (p.contains("max") && p["max"].get<double>() < 1e300) s["maximum"] = p["max"];
+  return s;
+}
+
+// One parameter of the catalogue as a JSON Schema.
+Json param_schema(const Json& p) {
+  const std::string type = p["type"];
+  Json s;
+  if (type == "choice")
+    s = {{"enum", p["choices"]}};
+  else if (type == "boolean")
+    s = {{"type", "boolean"}};
+  else if (type == "vec3")
+    s = {{"type", "array"}, {"items", number_schema(p, "number")}, {"minItems", 3}, {"maxItems", 3}};
+  else
+    s = number_schema(p, type == "integer" ? "integer" : "number");
+  s["description"] = p["doc"];
+  return s;
+}
+
+Json formula_properties(const Json& formula) {
+  Json props = Json::object();
+  for (const Json& p : formula["parameters"]) props[p["name"].get<std::string>()] = param_schema(p);
+  return props;
+}
+
+}  // namespace
+
+nlohmann::ordered_json fractal_schema() {
+  const Json catalog = formula_catalog();
+  Json types = Json::array();
+  Json names = Json::array();
+  for (const Json& f : catalog) names.push_back(f["name"]);
+  for (const std::string& t : fractal_types()) types.push_back(t);
+
+  const Json vec3 = {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3}};
+  const Json common = {{"iterations", {{"type", "integer"}, {"minimum", 1}, {"maximum", 1000}}},
+                       {"bailout", {{"type", "number"}, {"exclusiveMinimum", 1}}},
+                       {"bound_radius", {{"type", "number"}, {"exclusiveMinimum", 0}}},
+                       {"julia", {{"type", "boolean"}}},
+                       {"c", vec3}};
+  Json all_of = Json::array();
+  all_of.push_back({{"properties", common}});
+  // A one-formula object: its formula's parameters (and "julia" takes the polar bulb's).
+  for (const Json& f : catalog) {
+    Json when = {{"properties",
+                  {{"type", f["name"] == "mandelbulb" ? Json{{"enum", {"mandelbulb", "julia"}}}
+                                                      : Json{{"const", f["name"]}}}}}};
+    all_of.push_back({{"if", when}, {"then", {{"properties", formula_properties(f)}}}});
+  }
+  // A hybrid: its sequence of slots, each a formula with its parameters.
+  Json slot_all_of = Json::array();
+  for (const Json& f : catalog)
+    slot_all_of.push_back({{"if", {{"properties", {{"formula", {{"const", f["name"]}}}}}}},
+                           {"then", {{"properties", formula_properties(f)}}}});
+  const Json slot = {{"type", "object"},
+                     {"required", {"formula"}},
+                     {"properties",
+                      {{"formula", {{"enum", names}}},
+                       {"iterations", {{"type", "integer"}, {"minimum", 1}, {"maximum", 65536}}},
+                       {"start", {{"type", "integer"}, {"minimum", 0}}},
+                       {"stop", {{"type", "integer"}, {"minimum", 0}}}}},
+                     {"allOf", slot_all_of},
+                     {"unevaluatedProperties", false}};
+  all_of.push_back({{"if", {{"properties", {{"type", {{"const", "hybrid"}}}}}}},
+                    {"then",
+                     {{"required", {"sequence"}},
+                      {"properties",
+                       {{"sequence", {{"type", "array"}, {"minItems", 1}, {"maxItems", 64}, {"items", slot}}},
+                        {"repeat_from", {{"type", "integer"}, {"minimum", 0}}}}}}}});
+  Json out;
+  out["fractal_types"] = {{"enum", types}};
+  out["fractal"] = {
+      {"description", "generated from the formula library by scripts/update-schema.py; do not edit"},
+      {"allOf", all_of}};
+  return out;
+}
 
 }  // namespace bulbfarm

@@ -42,7 +42,8 @@ HWY_INLINE void iterate(const Benesi&, Orbit<F>& o) {
   const F rq = sqrt(q);
   const F x2 = z.x * z.x;
   // The sign test reads the point itself, not the Julia constant.
-  const F nx = select((o.point.x < lane<F>(0)) | (z.x < rq), x2 - q, q - x2);
+  const auto left = o.point.x < lane<F>(0), inside_cone = z.x < rq;  // named: see lane_math.h's sincos
+  const F nx = select(left | inside_cone, x2 - q, q - x2);
   const F s = (lane<F>(-1) / rq) * lane<F>(2) * abs(z.x);
   o.z = Vec3<F>(nx, s * (z.y * z.y - z.z * z.z), s * lane<F>(2) * z.y * z.z);
 }

@@ -16,7 +16,8 @@ struct Makin3d2 {
                                      Derivative::kLog,
                                      true,
                                      16,
-                                     10};
+                                     10,
+                                     0.7};  // its estimate overestimates up to 1.9x (test_formulas)
   double de_scale = 1;
   double de_offset = 1;
 

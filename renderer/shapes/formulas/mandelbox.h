@@ -97,6 +97,7 @@ struct Mandelbox {
 #define BULBFARM_SHAPES_MANDELBOX_KERNEL_
 #endif
 #include "renderer/kernel/types.h"
+#include "renderer/shapes/formula.h"
 HWY_BEFORE_NAMESPACE();
 namespace bulbfarm::HWY_NAMESPACE {
 

@@ -105,8 +105,8 @@ HWY_INLINE void iterate(const MandelbulbMulti& f, Orbit<F>& o) {
   if (f.azimuth == 0) {
     const F pi = lane<F>(kPi), half = lane<F>(kPi / 2);
     ph0 = select(ph0 > half, ph0 - pi, select(ph0 < -half, ph0 + pi, ph0));
-    ph0 = select((b == lane<F>(0)) & (c == lane<F>(0)), lane<F>(std::numeric_limits<Elem<F>>::quiet_NaN()),
-                 ph0);
+    const auto b_zero = b == lane<F>(0), c_zero = c == lane<F>(0);  // named: see lane_math.h's sincos
+    ph0 = select(b_zero & c_zero, lane<F>(std::numeric_limits<Elem<F>>::quiet_NaN()), ph0);
   }
   ph0 = ph0 + lane<F>(f.alpha * kDegree);
   const F p = lane<F>(f.power);

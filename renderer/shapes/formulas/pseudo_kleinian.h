@@ -39,7 +39,8 @@ struct PseudoKleinian {
         Param<S>{"offset", &S::offset, -10, 10, "added after each iteration", "transf_addition_constant"},
     };
   }
-  double bound_radius(const Vec3d*) const { return 4; }
+  // An unbounded limit set, seen from inside: the bound is Mandelbulber2's default view distance.
+  double bound_radius(const Vec3d*) const { return 50; }
 };
 
 }  // namespace bulbfarm
