@@ -30,13 +30,15 @@ import json, sys
 work, size = sys.argv[1], sys.argv[2]
 w, h = (int(v) for v in size.split("x"))
 catalog = json.load(open(f"{work}/catalog.json"))
-tiles = [(f["name"], f["title"], {"type": f["name"]}, f["bound_radius"]) for f in catalog]
+# The pseudo-Kleinian is an unbounded set, seen from inside.
+radius = {"pseudo_kleinian": 1.2}
+tiles = [(f["name"], f["title"], {"type": f["name"]}, radius.get(f["name"], f["bound_radius"])) for f in catalog]
 tiles.append(("hybrid_box_bulb", "Hybrid: Mandelbox x2, Mandelbulb (latitude)",
               {"type": "hybrid", "iterations": 14, "sequence": [{"formula": "mandelbox", "iterations": 2},
-               {"formula": "mandelbulb_latitude", "power": 8}]}, 4.0))
+               {"formula": "mandelbulb_latitude", "power": 8}]}, 12.0))
 tiles.append(("hybrid_surf_menger", "Hybrid: Amazing Surf, Menger sponge",
               {"type": "hybrid", "iterations": 12, "sequence": [{"formula": "amazing_surf"},
-               {"formula": "menger_sponge"}]}, 3.0))
+               {"formula": "menger_sponge"}]}, 5.0))
 with open(f"{work}/tiles.txt", "w") as index:
     for name, title, obj, r in tiles:
         scene = {"output": {"width": w, "height": h},
