@@ -15,12 +15,21 @@ const FormulaInfo& info_of(const FormulaParams& f);
 
 constexpr auto kFormulaIndices = std::make_index_sequence<std::variant_size_v<FormulaParams>>{};
 
-template <class... T>
-struct Overload : T... {
-  using T::operator()...;
-};
-template <class... T>
-Overload(T...) -> Overload<T...>;  // (Clang 14 deduces no aggregate's arguments by itself)
+// Whether any parameter of S is a V member. Only those member types are visited: the other branches are
+// never taken, and GCC's bounds analysis warns about them (a Vec3d read out of a struct of two doubles).
+template <class S, class V>
+constexpr bool has_param_of() {
+  for (const auto& p : S::params())
+    if (std::holds_alternative<V S::*>(p.member)) return true;
+  return false;
+}
+
+// Calls f(member) if p is a V member of S.
+template <class V, class S, class Fn>
+void with_member(const Param<S>& p, Fn&& f) {
+  if constexpr (has_param_of<S, V>())
+    if (const auto* m = std::get_if<V S::*>(&p.member)) f(*m);
+}
 
 std::string number_text(double v) {
   std::ostringstream s;
@@ -39,28 +48,27 @@ template <class S>
 S parse_formula(JsonReader& r) {
   S s;
   for (const Param<S>& p : S::params()) {
-    if (const auto* m = std::get_if<double S::*>(&p.member)) {
-      s.*(*m) = r.number(p.name, s.*(*m), p.min, p.max);
-    } else if (const auto* m = std::get_if<int S::*>(&p.member)) {
+    with_member<double>(p, [&](double S::*m) { s.*m = r.number(p.name, s.*m, p.min, p.max); });
+    with_member<int>(p, [&](int S::*m) {
       if (p.choices[0]) {
         std::vector<std::string> names;
         for (const char* c : p.choices)
           if (c) names.emplace_back(c);
-        const std::string got = r.choice(p.name, names[static_cast<size_t>(s.*(*m))], names);
-        s.*(*m) = static_cast<int>(std::find(names.begin(), names.end(), got) - names.begin());
+        const std::string got = r.choice(p.name, names[static_cast<size_t>(s.*m)], names);
+        s.*m = static_cast<int>(std::find(names.begin(), names.end(), got) - names.begin());
       } else {
-        s.*(*m) = r.integer(p.name, s.*(*m), static_cast<int>(p.min), static_cast<int>(p.max));
+        s.*m = r.integer(p.name, s.*m, static_cast<int>(p.min), static_cast<int>(p.max));
       }
-    } else if (const auto* m = std::get_if<bool S::*>(&p.member)) {
-      s.*(*m) = r.boolean(p.name, s.*(*m));
-    } else if (const auto* m = std::get_if<Vec3d S::*>(&p.member)) {
-      const Vec3d v = r.vec3(p.name, s.*(*m));
+    });
+    with_member<bool>(p, [&](bool S::*m) { s.*m = r.boolean(p.name, s.*m); });
+    with_member<Vec3d>(p, [&](Vec3d S::*m) {
+      const Vec3d v = r.vec3(p.name, s.*m);
       for (double c : {v.x, v.y, v.z})
         if (c < p.min || c > p.max)
           throw r.error(p.name, "every component of " + std::string(p.name) + " must lie in [" +
                                     number_text(p.min) + ", " + number_text(p.max) + "]");
-      s.*(*m) = v;
-    }
+      s.*m = v;
+    });
   }
   if constexpr (requires(const S& f) { f.validate(r); }) s.validate(r);
   if constexpr (requires(S & f) { f.prepare(); }) s.prepare();
@@ -111,42 +119,41 @@ void parse_common(JsonReader& r, Fractal& f, int default_iterations, double defa
 
 template <class S>
 Json param_json(const Param<S>& p) {
-  const S defaults{};
+  static const S defaults{};  // (static: GCC warns of a maybe-uninitialized copy of an empty struct)
   Json j;
   j["name"] = p.name;
-  std::visit(Overload{[&](double S::*m) {
-                        j["type"] = "number";
-                        j["default"] = defaults.*m;
-                        j["min"] = p.min;
-                        j["max"] = p.max;
-                      },
-                      [&](int S::*m) {
-                        if (p.choices[0]) {
-                          j["type"] = "choice";
-                          j["default"] = choice_name(p, defaults.*m);
-                          Json names = Json::array();
-                          for (const char* c : p.choices)
-                            if (c) names.push_back(c);
-                          j["choices"] = names;
-                        } else {
-                          j["type"] = "integer";
-                          j["default"] = defaults.*m;
-                          j["min"] = p.min;
-                          j["max"] = p.max;
-                        }
-                      },
-                      [&](bool S::*m) {
-                        j["type"] = "boolean";
-                        j["default"] = defaults.*m;
-                      },
-                      [&](Vec3d S::*m) {
-                        j["type"] = "vec3";
-                        const Vec3d v = defaults.*m;
-                        j["default"] = {v.x, v.y, v.z};
-                        j["min"] = p.min;
-                        j["max"] = p.max;
-                      }},
-             p.member);
+  with_member<double>(p, [&](double S::*m) {
+    j["type"] = "number";
+    j["default"] = defaults.*m;
+    j["min"] = p.min;
+    j["max"] = p.max;
+  });
+  with_member<int>(p, [&](int S::*m) {
+    if (p.choices[0]) {
+      j["type"] = "choice";
+      j["default"] = choice_name(p, defaults.*m);
+      Json names = Json::array();
+      for (const char* c : p.choices)
+        if (c) names.push_back(c);
+      j["choices"] = names;
+    } else {
+      j["type"] = "integer";
+      j["default"] = defaults.*m;
+      j["min"] = p.min;
+      j["max"] = p.max;
+    }
+  });
+  with_member<bool>(p, [&](bool S::*m) {
+    j["type"] = "boolean";
+    j["default"] = defaults.*m;
+  });
+  with_member<Vec3d>(p, [&](Vec3d S::*m) {
+    j["type"] = "vec3";
+    const Vec3d v = defaults.*m;
+    j["default"] = {v.x, v.y, v.z};
+    j["min"] = p.min;
+    j["max"] = p.max;
+  });
   if (p.angle) j["unit"] = "degrees";
   j["doc"] = p.doc;
   if (*p.mb2_key) j["mandelbulber2_key"] = p.mb2_key;
@@ -186,15 +193,13 @@ std::string params_summary(const S& s) {
   std::string out;
   for (const Param<S>& p : S::params()) {
     std::string v;
-    std::visit(Overload{[&](double S::*m) { v = number_text(s.*m); },
-                        [&](int S::*m) { v = p.choices[0] ? choice_name(p, s.*m) : std::to_string(s.*m); },
-                        [&](bool S::*m) { v = s.*m ? "true" : "false"; },
-                        [&](Vec3d S::*m) {
-                          const Vec3d x = s.*m;
-                          v = "(" + number_text(x.x) + ", " + number_text(x.y) + ", " + number_text(x.z) +
-                              ")";
-                        }},
-               p.member);
+    with_member<double>(p, [&](double S::*m) { v = number_text(s.*m); });
+    with_member<int>(p, [&](int S::*m) { v = p.choices[0] ? choice_name(p, s.*m) : std::to_string(s.*m); });
+    with_member<bool>(p, [&](bool S::*m) { v = s.*m ? "true" : "false"; });
+    with_member<Vec3d>(p, [&](Vec3d S::*m) {
+      const Vec3d x = s.*m;
+      v = "(" + number_text(x.x) + ", " + number_text(x.y) + ", " + number_text(x.z) + ")";
+    });
     out += (out.empty() ? "" : ", ") + std::string(p.name) + " " + v;
   }
   return out;
