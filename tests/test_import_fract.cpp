@@ -465,7 +465,7 @@ TEST(ImportFractCli, BadInputExitsTwoNamingFileLineAndKeyAndWritesNothing) {
 // Mandelbulber2's examples (Debian package mandelbulber2): those that use only what bulbfarm translates
 // import and pass check; the others are refused with the reason.
 TEST(ImportFractCli, MandelbulberExamples) {
-  if (!fs::exists(kExamples)) GTEST_SKIP() << kExamples << " is not installed (Debian package mandelbulber2)";
+  ASSERT_TRUE(fs::exists(kExamples)) << kExamples << " is missing: scripts/setup.sh installs mandelbulber2";
   struct Example {
     const char* file;
     const char* expect;  // part of stdout (imported) or of stderr (refused)
