@@ -1,5 +1,7 @@
 // `bulbfarm render` (one frame to an EXR or PNG) and `bulbfarm check` (validate, summarise).
+#include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -26,6 +28,16 @@ struct RenderArgs {
   std::string display, view;
 };
 
+// The user's cache for derived data that a one-off render would otherwise rebuild every time (the display
+// tables): $XDG_CACHE_HOME/bulbfarm, else ~/.cache/bulbfarm; empty (no cache) if neither is set.
+std::string user_cache_dir() {
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg == '/')
+    return std::string(xdg) + "/bulbfarm";
+  if (const char* home = std::getenv("HOME"); home && *home == '/')
+    return std::string(home) + "/.cache/bulbfarm";
+  return {};
+}
+
 void run_render(const RenderArgs& a) {
   const Timeline timeline = Timeline::load(a.file);
   const int frame = a.frame >= 0 ? a.frame : timeline.first_frame();
@@ -51,14 +63,19 @@ void run_render(const RenderArgs& a) {
   meta.fps = scene.output.fps;
   meta.scene_hash = json_sha1(scene_json);
   meta.build_fingerprint = build_fingerprint(stats.simd_target, stats.precision);
-  const std::string stored_hash =
-      write_image(film, meta, DisplayOptions{a.display, a.view}, out, scene.output.exr);
+  DisplayOptions display{a.display, a.view};
+  display.exact = scene.output.exact_display;
+  display.lut_cache = user_cache_dir();
+  const std::string stored_hash = write_image(film, meta, display, out, scene.output.exr);
   std::printf("rendered frame %d (%dx%d, %d spp) in %.2f s [%s, %s, proxies %s] -> %s\n", frame,
               scene.output.width, scene.output.height, scene.output.samples, stats.seconds,
               stats.simd_target.c_str(), stats.precision.c_str(), stats.proxies.c_str(), out.c_str());
   // The render's own hash (all ten channels, as golden files and `compare` know it), and, for an EXR written
   // with other output options, the hash of what that file stores (what a job's record would hold).
-  const std::string render_hash = film_pixel_hash(film);
+  // write_image returns that very hash for a PNG (hashing the film again costs a tenth of a small render).
+  std::string ext = std::filesystem::path(out).extension().string();
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  const std::string render_hash = ext == ".png" ? stored_hash : film_pixel_hash(film);
   std::printf("pixel sha1 %s\n", render_hash.c_str());
   if (stored_hash != render_hash) std::printf("file pixel sha1 %s (%s)\n", stored_hash.c_str(), out.c_str());
 }

@@ -227,6 +227,8 @@ FrameRecord publish_rendered_frame(const Job& job, RenderedFrame& rendered, cons
     DisplayOptions display;
     display.display = job.settings().display;
     display.view = job.settings().view;
+    display.exact = job.output().exact_display;
+    display.lut_cache = job.cache_dir();
     publish([&] { write_png(film, display, job.png_path(frame)); });
     record.png_sha1 = file_sha1(job.png_path(frame));
     lap("png");

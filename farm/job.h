@@ -6,6 +6,7 @@
 //   DIR/logs/NAME.####.attempt-K.log   one log per frame attempt
 //   DIR/journal.jsonl            append-only event log (journal.h)
 //   DIR/video/NAME.mp4 (.mov)    the assembled video
+//   DIR/cache/display-*.lut      the PNG display tables (derived: checked on load, rebuilt if absent or altered)
 //   DIR/job.lock                 flock()ed by the farm that runs the job
 #pragma once
 
@@ -53,6 +54,8 @@ class Job {
   std::string records_dir() const { return dir_ + "/records"; }
   std::string logs_dir() const { return dir_ + "/logs"; }
   std::string video_dir() const { return dir_ + "/video"; }
+  // Derived data, rebuilt when absent or altered (the PNG's display tables).
+  std::string cache_dir() const { return dir_ + "/cache"; }
   std::string journal_path() const { return dir_ + "/journal.jsonl"; }
   std::string lock_path() const { return dir_ + "/job.lock"; }
 

@@ -16,6 +16,7 @@ endforeach()
 # OpenImageIO is an independent reader for checking our files (the product does not link it); OCIO and
 # OpenEXR are called directly by the image tests too.
 target_link_libraries(test_image_io PRIVATE PkgConfig::OIIO PkgConfig::OCIO PkgConfig::OPENEXR)
+target_link_libraries(test_display_lut PRIVATE PkgConfig::OCIO)
 target_link_libraries(test_fuzz_render PRIVATE bulbfarm_fuzz_inputs)
 target_link_libraries(test_proxies PRIVATE bulbfarm_fuzz_inputs)
 add_subdirectory(chaos)

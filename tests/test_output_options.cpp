@@ -20,8 +20,10 @@
 
 #include "renderer/core/error.h"
 #include "renderer/image/image_io.h"
+#include "renderer/render/renderer.h"
 #include "renderer/scene/json_doc.h"
 #include "renderer/scene/scene_json.h"
+#include "renderer/scene/timeline.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {
@@ -378,9 +380,44 @@ TEST(OutputOptions, CheckShowsTheOutputOptions) {
   EXPECT_NE(r.out.find("files: EXR dwaa level 60, RGBA half, Z half; PNG off"), std::string::npos) << r.out;
   const auto defaults = test::bulbfarm("check " + quote(kSmall));
   EXPECT_NE(
-      defaults.out.find("files: EXR rle, RGBA half, Z auto, N auto, steps auto, iterations auto; PNG on"),
+      defaults.out.find(
+          "files: EXR rle, RGBA half, Z auto, N auto, steps auto, iterations auto; PNG on (display tables)"),
       std::string::npos)
       << defaults.out;
+  const auto exact = test::bulbfarm(
+      "check " + quote(timeline_with_output(dir, Json{{"display_transform", "exact"}}, "exact.json")));
+  EXPECT_NE(exact.out.find("; PNG on (exact display transform)"), std::string::npos) << exact.out;
+}
+
+// The PNG's bytes as OIIO reads them (RGBA8).
+std::vector<uint8_t> png_rgba(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  EXPECT_TRUE(in) << path;
+  if (!in) return {};
+  const OIIO::ImageSpec& spec = in->spec();
+  std::vector<uint8_t> pixels(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
+  EXPECT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, pixels.data()));
+  return pixels;
+}
+
+TEST(OutputOptions, DisplayTransformChoosesTablesOrTheExactProcessor) {
+  // `bulbfarm render` of one frame both ways, against the same frame's codes computed here from a render
+  // of the same scene (renders are deterministic): "exact" is the processor's codes exactly, the default
+  // is the tables', which differ from it somewhere (else the option would choose nothing).
+  TempDir dir;
+  const std::string lut = timeline_with_output(dir, Json::object(), "lut.json");
+  const std::string exact = timeline_with_output(dir, Json{{"display_transform", "exact"}}, "exact.json");
+  for (const std::string& t : {lut, exact})
+    ASSERT_EQ(test::bulbfarm("render " + quote(t) + " --out " + quote(t + ".png")).exit_code, 0);
+  const Timeline timeline = Timeline::load(lut);
+  const Film film = render_frame(timeline.evaluate(timeline.first_frame()), timeline.first_frame(),
+                                 RenderOptions{2}, nullptr);
+  DisplayOptions options;
+  options.exact = true;
+  EXPECT_EQ(png_rgba(exact + ".png"), display_codes(film, options));
+  options.exact = false;
+  EXPECT_EQ(png_rgba(lut + ".png"), display_codes(film, options));
+  EXPECT_NE(png_rgba(lut + ".png"), png_rgba(exact + ".png"));
 }
 
 struct BadOutput {
@@ -410,6 +447,8 @@ TEST(OutputOptions, BadValuesExitTwoNamingTheFieldWithDidYouMean) {
       {"unknown exr field", Json{{"exr", {{"compresion", "rle"}}}}, "/output/exr/compresion",
        "unknown field 'compresion'", "did you mean 'compression'?"},
       {"png not a boolean", Json{{"png", "no"}}, "/output/png", "expected", ""},
+      {"display transform not a choice", Json{{"display_transform", "exactly"}}, "/output/display_transform",
+       "'exactly' is not one of", "did you mean 'exact'?"},
   };
   for (const BadOutput& c : cases) {
     SCOPED_TRACE(c.label);

@@ -44,9 +44,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <type_traits>
@@ -55,6 +58,7 @@
 #include "renderer/core/error.h"
 #include "renderer/core/sha1.h"
 #include "renderer/core/temp_path.h"
+#include "renderer/image/display_lut.h"
 #include "renderer/image/exr_memory.h"
 
 namespace bulbfarm {
@@ -214,12 +218,6 @@ std::string lower_extension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   return ext;
-}
-
-uint8_t to_8bit(float v) {
-  if (!(v > 0.0f)) return 0;  // also NaN
-  if (v >= 1.0f) return 255;
-  return static_cast<uint8_t>(std::lround(v * 255.0f));
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -672,8 +670,52 @@ namespace {
 struct DisplayProcessor {
   std::string config_path;
   ResolvedDisplay target;
+  OCIO::ConstProcessorRcPtr processor;
   OCIO::ConstCPUProcessorRcPtr cpu;
 };
+
+// The processor's tables, baked once per process for each config, display and view (a job's frames share
+// them), or loaded from `cache_dir`; null where the tables' self-check found them too far from the processor.
+// A cache file that cannot be written costs the next process a bake, nothing else: it is never an error.
+std::shared_ptr<const DisplayLut> display_lut(const DisplayProcessor& p, const std::string& cache_dir) {
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_ptr<const DisplayLut>> cache;
+  const std::string id = p.processor->getCacheID();
+  std::lock_guard lock(mutex);
+  auto [it, inserted] = cache.try_emplace(id);
+  if (!inserted) return it->second;
+  const std::string file =
+      cache_dir.empty() ? ""
+                        : cache_dir + "/display-" + sha1_digest(id, HexCase::kLower).substr(0, 16) + ".lut";
+  std::optional<DisplayLut> lut;
+  if (!file.empty()) {
+    std::ifstream in(file, std::ios::binary | std::ios::ate);
+    std::string bytes(in ? static_cast<size_t>(in.tellg()) : 0, '\0');
+    if (in && in.seekg(0).read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
+      lut = DisplayLut::deserialize(bytes, p.processor);
+  }
+  if (!lut) {
+    try {
+      lut = DisplayLut::bake(p.processor);
+    } catch (const OCIO::Exception&) {
+      return nullptr;  // a chain OCIO cannot evaluate in parts: the exact processor it is
+    }
+    if (!file.empty()) {
+      try {
+        std::error_code ec;
+        fs::create_directories(cache_dir, ec);
+        const std::string bytes = lut->serialize();
+        publish_atomically(file, [&](const std::string& temp) {
+          write_bytes(temp, file, std::vector<char>(bytes.begin(), bytes.end()));
+        });
+      } catch (const Error&) {
+      }
+    }
+  }
+  if (lut->checked_error() <= DisplayLut::kMaxCheckedError)
+    it->second = std::make_shared<const DisplayLut>(std::move(*lut));
+  return it->second;
+}
 
 DisplayProcessor display_processor(const DisplayOptions& display) {
   DisplayProcessor p;
@@ -685,7 +727,8 @@ DisplayProcessor display_processor(const DisplayOptions& display) {
     transform->setSrc(OCIO::ROLE_SCENE_LINEAR);
     transform->setDisplay(p.target.display.c_str());
     transform->setView(p.target.view.c_str());
-    p.cpu = config->getProcessor(transform)->getDefaultCPUProcessor();
+    p.processor = config->getProcessor(transform);
+    p.cpu = p.processor->getDefaultCPUProcessor();
   } catch (const OCIO::Exception& e) {
     throw failure("OCIO config " + p.config_path + " cannot convert scene_linear to display '" +
                       p.target.display + "' view '" + p.target.view + "': " + e.what(),
@@ -694,7 +737,56 @@ DisplayProcessor display_processor(const DisplayOptions& display) {
   return p;
 }
 
+// The RGBA8 bytes of `n` pixels of `film` from pixel `first` on, as write_png stores them; `rgba` is
+// scratch for 4n floats. `what` names the file for errors.
+void to_display_codes(const Film& film, const DisplayOptions& display, const DisplayProcessor& processor,
+                      const DisplayLut* lut, size_t first, size_t n, float* rgba, uint8_t* bytes,
+                      const std::string& what) {
+  // Over black: the premultiplied colour as is. Matte: straight colour (the transform is non-linear).
+  for (size_t i = 0; i < n; ++i) {
+    const float coverage = film.planes[Film::kA][first + i];
+    const float alpha = display.matte ? std::clamp(coverage, 0.0f, 1.0f) : 1.0f;
+    const float scale = display.matte && coverage > 0.0f ? 1.0f / coverage : 1.0f;
+    for (int c = 0; c < 3; ++c) rgba[i * 4 + c] = film.planes[c][first + i] * scale;
+    rgba[i * 4 + 3] = alpha;
+    bytes[i * 4 + 3] = to_8bit(alpha);  // as given, whatever the processor does to the fourth channel
+  }
+  try {
+    if (lut) {
+      lut->apply(rgba, n, bytes);
+    } else {
+      OCIO::PackedImageDesc desc(rgba, static_cast<long>(n), 1, 4);
+      processor.cpu->apply(desc);
+      for (size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) bytes[i * 4 + c] = to_8bit(rgba[i * 4 + c]);
+    }
+  } catch (const OCIO::Exception& e) {  // one error type leaves this module
+    throw failure("OCIO could not convert the pixels for " + what + ": " + e.what(),
+                  config_hint(processor.config_path));
+  }
+}
+
 }  // namespace
+
+std::vector<uint8_t> display_codes(const Film& film, const DisplayOptions& display) {
+  check_film(film);
+  const DisplayProcessor processor = display_processor(display);
+  const std::shared_ptr<const DisplayLut> lut =
+      display.exact ? nullptr : display_lut(processor, display.lut_cache);
+  const size_t n = static_cast<size_t>(film.width) * film.height;
+  std::vector<uint8_t> bytes(n * 4);
+  const size_t strip = static_cast<size_t>(film.width) * kStripRows;
+  std::vector<float> rgba(strip * 4);
+  for (size_t first = 0; first < n; first += strip)
+    to_display_codes(film, display, processor, lut.get(), first, std::min(strip, n - first), rgba.data(),
+                     bytes.data() + first * 4, "the display codes");
+  return bytes;
+}
+
+std::string display_lut_description(const DisplayOptions& display) {
+  const std::shared_ptr<const DisplayLut> lut = display_lut(display_processor(display), display.lut_cache);
+  return lut ? lut->describe() : "none: the tables' self-check failed, the exact processor is used";
+}
 
 std::vector<float> display_rgb(const Film& film, const DisplayOptions& display) {
   check_film(film);
@@ -716,9 +808,9 @@ std::vector<float> display_rgb(const Film& film, const DisplayOptions& display) 
 void write_png(const Film& film, const DisplayOptions& display, const std::string& path) {
   check_film(film);
   const DisplayProcessor processor = display_processor(display);
-  const std::string& config_path = processor.config_path;
   const ResolvedDisplay& target = processor.target;
-  const OCIO::ConstCPUProcessorRcPtr& cpu = processor.cpu;
+  const std::shared_ptr<const DisplayLut> lut =
+      display.exact ? nullptr : display_lut(processor, display.lut_cache);
 
   // libpng copies the text into its own structures; png_text's fields are not const-qualified.
   std::string keys[2] = {"bulbfarm:display", "bulbfarm:view"};
@@ -754,27 +846,8 @@ void write_png(const Film& film, const DisplayOptions& display, const std::strin
   }
 
   const auto convert = [&](Strip* st) {
-    const size_t first = static_cast<size_t>(st->y0) * width, n = st->count * width;
-    float* rgba = st->rgba.data();
-    uint8_t* bytes = st->bytes.data();
-    // Over black: the premultiplied colour as is. Matte: straight colour (the transform is non-linear).
-    for (size_t i = 0; i < n; ++i) {
-      const float coverage = film.planes[Film::kA][first + i];
-      const float alpha = display.matte ? std::clamp(coverage, 0.0f, 1.0f) : 1.0f;
-      const float scale = display.matte && coverage > 0.0f ? 1.0f / coverage : 1.0f;
-      for (int c = 0; c < 3; ++c) rgba[i * 4 + c] = film.planes[c][first + i] * scale;
-      rgba[i * 4 + 3] = alpha;
-      bytes[i * 4 + 3] = to_8bit(alpha);  // as given, whatever the processor does to the fourth channel
-    }
-    OCIO::PackedImageDesc desc(rgba, film.width, st->count, 4);
-    try {
-      cpu->apply(desc);
-    } catch (const OCIO::Exception& e) {  // one error type leaves this module
-      throw failure("OCIO could not convert the pixels for " + path + ": " + e.what(),
-                    config_hint(config_path));
-    }
-    for (size_t i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c) bytes[i * 4 + c] = to_8bit(rgba[i * 4 + c]);
+    to_display_codes(film, display, processor, lut.get(), static_cast<size_t>(st->y0) * width,
+                     st->count * width, st->rgba.data(), st->bytes.data(), path);
     return st;
   };
 

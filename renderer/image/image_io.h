@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,13 @@ struct DisplayOptions {
   //        the background into RGB with alpha 0, so this is the one that shows the background.
   // true:  a cut-out: colour un-premultiplied, alpha = the film's coverage (PNG alpha is straight).
   bool matte = false;
+  // false: the display transform through tables baked once per process from the processor (DisplayLut:
+  //        within a code value of it, at a fraction of its cost); true: the OCIO processor per pixel.
+  bool exact = false;
+  // A directory for the baked tables (a job's cache/, or the user's cache for `bulbfarm render`), named by
+  // the OCIO processor's cache ID, so that a process loads them (~10 ms) instead of baking them (~70 ms).
+  // Empty: baked in memory, once per process. A missing, unreadable or altered file is baked again.
+  std::string lut_cache{};
 };
 
 // Path of the OCIO config in use: $OCIO if set, else the project's own.
@@ -58,9 +66,16 @@ struct WrittenExr {
 WrittenExr write_exr(const Film& film, const FrameMetadata& meta, const std::string& path,
                      const ExrSettings& settings = legacy_exr_settings());
 
-// PNG, 8-bit sRGB-encoded RGBA via OCIO (scene-linear -> display/view), tagged sRGB. Unknown display or
+// PNG, 8-bit sRGB-encoded RGBA via OCIO (scene-linear -> display/view, through its DisplayLut unless
+// display.exact or the tables' self-check failed), tagged sRGB. Unknown display or
 // view: Error(kBadInput) listing the available ones; missing or broken OCIO config: Error(kFailure).
 void write_png(const Film& film, const DisplayOptions& display, const std::string& path);
+
+// The RGBA8 bytes write_png stores for `film` under `display` (rows top to bottom): for comparing the
+// display tables with the exact processor (tests, bulbfarm_bench_output).
+std::vector<uint8_t> display_codes(const Film& film, const DisplayOptions& display = {});
+// How the tables for `display` were baked, with their self-check (DisplayLut::describe()).
+std::string display_lut_description(const DisplayOptions& display = {});
 
 // The film as write_png shows it (over black, opaque), before 8-bit rounding: display-encoded R, G, B in
 // [0, 1], interleaved, rows top to bottom. For measuring what a frame looks like (renderer/image/look.h).

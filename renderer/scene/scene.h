@@ -46,6 +46,9 @@ struct OutputSettings {
   std::string name = "frame";  // frame file stem: frames/NAME.####.exr
   ExrSettings exr;
   bool png = true;  // the display-referred PNG beside each EXR (the video is made from the EXRs without)
+  // output.display_transform: "lut" (default), the PNG's display transform through tables baked once from
+  // the OCIO processor (within a code value, renderer/image/display_lut.h); "exact", the processor itself.
+  bool exact_display = false;
 };
 
 struct Camera {
@@ -155,10 +158,10 @@ struct RenderSettings {
   int max_steps = 300;
   Length max_distance = Length::world(100);  // world or relative
   int refine_steps = 4;                      // steps toward the epsilon surface after a hit, against banding
-  double relaxation = 1.0;  // step factor: 1 classic, (1, 2) over-relaxation, below 1 shorter steps
-  double normal_offset = 0.5;                // central-difference offset, in units of epsilon at the hit
-  int ao_samples = 5;                        // 0 disables ambient occlusion
-  Length ao_radius = Length::hit(0.02);      // AO reach; a bare number in the file is a fraction of the hit
+  double relaxation = 1.0;     // step factor: 1 classic, (1, 2) over-relaxation, below 1 shorter steps
+  double normal_offset = 0.5;  // central-difference offset, in units of epsilon at the hit
+  int ao_samples = 5;          // 0 disables ambient occlusion
+  Length ao_radius = Length::hit(0.02);  // AO reach; a bare number in the file is a fraction of the hit
   double ao_strength = 1.0;
   Vec3d ambient{0.12, 0.14, 0.18};  // constant ambient light, scaled by AO
   int shadow_steps = 160;

@@ -312,6 +312,8 @@ OutputSettings parse_output(JsonReader& top) {
   o.exr = parse_exr(*r, o.exr);
   parse_passes(*r, o.exr);
   o.png = r->boolean("png", o.png);
+  o.exact_display =
+      r->choice("display_transform", o.exact_display ? "exact" : "lut", {"lut", "exact"}) == "exact";
   o.name = r->string("name", o.name);
   // The name becomes a file stem (frames/NAME.####.exr), so keep it to characters every file system takes.
   const bool safe =
@@ -581,7 +583,9 @@ std::string describe_output_files(const OutputSettings& o) {
   for (int p = 0; p < kPassCount; ++p)
     if (o.exr.passes[p] != PassStorage::kOff)
       text += std::string(", ") + kPassNames[p] + " " + pass_storage_name(o.exr.passes[p]);
-  text += o.png ? "; PNG on" : "; PNG off (the video is made from the EXRs)";
+  text += !o.png            ? "; PNG off (the video is made from the EXRs)"
+          : o.exact_display ? "; PNG on (exact display transform)"
+                            : "; PNG on (display tables)";
   return text;
 }
 
