@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <limits>
 #include <random>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "renderer/image/image_io.h"
 #include "renderer/render/renderer.h"
 #include "renderer/scene/timeline.h"
+#include "tests/support/test_support.h"
 
 namespace bulbfarm {
 namespace {
@@ -139,6 +141,34 @@ TEST(DisplayLut, BakingIsDeterministicAndSaysHowItSplitTheChain) {
   // The sRGB encoding curve is the exact tail; the ACES tone scale the middle.
   EXPECT_NE(a.describe().find("tail 1 per-channel ops"), std::string::npos) << a.describe();
   std::printf("%s\n", a.describe().c_str());
+}
+
+TEST(DisplayLut, TheCacheFileIsNamedCheckedAndRebuilt) {
+  // `bulbfarm render` keeps the tables in $XDG_CACHE_HOME/bulbfarm; a damaged file is not trusted: the next
+  // render bakes again, writes the same picture and puts an intact file back.
+  test::TempDir dir;
+  const std::string timeline = std::string(BULBFARM_TEST_DATA) + "/farm/small.json";
+  const std::string render = "XDG_CACHE_HOME=" + test::quote(dir.path()) + " " + BULBFARM_EXE + " render " +
+                             test::quote(timeline) + " --out ";
+  ASSERT_EQ(test::run(render + test::quote(dir.file("a.png"))).exit_code, 0);
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path() + "/bulbfarm"))
+    files.push_back(entry);
+  ASSERT_EQ(files.size(), 1u);
+  EXPECT_EQ(files[0].extension(), ".lut");
+  const std::string intact = test::read_file(files[0].string());
+  std::string damaged = intact;
+  damaged[damaged.size() / 2] ^= 0x40;
+  test::write_file(files[0].string(), damaged);
+  ASSERT_EQ(test::run(render + test::quote(dir.file("b.png"))).exit_code, 0);
+  EXPECT_EQ(test::read_file(dir.file("a.png")), test::read_file(dir.file("b.png")));
+  EXPECT_EQ(test::read_file(files[0].string()), intact);
+  // A cache directory that cannot be written costs a bake, not the frame.
+  test::write_file(dir.file("not-a-dir"), "x");
+  const auto r = test::run("XDG_CACHE_HOME=" + test::quote(dir.file("not-a-dir")) + " " + BULBFARM_EXE +
+                           " render " + test::quote(timeline) + " --out " + test::quote(dir.file("c.png")));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(test::read_file(dir.file("a.png")), test::read_file(dir.file("c.png")));
 }
 
 }  // namespace

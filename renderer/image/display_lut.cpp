@@ -254,7 +254,7 @@ void put(std::string& out, const T* values, size_t count) {
   out.append(reinterpret_cast<const char*>(values), count * sizeof(T));
 }
 template <class T>
-bool take(const std::string& in, size_t& at, T* values, size_t count) {
+bool take(std::string_view in, size_t& at, T* values, size_t count) {
   if (in.size() - at < count * sizeof(T)) return false;
   std::memcpy(values, in.data() + at, count * sizeof(T));
   at += count * sizeof(T);
@@ -276,12 +276,12 @@ std::string DisplayLut::serialize() const {
   return out;
 }
 
-std::optional<DisplayLut> DisplayLut::deserialize(const std::string& bytes,
+std::optional<DisplayLut> DisplayLut::deserialize(std::string_view bytes,
                                                   const OCIO::ConstProcessorRcPtr& processor) {
   constexpr size_t kDigest = 40;
   if (bytes.size() < kMagic.size() + kDigest || bytes.compare(0, kMagic.size(), kMagic) != 0) return {};
   const size_t body = bytes.size() - kDigest;
-  if (sha1_digest(std::string_view(bytes).substr(0, body), HexCase::kLower) != bytes.substr(body)) return {};
+  if (sha1_digest(bytes.substr(0, body), HexCase::kLower) != bytes.substr(body)) return {};
   DisplayLut lut;
   size_t at = kMagic.size();
   int32_t header[5];
@@ -296,7 +296,7 @@ std::optional<DisplayLut> DisplayLut::deserialize(const std::string& bytes,
     ch.index();
   }
   if (header[4] < 0 || body - at != static_cast<size_t>(header[4])) return {};
-  lut.description_ = bytes.substr(at, body - at);
+  lut.description_ = std::string(bytes.substr(at, body - at));
   lut.exact_ = processor->getDefaultCPUProcessor();
   return lut;
 }

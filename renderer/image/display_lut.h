@@ -25,8 +25,10 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace bulbfarm {
@@ -70,7 +72,7 @@ class DisplayLut {
   // tables were baked from (the cache file is named by its cache ID); bytes that are not a whole, intact
   // table for it (a truncated or altered file: a SHA-1 trailer covers them) give nullopt.
   std::string serialize() const;
-  static std::optional<DisplayLut> deserialize(const std::string& bytes,
+  static std::optional<DisplayLut> deserialize(std::string_view bytes,
                                                const OCIO_NAMESPACE::ConstProcessorRcPtr& processor);
 
   // The split and the domain, e.g. "lead 1 matrix | middle 12 ops in 65^3 | tail 1 op, exact".
@@ -95,8 +97,21 @@ class DisplayLut {
   float eps_ = 0.0f, top_ = 0.0f;
   float lead_[12] = {};  // 3x4 row-major: composed leading matrices and offsets (identity if none)
   uint32_t base_bits_ = 0;
-  float inv_step_ = 0.0f;    // grid coordinate = (bits(x + eps) - base_bits_) * inv_step_
-  std::vector<float> grid_;  // size^3 nodes x 3 middle outputs, red index fastest
+  float inv_step_ = 0.0f;  // grid coordinate = (bits(x + eps) - base_bits_) * inv_step_
+  // Elements left uninitialised on resize: the grid is 11 MB, always written in full (by OCIO or from a
+  // file).
+  template <class T>
+  struct Uninitialised : std::allocator<T> {
+    template <class U>
+    struct rebind {
+      using other = Uninitialised<U>;
+    };
+    template <class U>
+    void construct(U* p) noexcept {
+      ::new (static_cast<void*>(p)) U;
+    }
+  };
+  std::vector<float, Uninitialised<float>> grid_;  // size^3 nodes x 3 middle outputs, red index fastest
   std::array<Channel, 3> tail_{};
   int checked_error_ = 0;
   std::string description_;

@@ -27,7 +27,10 @@
 #include <ImfStringAttribute.h>
 #include <ImfThreading.h>
 #include <OpenColorIO/OpenColorIO.h>
+#include <fcntl.h>
 #include <png.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 #include <unistd.h>
@@ -44,8 +47,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <functional>
+#include <future>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -689,10 +692,18 @@ std::shared_ptr<const DisplayLut> display_lut(const DisplayProcessor& p, const s
                         : cache_dir + "/display-" + sha1_digest(id, HexCase::kLower).substr(0, 16) + ".lut";
   std::optional<DisplayLut> lut;
   if (!file.empty()) {
-    std::ifstream in(file, std::ios::binary | std::ios::ate);
-    std::string bytes(in ? static_cast<size_t>(in.tellg()) : 0, '\0');
-    if (in && in.seekg(0).read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
-      lut = DisplayLut::deserialize(bytes, p.processor);
+    // Mapped, not read: 11 MB copied once (into the tables), not three times.
+    const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+    struct stat st {};
+    if (fd >= 0 && ::fstat(fd, &st) == 0 && st.st_size > 0) {
+      void* map = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
+      if (map != MAP_FAILED) {
+        lut = DisplayLut::deserialize({static_cast<const char*>(map), static_cast<size_t>(st.st_size)},
+                                      p.processor);
+        ::munmap(map, static_cast<size_t>(st.st_size));
+      }
+    }
+    if (fd >= 0) ::close(fd);
   }
   if (!lut) {
     try {
@@ -883,8 +894,20 @@ std::string write_image(const Film& film, const FrameMetadata& meta, const Displ
   const std::string ext = lower_extension(path);
   if (ext == ".exr") return write_exr(film, meta, path, exr).pixel_sha1;
   if (ext == ".png") {
-    write_png(film, display, path);
-    return film_pixel_hash(film);
+    // The film's hash (37 MB of SHA-1 at 720p) on a thread of its own while the PNG is written: its zlib
+    // stage is serial, so a second core would otherwise idle through most of it.
+    if (threads_for_images() < 2) {
+      write_png(film, display, path);
+      return film_pixel_hash(film);
+    }
+    std::future<std::string> hash = std::async(std::launch::async, [&] { return film_pixel_hash(film); });
+    try {
+      write_png(film, display, path);
+    } catch (...) {
+      hash.wait();  // it reads the film, which the caller may free once this returns
+      throw;
+    }
+    return hash.get();
   }
   throw bad_input("cannot write '" + path + "': unsupported image type '" + ext + "'",
                   "use a .exr file (scene-linear, all passes) or a .png file (display-referred, 8-bit sRGB)");
