@@ -6,6 +6,9 @@
                                                     alpha masks per case; exit 1 if any is below 0.97
   scripts/mandelbulber2-match.py --bench [--rounds N]
                                                     wall time of each at 1280x720, the two alternated, medians
+  scripts/mandelbulber2-match.py --check|--bench --deep DEPTH
+                                                    the latitude Mandelbulb at a deep camera on its surface
+                                                    (find-zoom --depth DEPTH, its last frame), both ways
   options: --bulbfarm PATH, --only NAME[,NAME], --keep DIR (keep the files), --size WxH
 
 Matched settings: Mandelbulber2 with antialiasing, ambient occlusion and glow off (its defaults otherwise, N
@@ -20,6 +23,7 @@ check renders Mandelbulber2 at twice the size with half the detail level (so its
 """
 import argparse
 import json
+import math
 import os
 import shutil
 import statistics
@@ -61,11 +65,13 @@ def run(cmd, **kw):
     return subprocess.run(cmd, check=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
 
 
-def fract_text(width, height, radius, formula_lines, fractal_sections, detail_level=1.0):
-    cam = [radius * 1.2, -radius * 2.4, radius * 1.0]
+def fract_text(width, height, radius, formula_lines, fractal_sections, detail_level=1.0, view=None):
+    """view: (camera, target, Mandelbulber2's fov) for a deep camera; None frames the bound from outside."""
+    cam, target, fov = view or ([radius * 1.2, -radius * 2.4, radius * 1.0], [0, 0, 0], 1)
     main = [
         f"image_width {width};", f"image_height {height};", f"detail_level {detail_level:g};",
-        f"camera {cam[0]:.9g} {cam[1]:.9g} {cam[2]:.9g};", "target 0 0 0;", "camera_top 0 0 1;", "fov 1;",
+        "camera %s;" % " ".join("%.17g" % v for v in cam), "target %s;" % " ".join("%.17g" % v for v in target),
+        "camera_top 0 0 1;", f"fov {fov:.17g};",
         "N 250;", "ambient_occlusion_enabled false;", "glow_enabled false;", "antialiasing_enabled false;",
     ] + formula_lines
     text = "# Mandelbulber settings file\n# version 2.20\n# only modified parameters\n[main_parameters]\n"
@@ -114,26 +120,47 @@ def alpha_mask(image, work, tag):
     return width, height, [p > 127 for p in pixels]
 
 
-def render_both(case, work, bulbfarm, width, height, env, pixel_centres):
-    """pixel_centres: render Mandelbulber2 at twice the size (see the module's doc) for the silhouettes."""
+def render_both(case, work, bulbfarm, width, height, env, pixel_centres, view=None):
+    """pixel_centres: render Mandelbulber2 at twice the size (see the module's doc) for the silhouettes,
+    and ours to an EXR (its alpha is the coverage); otherwise (the timing) each writes its PNG, as a user
+    of either would: Mandelbulber2's 16-bit with alpha, ours the 8-bit display-referred one."""
     name, lines, sections, radius = case
     fract = os.path.join(work, name + ".fract")
-    open(fract, "w").write(fract_text(width, height, radius, lines, sections))
+    open(fract, "w").write(fract_text(width, height, radius, lines, sections, view=view))
     timeline = os.path.join(work, name + ".json")
     run([bulbfarm, "import-fract", fract, "--out", timeline, "--force"])
     mb2_fract = fract
     if pixel_centres:
         mb2_fract = os.path.join(work, name + ".x2.fract")
-        open(mb2_fract, "w").write(fract_text(2 * width, 2 * height, radius, lines, sections, detail_level=0.5))
+        open(mb2_fract, "w").write(
+            fract_text(2 * width, 2 * height, radius, lines, sections, detail_level=0.5, view=view))
     mb2_out = os.path.join(work, name + ".mb2")
     t0 = time.perf_counter()
     run(["mandelbulber2", "-n", "-f", "png16alpha", "-o", mb2_out, mb2_fract], env=env, stdin=subprocess.DEVNULL)
     mb2_seconds = time.perf_counter() - t0
-    ours = os.path.join(work, name + ".bulbfarm.exr")
+    ours = os.path.join(work, name + (".bulbfarm.exr" if pixel_centres else ".bulbfarm.png"))
     t0 = time.perf_counter()
     run([bulbfarm, "render", timeline, "--out", ours])
     ours_seconds = time.perf_counter() - t0
     return mb2_out + ".png", ours, mb2_seconds, ours_seconds
+
+
+def deep_view(case, work, bulbfarm, depth):
+    """A deep camera on the case's own surface: bulbfarm's find-zoom from the standard framing down to
+    `depth` (end distance / start distance), its last frame; as (camera, target, Mandelbulber2's fov)."""
+    name, lines, sections, radius = case
+    start_fract = os.path.join(work, name + ".start.fract")
+    open(start_fract, "w").write(fract_text(320, 180, radius, lines, sections))
+    start, zoom = os.path.join(work, name + ".start.json"), os.path.join(work, name + ".zoom.json")
+    run([bulbfarm, "import-fract", start_fract, "--out", start, "--force"])
+    run([bulbfarm, "find-zoom", start, "--depth", "%g" % depth, "--frames", "30", "--out", zoom, "--force"])
+    timeline = json.load(open(zoom))
+    last = {t["path"]: t["keys"][-1]["value"] for t in timeline.get("tracks", [])}
+    camera = timeline["camera"]
+    position = last.get("/camera/position", camera["position"])
+    target = last.get("/camera/target", camera["target"])
+    vertical_fov = math.radians(last.get("/camera/fov", camera.get("fov", 40)))
+    return position, target, 2 * math.tan(vertical_fov / 2)  # import-fract: fov = 2 atan(mb2 fov / 2)
 
 
 def main():
@@ -146,6 +173,7 @@ def main():
     ap.add_argument("--keep", default="")
     ap.add_argument("--size", default="")
     ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--deep", type=float, default=0.0)
     a = ap.parse_args()
     if shutil.which("mandelbulber2") is None:
         sys.exit("mandelbulber2-match.py: mandelbulber2 is not installed (scripts/setup.sh installs it)")
@@ -161,11 +189,17 @@ def main():
     catalog = json.loads(run([a.bulbfarm, "formulas", "--json"]).stdout)
     chosen = cases(catalog, set(filter(None, a.only.split(","))))
     failed = []
+    view = None
     try:
+        if a.deep:
+            chosen = [c for c in chosen if c[0] == "mandelbulb_latitude"]
+            view = deep_view(chosen[0], work, a.bulbfarm, a.deep)
+            print("deep camera (find-zoom --depth %g, its last frame): camera %s target %s fov %.6g" % (
+                a.deep, " ".join("%.9g" % v for v in view[0]), " ".join("%.9g" % v for v in view[1]), view[2]))
         if a.check:
             print(f"{'case':24} {'IoU':>6} {'ours':>7} {'theirs':>7}   (covered pixels at {width}x{height})")
             for case in chosen:
-                theirs_png, ours_exr, _, _ = render_both(case, work, a.bulbfarm, width, height, env, True)
+                theirs_png, ours_exr, _, _ = render_both(case, work, a.bulbfarm, width, height, env, True, view)
                 w1, h1, theirs = alpha_mask(theirs_png, work, case[0] + ".mb2")
                 theirs = [theirs[(2 * y + 1) * w1 + 2 * x + 1] for y in range(h1 // 2) for x in range(w1 // 2)]
                 w1, h1 = w1 // 2, h1 // 2
@@ -190,7 +224,7 @@ def main():
             for case in chosen:
                 mb2_times, our_times = [], []
                 for _ in range(a.rounds):
-                    _, _, t_mb2, t_ours = render_both(case, work, a.bulbfarm, width, height, env, False)
+                    _, _, t_mb2, t_ours = render_both(case, work, a.bulbfarm, width, height, env, False, view)
                     mb2_times.append(t_mb2)
                     our_times.append(t_ours)
                 m, o = statistics.median(mb2_times), statistics.median(our_times)
