@@ -103,6 +103,15 @@ HWY_INLINE F powi(F x, int n) {
   return result;
 }
 
+// x^y for x > 0 and an exponent the same for every lane (a formula's parameter): by repeated squaring where y
+// is a whole number up to 64 (a power-9 bulb's r^8 in three multiplications instead of a log and an exp),
+// else pow.
+template <class F>
+HWY_INLINE F pow_uniform(F x, double y) {
+  if (y >= 0 && y <= 64 && y == static_cast<double>(static_cast<int>(y))) return powi(x, static_cast<int>(y));
+  return pow(x, detail::c<F>(y));
+}
+
 // sin and cos of x together (the DE always wants both). Reduce by pi/2 (Cody-Waite, three parts).
 template <class F>
 HWY_INLINE void sincos(F x, F* s_out, F* c_out) {

@@ -65,7 +65,7 @@ namespace bulbfarm::HWY_NAMESPACE {
 
 template <class F>
 HWY_INLINE void iterate(const MandelbulbLatitude& b, Orbit<F>& o) {
-  const F rp = pow(o.r, lane<F>(b.power - 1));
+  const F rp = pow_uniform(o.r, b.power - 1);
   o.dr = rp * o.dr * lane<F>(b.power) + lane<F>(1);
   const F rn = rp * o.r;
   if (b.polynomial()) {

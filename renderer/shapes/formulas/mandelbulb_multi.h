@@ -110,7 +110,7 @@ HWY_INLINE void iterate(const MandelbulbMulti& f, Orbit<F>& o) {
   }
   ph0 = ph0 + lane<F>(f.alpha * kDegree);
   const F p = lane<F>(f.power);
-  const F rp = pow(o.r, lane<F>(f.power - 1));
+  const F rp = pow_uniform(o.r, f.power - 1);
   o.dr = rp * o.dr * p + lane<F>(1);
   const F rn = rp * o.r;
   F st, ct, sp, cp;

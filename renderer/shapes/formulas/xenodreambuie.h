@@ -57,7 +57,7 @@ namespace bulbfarm::HWY_NAMESPACE {
 template <class F>
 HWY_INLINE void iterate(const Xenodreambuie& f, Orbit<F>& o) {
   const F p = lane<F>(f.power);
-  const F rp = pow(o.r, lane<F>(f.power - 1));
+  const F rp = pow_uniform(o.r, f.power - 1);
   o.dr = rp * o.dr * p + lane<F>(1);
   const F rn = rp * o.r;
   const F th = atan2(o.z.y, o.z.x) + lane<F>(f.beta * kDegree);
