@@ -265,6 +265,21 @@ TEST(FindZoom, ThePlanPassesCheckAndIsTheSameForTheSameSeed) {
   EXPECT_EQ(bulb.iterations, 14);
 }
 
+TEST(FindZoom, AFractalWithDefaultIterationsGetsItsRampToo) {
+  // Issue 27: without `iterations` in the scene, the planned track's path did not exist and the plan
+  // failed its own check ("please report this").
+  Json scene = Json::parse(test::read_file(kSource + "/timelines/bulb-view.json"));
+  scene["objects"][0].erase("iterations");
+  const Timeline view = Timeline::from_text(scene.dump(), "no-iterations.json");
+  const Timeline plan = Timeline::from_text(plan_zoom(view, small_plan(7)).dump(2), "plan.json");
+  const Scene first = plan.evaluate(0), last = plan.evaluate(15);
+  const Fractal& start = std::get<Fractal>(std::get<ShapeParams>(first.objects[0].node));
+  const Fractal& end = std::get<Fractal>(std::get<ShapeParams>(last.objects[0].node));
+  EXPECT_EQ(start.iterations,
+            std::get<Fractal>(std::get<ShapeParams>(view.evaluate(0).objects[0].node)).iterations);
+  EXPECT_GT(end.iterations, start.iterations);
+}
+
 TEST(FindZoom, ItsFramesKeepTheEdgeOfTheFractalInView) {
   const Timeline view = Timeline::load(kSource + "/timelines/bulb-view.json");
   const Timeline plan = Timeline::from_text(plan_zoom(view, small_plan(3)).dump(), "plan.json");

@@ -335,6 +335,9 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
   for (const FractalLeaf& leaf : fractals) {
     const int end = iterations_at(leaf, o.depth);
     if (end == leaf.base) continue;
+    // A track needs its path in the scene: a fractal that left `iterations` at its default gets it written.
+    const Json::json_pointer at(leaf.pointer);
+    if (!out.contains(at)) out[at] = leaf.base;
     tracks.push_back({{"path", leaf.pointer},
                       {"keys", Json::array({{{"frame", 0}, {"value", leaf.base}},
                                             {{"frame", o.frames - 1}, {"value", end}}})}});
