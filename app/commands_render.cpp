@@ -41,6 +41,13 @@ std::string user_cache_dir() {
 void run_render(const RenderArgs& a) {
   const Timeline timeline = Timeline::load(a.file);
   const int frame = a.frame >= 0 ? a.frame : timeline.first_frame();
+  // As `run --frames` does: a frame past the timeline's keys would render its last pose without a word.
+  if (frame < timeline.first_frame() || frame > timeline.last_frame())
+    throw bad_input("frame " + std::to_string(frame) + " is outside the timeline's output.frames [" +
+                        std::to_string(timeline.first_frame()) + ", " +
+                        std::to_string(timeline.last_frame()) + "]",
+                    "choose --frame within " + std::to_string(timeline.first_frame()) + "-" +
+                        std::to_string(timeline.last_frame()));
   // The overrides edit the frame's JSON, not the Scene, so that the EXR's scene hash is the one of the
   // scene that is rendered (the same as a file asking for that size itself).
   Json scene_json;
@@ -55,6 +62,13 @@ void run_render(const RenderArgs& a) {
       &scene_json);
   const std::string out = a.out.empty() ? std::filesystem::path(a.file).stem().string() + ".png" : a.out;
 
+  DisplayOptions display{a.display, a.view};
+  display.exact = scene.output.exact_display;
+  display.lut_cache = user_cache_dir();
+  // A bad --display or --view is refused before the render, and also where the output is an EXR, which has
+  // no display transform to use it (issue 27: it was ignored without a word).
+  if (!a.display.empty() || !a.view.empty()) check_display(display);
+
   RenderStats stats;
   set_image_threads(a.threads);
   const Film film = render_frame(scene, frame, RenderOptions{a.threads, a.simd}, &stats);
@@ -63,9 +77,6 @@ void run_render(const RenderArgs& a) {
   meta.fps = scene.output.fps;
   meta.scene_hash = json_sha1(scene_json);
   meta.build_fingerprint = build_fingerprint(stats.simd_target, stats.precision);
-  DisplayOptions display{a.display, a.view};
-  display.exact = scene.output.exact_display;
-  display.lut_cache = user_cache_dir();
   const std::string stored_hash = write_image(film, meta, display, out, scene.output.exr);
   std::printf("rendered frame %d (%dx%d, %d spp) in %.2f s [%s, %s, proxies %s] -> %s\n", frame,
               scene.output.width, scene.output.height, scene.output.samples, stats.seconds,

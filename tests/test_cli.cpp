@@ -87,6 +87,9 @@ TEST(Cli, BadOptionValuesExitTwoNamingTheOption) {
   const std::pair<std::string, std::string> cases[] = {
       {render + "--threads -3" + tiny, "--threads"},
       {render + "--frame -1" + tiny, "--frame"},
+      // Issue 27: past the timeline's frames (still.json has one, frame 0) once rendered with exit 0.
+      {render + "--frame 99" + tiny, "--frame within 0-0"},
+      {render + "--frame 10000000" + tiny, "--frame within 0-0"},
       {render + "--width 0 --height 8", "--width"},
       {render + "--samples 0" + tiny, "--samples"},
       {run + "--workers 0", "--workers"},
@@ -103,6 +106,12 @@ TEST(Cli, BadOptionValuesExitTwoNamingTheOption) {
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find(option), std::string::npos) << r.err;
   }
+  // Issue 27: a bad --view was ignored where the output is an EXR.
+  const CommandResult view =
+      bulbfarm("render " + still + " --out " + quote(dir.file("x.exr")) + tiny + " --view bogus");
+  EXPECT_EQ(view.exit_code, 2) << view.err;
+  EXPECT_NE(view.err.find("unknown view 'bogus'"), std::string::npos) << view.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.exr")));
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.png"))) << "a bad option rendered nothing";
   EXPECT_FALSE(std::filesystem::exists(dir.file("job"))) << "a bad option started no job";
 }
@@ -137,6 +146,19 @@ std::string exr_scene_hash(const std::string& exr) {
 
 // --width/--height/--samples change the scene: the EXR's scene hash must be the one of what was rendered,
 // i.e. the same as for a file that asks for that size itself.
+TEST(Cli, RenderWritesThroughASymbolicLink) {
+  // Issue 27: --out LINK replaced the link with a regular file; it writes the file the link names.
+  TempDir dir;
+  std::filesystem::create_directory(dir.file("shots"));
+  test::write_file(dir.file("shots/frame.png"), "old");
+  std::filesystem::create_symlink("shots/frame.png", dir.file("latest.png"));
+  const CommandResult r = bulbfarm("render " + quote(kTimelines + "/still.json") +
+                                   " --width 16 --height 8 --out " + quote(dir.file("latest.png")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::is_symlink(dir.file("latest.png")));
+  EXPECT_EQ(test::read_file(dir.file("shots/frame.png")).substr(1, 3), "PNG");
+}
+
 TEST(Cli, SceneHashDescribesTheOverriddenScene) {
   TempDir dir;
   const std::string still = kTimelines + "/still.json";

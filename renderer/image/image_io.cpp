@@ -102,8 +102,23 @@ constexpr int kExrStripRows = 64;
 // Atomic publication.
 
 // Runs write(temp) and renames the temp file onto `path`; on any failure the temp file is removed.
-void publish_atomically(const std::string& path, const std::function<void(const std::string&)>& write) {
-  if (fs::path(path).filename().empty()) throw bad_input("output path '" + path + "' has no file name");
+// Where writing `path` must land: through symbolic links to the file they name (renaming onto a link would
+// replace the link itself with a regular file; issue 27), at most 40 links deep, as the kernel allows.
+std::string through_links(std::string path) {
+  for (int depth = 0; depth < 40; ++depth) {
+    std::error_code ec;
+    if (!fs::is_symlink(path, ec)) return path;
+    const fs::path target = fs::read_symlink(path, ec);
+    if (ec) return path;
+    path = (target.is_absolute() ? target : fs::path(path).parent_path() / target).string();
+  }
+  throw bad_input("cannot write " + path + ": too many levels of symbolic links");
+}
+
+void publish_atomically(const std::string& requested, const std::function<void(const std::string&)>& write) {
+  if (fs::path(requested).filename().empty())
+    throw bad_input("output path '" + requested + "' has no file name");
+  const std::string path = through_links(requested);
   const std::string temp = temp_path_for(path);
   try {
     write(temp);
@@ -778,6 +793,8 @@ void to_display_codes(const Film& film, const DisplayOptions& display, const Dis
 }
 
 }  // namespace
+
+void check_display(const DisplayOptions& display) { display_processor(display); }
 
 std::vector<uint8_t> display_codes(const Film& film, const DisplayOptions& display) {
   check_film(film);

@@ -71,6 +71,10 @@ WrittenExr write_exr(const Film& film, const FrameMetadata& meta, const std::str
 // view: Error(kBadInput) listing the available ones; missing or broken OCIO config: Error(kFailure).
 void write_png(const Film& film, const DisplayOptions& display, const std::string& path);
 
+// Checks that `display` names a display and view of the OCIO config, as write_png would (the same errors),
+// for callers that must refuse a bad --display or --view before rendering, or when no PNG is written.
+void check_display(const DisplayOptions& display);
+
 // The RGBA8 bytes write_png stores for `film` under `display` (rows top to bottom): for comparing the
 // display tables with the exact processor (tests, bulbfarm_bench_output).
 std::vector<uint8_t> display_codes(const Film& film, const DisplayOptions& display = {});
