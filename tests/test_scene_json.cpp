@@ -359,6 +359,13 @@ TEST(SceneJson, TopLevelErrors) {
                   {1, 14, "/objects/0", "expected a scene object (a JSON object), got a number"});
 }
 
+TEST(SceneJson, AnUnknownCameraFieldIsReportedBeforeWhatItsDefaultImplies) {
+  // Issue 27: "positon" left the default position [0, 0, -3], on the up axis [0, 0, 1], and the error
+  // blamed the up vector.
+  expect_bad_text(R"({"camera": {"positon": [2, 0, 0], "up": [0, 0, 1]}, "objects": [{"type": "sphere"}]})",
+                  {1, 13, "/camera/positon", "unknown field 'positon'", "did you mean 'position'?"});
+}
+
 TEST(SceneJson, OutputErrors) {
   const std::string tail = R"(, "objects": [{"type": "sphere"}]})";
   expect_bad_text(R"({"output": {"width": 16385})" + tail, {1, 22, "/output/width", "between 1 and 16384"});

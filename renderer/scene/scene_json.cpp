@@ -322,7 +322,7 @@ OutputSettings parse_output(JsonReader& top) {
           std::string::npos;
   if (!safe)
     throw r->error("name", "'" + o.name + "' is not a usable file name stem",
-                   "use letters, digits, '.', '_' and '-' (not starting with '.')");
+                   "use at most 100 letters, digits, '.', '_' and '-' (not starting with '.')");
   r->finish();
   return o;
 }
@@ -336,6 +336,9 @@ Camera parse_camera(JsonReader& top) {
   c.up = r->vec3("up", c.up);
   c.fov = r->positive("fov", c.fov);
   c.exposure = r->number("exposure", c.exposure, -30, 30);
+  // Unknown fields first: a typo ("positon") leaves a default in place, and the derived checks below would
+  // blame what the default implies (issue 27: "the up vector is parallel to the view direction").
+  r->finish();
   if (c.fov >= 179)
     throw r->error("fov", "fov must be below 179 degrees, got " + num(c.fov), "fov is vertical");
   const Vec3d view = sub(c.target, c.position);
@@ -346,7 +349,6 @@ Camera parse_camera(JsonReader& top) {
     throw r->error(
         "up", length(c.up) == 0 ? "the up vector is zero" : "the up vector is parallel to the view direction",
         "choose an up vector that is not along target - position, e.g. [0, 1, 0] or [0, 0, 1]");
-  r->finish();
   return c;
 }
 
