@@ -133,6 +133,15 @@ farm::RunRequest to_request(const RunArgs& a) {
   r.job_dir = a.job;
   r.scheduler.threads_per_worker = a.threads;
   r.scheduler.workers = a.workers > 0 ? a.workers : std::max(1, machine_cores() / a.threads);
+  // Oversubscribing is allowed (a user may know better), but never silently: 1000 workers of 1000 threads on
+  // 2 cores once ran 80 times slower per frame without a word (issue 27).
+  if (a.backend != "slurm" && static_cast<long>(r.scheduler.workers) * a.threads > machine_cores())
+    std::fprintf(
+        stderr,
+        "bulbfarm: warning: up to %d workers x %d threads = %ld render threads on %d cores; frames will "
+        "share the cores and each take longer (the default is cores / --threads-per-worker "
+        "workers)\n",
+        r.scheduler.workers, a.threads, static_cast<long>(r.scheduler.workers) * a.threads, machine_cores());
   r.scheduler.retries = a.retries;
   r.scheduler.frame_timeout = a.frame_timeout;
   r.scheduler.heartbeat_timeout = a.heartbeat_timeout;
