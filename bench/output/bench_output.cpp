@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
     // publishes) against the render and against the floor's parts.
     std::printf(
         "default output (RLE, every pass auto, PNG) against its floor, %d threads, best of %d; floor parts: "
-        "float->half, RLE encode, proving decode, SHA-1s, OCIO display transform\n",
+        "float->half, RLE encode, proving decode, SHA-1s, display tables\n",
         threads, repetitions);
     double render_sum = 0, output_sum = 0, floor_sum = 0;
     for (const int f : floor_frames) {

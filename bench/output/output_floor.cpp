@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "renderer/core/sha1.h"
+#include "renderer/image/display_lut.h"
 #include "renderer/image/exr_memory.h"
 #include "renderer/image/image_io.h"
 
@@ -94,16 +95,16 @@ OutputFloor measure_output_floor(const Film& film, int repetitions) {
   transform->setSrc(OCIO::ROLE_SCENE_LINEAR);
   transform->setDisplay(config->getDefaultDisplay());
   transform->setView(config->getDefaultView(config->getDefaultDisplay()));
-  const OCIO::ConstCPUProcessorRcPtr cpu = config->getProcessor(transform)->getDefaultCPUProcessor();
+  // The default PNG's display transform: the tables baked from the processor (baked once per process, so
+  // not part of a frame's cost).
+  const DisplayLut lut = DisplayLut::bake(config->getProcessor(transform));
   std::vector<float> rgba(n * 4);
+  std::vector<uint8_t> codes(n * 4);
   floor.display = 1e30;
   for (int r = 0; r < repetitions; ++r) {
     for (size_t i = 0; i < n; ++i)
       for (int c = 0; c < 4; ++c) rgba[i * 4 + c] = film.planes[c][i];
-    floor.display = std::min(floor.display, best_of(1, [&] {
-                               OCIO::PackedImageDesc desc(rgba.data(), film.width, film.height, 4);
-                               cpu->apply(desc);
-                             }));
+    floor.display = std::min(floor.display, best_of(1, [&] { lut.apply(rgba.data(), n, codes.data()); }));
   }
   return floor;
 }

@@ -1,6 +1,6 @@
 // The floor of a frame's default output: the work no implementation around OpenEXR, OpenColorIO and SHA-1
-// can skip while it keeps the output's promises (every pass lossless, the PNG through the exact display
-// transform, the file proven by decoding it, the pixel hash and the seal). Each part is the library call
+// can skip while it keeps the output's promises (every pass lossless, the PNG through the display tables,
+// within a code value of the exact transform, the file proven by decoding it, the pixel hash and the seal). Each part is the library call
 // alone on buffers prepared beforehand, so the sum is a lower bound of write_exr + write_png. Not a test.
 #pragma once
 
@@ -29,7 +29,7 @@ struct OutputFloor {
   double exr_encode = 0;       // OpenEXR, the default method and layout, into memory, one thread
   double exr_decode = 0;       // the proving decode of those bytes, into the file's own types
   double sha1 = 0;             // SHA-1 of the canonical pixels and of the file's bytes
-  double display = 0;          // OCIO's display transform (default display and view) on RGBA
+  double display = 0;          // the display tables (default display and view) on RGBA: DisplayLut::apply
   double sum() const { return half_conversion + exr_encode + exr_decode + sha1 + display; }
 };
 
