@@ -17,7 +17,8 @@ struct Bristorbrot {
       Derivative::kLog,
       true,
       16,
-      10};
+      10,
+      0.7};  // its estimate overestimates up to 1.4x (test_formulas): full steps left self-shadowed patches
   static constexpr auto params() { return std::array<Param<Bristorbrot>, 0>{}; }
   double bound_radius(const Vec3d* c) const { return quadratic_bound(c); }
 };
