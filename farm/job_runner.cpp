@@ -121,7 +121,7 @@ void finish_report(ReportRefresher& report, const std::string& state, std::FILE*
 
 void clean_up_after_crashes(const Job& job) {
   for (const std::string& dir :
-       {job.dir(), job.frames_dir(), job.records_dir(), job.video_dir(), job.logs_dir()})
+       {job.dir(), job.frames_dir(), job.records_dir(), job.video_dir(), job.logs_dir(), job.cache_dir()})
     sweep_temp_files(dir);
   std::error_code ec;
   for (fs::directory_iterator it(job.video_dir(), ec), end; !ec && it != end; it.increment(ec))

@@ -356,7 +356,8 @@ class Scheduler {
     const int status = reap(pid, 1.0);
     // What it was writing when it died would otherwise stay until the next run's sweep, after a run that
     // ends well. Only its own files: the other workers are writing theirs.
-    for (const std::string& dir : {job_.frames_dir(), job_.records_dir()}) sweep_temp_files_of(dir, pid);
+    for (const std::string& dir : {job_.frames_dir(), job_.records_dir(), job_.cache_dir()})
+      sweep_temp_files_of(dir, pid);
     const std::string what =
         cause ? *cause : "worker " + std::to_string(pid) + " " + describe_wait_status(status);
     // Both frames it held are lost: the one it published (first: it was dispatched first) and the one it
