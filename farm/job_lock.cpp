@@ -43,7 +43,12 @@ JobLock::JobLock(const std::string& path) {
 }
 
 JobLock::~JobLock() {
-  if (fd_ >= 0) ::close(fd_);  // closing drops the flock
+  if (fd_ < 0) return;
+  // The file names its holder only while it is held: a farm that has let go has nothing left to protect, so
+  // a signal between here and its exit (after its handlers are gone) must not look like one that ended a
+  // farm in the middle of its work (the chaos test tells the two apart by this pid).
+  [[maybe_unused]] const int ignored = ::ftruncate(fd_, 0);
+  ::close(fd_);  // closing drops the flock
 }
 
 int lock_holder(const std::string& path) {
