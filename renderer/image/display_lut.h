@@ -41,12 +41,13 @@ class DisplayLut {
   // The grid: `per_octave` cells in each octave of x + eps from eps = 2^eps_exponent up, `octaves` of them,
   // so the table covers x in [0, 2^(eps_exponent + octaves) - eps] with octaves x per_octave + 1 nodes a
   // side. Every power of two is a node: the shaper bends there (its slope in value halves from one octave
-  // to the next), and a bend inside a cell would be interpolated across (the first try, 64 cells over 16
-  // octaves not aligned to them, was 26 code values off on saturated colours). per_octave: a power of two.
+  // to the next), and a bend inside a cell is interpolated across (a grid of 81 nodes over 12 octaves, not
+  // aligned to them, was up to 8 code values off on colours of saturation below 0.8). per_octave: a power
+  // of two.
   struct Shape {
     int eps_exponent = -8;  // 0.0039: below it the grid is even in value (8 cells from 0 to eps)
     int octaves = 12;    // up to 16 - eps; brighter pixels (rare: the tone curve is white by then) go exact
-    int per_octave = 8;  // 4 was 13 code values off on saturated colours (bulbfarm_bench_output --lut)
+    int per_octave = 8;  // 4 was up to 13 code values off on saturated colours, 3 below saturation 0.8
     int size() const { return octaves * per_octave + 1; }
   };
 
@@ -75,7 +76,8 @@ class DisplayLut {
   static std::optional<DisplayLut> deserialize(std::string_view bytes,
                                                const OCIO_NAMESPACE::ConstProcessorRcPtr& processor);
 
-  // The split and the domain, e.g. "lead 1 matrix | middle 12 ops in 65^3 | tail 1 op, exact".
+  // The split, the grid and the self-check, e.g. "lead 1 matrices | middle 13 ops in a 97^3 grid (8 cells an
+  // octave from 0.00390625 to 15.9961) | tail 1 per-channel ops, exact; self-check: at most 4 code values off".
   const std::string& describe() const { return description_; }
 
  private:
