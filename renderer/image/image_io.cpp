@@ -54,6 +54,7 @@
 #include <mutex>
 #include <optional>
 #include <stdexcept>
+#include <string_view>
 #include <thread>
 #include <type_traits>
 #include <utility>
@@ -232,12 +233,6 @@ ResolvedDisplay resolve_display(const OCIO::Config& config, const DisplayOptions
   return r;
 }
 
-std::string lower_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
-
 // ---------------------------------------------------------------------------------------------------------
 // EXR.
 
@@ -261,7 +256,7 @@ int exr_threads() {
 }
 
 // Writes `bytes` to `temp`, checking every step (a short write, a full disk at close).
-void write_bytes(const std::string& temp, const std::string& final_path, const std::vector<char>& bytes) {
+void write_bytes(const std::string& temp, const std::string& final_path, std::string_view bytes) {
   const auto fail = [&](int err) {
     throw failure("cannot write " + final_path + ": " + std::strerror(err), kWriteHint);
   };
@@ -654,7 +649,9 @@ WrittenExr write_exr(const Film& film, const FrameMetadata& meta, const std::str
   seal.update(encoded.bytes().data(), encoded.bytes().size());
   seal.update(written.pixel_sha1);
   written.seal = seal.finish(HexCase::kLower);
-  publish_atomically(path, [&](const std::string& temp) { write_bytes(temp, path, encoded.bytes()); });
+  publish_atomically(path, [&](const std::string& temp) {
+    write_bytes(temp, path, {encoded.bytes().data(), encoded.bytes().size()});
+  });
   return written;
 }
 
@@ -731,9 +728,7 @@ std::shared_ptr<const DisplayLut> display_lut(const DisplayProcessor& p, const s
         std::error_code ec;
         fs::create_directories(cache_dir, ec);
         const std::string bytes = lut->serialize();
-        publish_atomically(file, [&](const std::string& temp) {
-          write_bytes(temp, file, std::vector<char>(bytes.begin(), bytes.end()));
-        });
+        publish_atomically(file, [&](const std::string& temp) { write_bytes(temp, file, bytes); });
       } catch (const Error&) {
       }
     }
@@ -906,9 +901,15 @@ void write_png(const Film& film, const DisplayOptions& display, const std::strin
   });
 }
 
+std::string image_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
 std::string write_image(const Film& film, const FrameMetadata& meta, const DisplayOptions& display,
                         const std::string& path, const ExrSettings& exr) {
-  const std::string ext = lower_extension(path);
+  const std::string ext = image_extension(path);
   if (ext == ".exr") return write_exr(film, meta, path, exr).pixel_sha1;
   if (ext == ".png") {
     // The film's hash (37 MB of SHA-1 at 720p) on a thread of its own while the PNG is written: its zlib
