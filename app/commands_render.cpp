@@ -1,5 +1,4 @@
 // `bulbfarm render` (one frame to an EXR or PNG) and `bulbfarm check` (validate, summarise).
-#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -84,9 +83,7 @@ void run_render(const RenderArgs& a) {
   // The render's own hash (all ten channels, as golden files and `compare` know it), and, for an EXR written
   // with other output options, the hash of what that file stores (what a job's record would hold).
   // write_image returns that very hash for a PNG (hashing the film again costs a tenth of a small render).
-  std::string ext = std::filesystem::path(out).extension().string();
-  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  const std::string render_hash = ext == ".png" ? stored_hash : film_pixel_hash(film);
+  const std::string render_hash = image_extension(out) == ".png" ? stored_hash : film_pixel_hash(film);
   std::printf("pixel sha1 %s\n", render_hash.c_str());
   if (stored_hash != render_hash) std::printf("file pixel sha1 %s (%s)\n", stored_hash.c_str(), out.c_str());
 }

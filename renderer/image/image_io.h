@@ -85,6 +85,9 @@ std::string display_lut_description(const DisplayOptions& display = {});
 // [0, 1], interleaved, rows top to bottom. For measuring what a frame looks like (renderer/image/look.h).
 std::vector<float> display_rgb(const Film& film, const DisplayOptions& display = {});
 
+// The extension of `path` in lower case, with its dot (".exr", ".png"): what write_image goes by.
+std::string image_extension(const std::string& path);
+
 // Writes whichever the extension says (.exr with `exr`, or .png); anything else is bad input. Returns the
 // pixel hash of what the file stores (an EXR's, version 2), or of the film's full layout for a PNG.
 std::string write_image(const Film& film, const FrameMetadata& meta, const DisplayOptions& display,
