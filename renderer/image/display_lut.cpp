@@ -286,8 +286,7 @@ std::optional<DisplayLut> DisplayLut::deserialize(std::string_view bytes,
   size_t at = kMagic.size();
   int32_t header[5];
   if (!take(bytes, at, header, 5)) return {};
-  lut.shape_ = Shape{header[0], header[1], header[2]};
-  if (!lut.set_shape(lut.shape_)) return {};
+  if (!lut.set_shape(Shape{header[0], header[1], header[2]})) return {};
   lut.checked_error_ = header[3];
   lut.grid_.resize(static_cast<size_t>(lut.size_) * lut.size_ * lut.size_ * 3);
   if (!take(bytes, at, lut.lead_, 12) || !take(bytes, at, lut.grid_.data(), lut.grid_.size())) return {};
