@@ -9,5 +9,6 @@ add_executable(bulbfarm_bench_output ${CMAKE_CURRENT_SOURCE_DIR}/output/bench_ou
   ${CMAKE_CURRENT_SOURCE_DIR}/output/output_floor.cpp)
 target_link_libraries(bulbfarm_bench_output PRIVATE bulbfarm_renderer PkgConfig::OCIO PkgConfig::OPENEXR)
 # The PNG's display tables against the exact OCIO processor on the main job's frames (README).
-add_executable(bulbfarm_bench_display_lut ${CMAKE_CURRENT_SOURCE_DIR}/output/bench_display_lut.cpp)
-target_link_libraries(bulbfarm_bench_display_lut PRIVATE bulbfarm_renderer PkgConfig::OCIO)
+add_executable(bulbfarm_bench_display_lut ${CMAKE_CURRENT_SOURCE_DIR}/output/bench_display_lut.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/output/output_floor.cpp)
+target_link_libraries(bulbfarm_bench_display_lut PRIVATE bulbfarm_renderer PkgConfig::OCIO PkgConfig::OPENEXR)

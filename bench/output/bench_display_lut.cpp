@@ -32,23 +32,15 @@ int main(int argc, char** argv) {
     std::string scene_path = BULBFARM_SOURCE_DIR "/timelines/zoom-in.json";
     std::string dir = std::filesystem::temp_directory_path().string();
     int every = 10, threads = 2, repetitions = 3;
-    for (int i = 1; i + 1 < argc; i += 2) {
-      const std::string flag = argv[i], value = argv[i + 1];
-      if (flag == "--scene")
-        scene_path = value;
-      else if (flag == "--every")
-        every = std::max(1, std::atoi(value.c_str()));
-      else if (flag == "--threads")
-        threads = std::max(1, std::atoi(value.c_str()));
-      else if (flag == "--repetitions")
-        repetitions = std::max(1, std::atoi(value.c_str()));
-      else if (flag == "--dir")
-        dir = value;
-      else
-        throw bad_input("unknown option " + flag,
-                        "bulbfarm_bench_display_lut [--scene FILE] [--every N] [--threads N] "
-                        "[--repetitions N] [--dir DIR]");
-    }
+    bench::parse_flags(
+        argc, argv,
+        {{"--scene", [&](const std::string& v) { scene_path = v; }},
+         {"--every", [&](const std::string& v) { every = bench::at_least_one(v); }},
+         {"--threads", [&](const std::string& v) { threads = bench::at_least_one(v); }},
+         {"--repetitions", [&](const std::string& v) { repetitions = bench::at_least_one(v); }},
+         {"--dir", [&](const std::string& v) { dir = v; }}},
+        "bulbfarm_bench_display_lut [--scene FILE] [--every N] [--threads N] "
+        "[--repetitions N] [--dir DIR]");
     set_image_threads(threads);
 
     // Baking and loading the tables (what a process pays once, without and with the cache file).

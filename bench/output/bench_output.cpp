@@ -58,25 +58,16 @@ int main(int argc, char** argv) {
     int frame = 150, threads = 2, repetitions = 3;
     std::vector<int> floor_frames;
     for (int f = 0; f < 300; f += 30) floor_frames.push_back(f);
-    for (int i = 1; i + 1 < argc; i += 2) {
-      const std::string flag = argv[i], value = argv[i + 1];
-      if (flag == "--scene")
-        scene_path = value;
-      else if (flag == "--frame")
-        frame = std::atoi(value.c_str());
-      else if (flag == "--threads")
-        threads = std::max(1, std::atoi(value.c_str()));
-      else if (flag == "--repetitions")
-        repetitions = std::max(1, std::atoi(value.c_str()));
-      else if (flag == "--dir")
-        dir = value;
-      else if (flag == "--floor-frames")
-        floor_frames = parse_frames(value);
-      else
-        throw bad_input("unknown option " + flag,
-                        "bulbfarm_bench_output [--scene FILE] [--frame N] [--threads N] [--repetitions N] "
-                        "[--dir DIR] [--floor-frames A,B,...]");
-    }
+    bench::parse_flags(
+        argc, argv,
+        {{"--scene", [&](const std::string& v) { scene_path = v; }},
+         {"--frame", [&](const std::string& v) { frame = std::atoi(v.c_str()); }},
+         {"--threads", [&](const std::string& v) { threads = bench::at_least_one(v); }},
+         {"--repetitions", [&](const std::string& v) { repetitions = bench::at_least_one(v); }},
+         {"--dir", [&](const std::string& v) { dir = v; }},
+         {"--floor-frames", [&](const std::string& v) { floor_frames = parse_frames(v); }}},
+        "bulbfarm_bench_output [--scene FILE] [--frame N] [--threads N] [--repetitions N] "
+        "[--dir DIR] [--floor-frames A,B,...]");
     set_image_threads(threads);
     const Timeline timeline = Timeline::load(scene_path);
     const auto render_start = Clock::now();

@@ -1,11 +1,15 @@
 // The floor of a frame's default output: the work no implementation around OpenEXR, OpenColorIO and SHA-1
 // can skip while it keeps the output's promises (every pass lossless, the PNG through the display tables,
-// within a code value of the exact transform, the file proven by decoding it, the pixel hash and the seal). Each part is the library call
-// alone on buffers prepared beforehand, so the sum is a lower bound of write_exr + write_png. Not a test.
+// within a code value of the exact transform, the file proven by decoding it, the pixel hash and the seal).
+// Each part is the library call alone on buffers prepared beforehand, so the sum is a lower bound of
+// write_exr + write_png. Not a test.
 #pragma once
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
+#include <map>
+#include <string>
 
 #include "renderer/render/film.h"
 
@@ -35,5 +39,12 @@ struct OutputFloor {
 
 // Best of `repetitions` for each part, on one thread.
 OutputFloor measure_output_floor(const Film& film, int repetitions);
+
+// The output benchmarks' command lines: "--flag value" pairs, each value given to its flag's handler; an
+// unknown flag is Error(kBadInput) with `usage` as the hint.
+using FlagHandlers = std::map<std::string, std::function<void(const std::string&)>>;
+void parse_flags(int argc, char** argv, const FlagHandlers& flags, const std::string& usage);
+// A count that must be at least 1 (threads, repetitions, a frame step).
+int at_least_one(const std::string& value);
 
 }  // namespace bulbfarm::bench
