@@ -62,7 +62,7 @@ void run_render(const RenderArgs& a) {
   const std::string out = a.out.empty() ? std::filesystem::path(a.file).stem().string() + ".png" : a.out;
 
   DisplayOptions display{a.display, a.view};
-  display.exact = scene.output.exact_display;
+  display.exact = !uses_display_tables(scene.output);
   display.lut_cache = user_cache_dir();
   // A bad --display or --view is refused before the render, and also where the output is an EXR, which has
   // no display transform to use it (issue 27: it was ignored without a word).

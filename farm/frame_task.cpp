@@ -227,7 +227,7 @@ FrameRecord publish_rendered_frame(const Job& job, RenderedFrame& rendered, cons
     DisplayOptions display;
     display.display = job.settings().display;
     display.view = job.settings().view;
-    display.exact = job.output().exact_display;
+    display.exact = !uses_display_tables(job.output());
     display.lut_cache = job.cache_dir();
     publish([&] { write_png(film, display, job.png_path(frame)); });
     record.png_sha1 = file_sha1(job.png_path(frame));

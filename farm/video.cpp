@@ -54,7 +54,7 @@ std::string sequence_from_exrs(const Job& job, const std::string& dir) {
   DisplayOptions display;
   display.display = job.settings().display;
   display.view = job.settings().view;
-  display.exact = job.output().exact_display;
+  display.exact = !uses_display_tables(job.output());
   display.lut_cache = job.cache_dir();
   int index = 0;
   char name[64];

@@ -381,9 +381,21 @@ TEST(OutputOptions, CheckShowsTheOutputOptions) {
   const auto defaults = test::bulbfarm("check " + quote(kSmall));
   EXPECT_NE(
       defaults.out.find(
-          "files: EXR rle, RGBA half, Z auto, N auto, steps auto, iterations auto; PNG on (display tables)"),
+          "files: EXR rle, RGBA half, Z auto, N auto, steps auto, iterations auto; PNG on (exact display "
+          "transform: too few pixels to pay for the tables)"),
       std::string::npos)
       << defaults.out;
+  // The default's choice goes by the whole job's pixels: 8 frames of 1280x720 are enough, 7 are not.
+  for (const auto& [last, expected] : {std::pair{7, "; PNG on (display tables)"},
+                                       std::pair{6, "; PNG on (exact display transform: too few"}}) {
+    const auto sized = test::bulbfarm(
+        "check " + quote(timeline_with_output(
+                       dir, Json{{"width", 1280}, {"height", 720}, {"frames", {0, last}}}, "sized.json")));
+    EXPECT_NE(sized.out.find(expected), std::string::npos) << last << "\n" << sized.out;
+  }
+  const auto tables = test::bulbfarm(
+      "check " + quote(timeline_with_output(dir, Json{{"display_transform", "lut"}}, "lut.json")));
+  EXPECT_NE(tables.out.find("; PNG on (display tables)"), std::string::npos) << tables.out;
   const auto exact = test::bulbfarm(
       "check " + quote(timeline_with_output(dir, Json{{"display_transform", "exact"}}, "exact.json")));
   EXPECT_NE(exact.out.find("; PNG on (exact display transform)"), std::string::npos) << exact.out;
@@ -402,10 +414,10 @@ std::vector<uint8_t> png_rgba(const std::string& path) {
 
 TEST(OutputOptions, DisplayTransformChoosesTablesOrTheExactProcessor) {
   // `bulbfarm render` of one frame both ways, against the same frame's codes computed here from a render
-  // of the same scene (renders are deterministic): "exact" is the processor's codes exactly, the default
-  // is the tables', which differ from it somewhere (else the option would choose nothing).
+  // of the same scene (renders are deterministic): "exact" is the processor's codes exactly, "lut" the
+  // tables', which differ from it somewhere (else the option would choose nothing).
   TempDir dir;
-  const std::string lut = timeline_with_output(dir, Json::object(), "lut.json");
+  const std::string lut = timeline_with_output(dir, Json{{"display_transform", "lut"}}, "lut.json");
   const std::string exact = timeline_with_output(dir, Json{{"display_transform", "exact"}}, "exact.json");
   for (const std::string& t : {lut, exact})
     ASSERT_EQ(test::bulbfarm("render " + quote(t) + " --out " + quote(t + ".png")).exit_code, 0);

@@ -15,7 +15,7 @@
 namespace bulbfarm {
 
 // How a frame's EXR is written (output.exr, output.passes). R, G, B, A are always written, as half. The
-// defaults are chosen by measurement on the main job (README, "The farm": output options).
+// defaults are chosen by measurement on the main job (docs/farm.md, "Output options").
 enum class ExrCompression { kNone, kRle, kZips, kZip, kPiz, kB44a, kDwaa, kDwab };
 // A pass's storage: kAuto is half where half holds every value of the frame exactly (the integer counts
 // steps and iterations up to 2048), float otherwise; Z and N are never exact in half, so kAuto keeps them
@@ -46,10 +46,24 @@ struct OutputSettings {
   std::string name = "frame";  // frame file stem: frames/NAME.####.exr
   ExrSettings exr;
   bool png = true;  // the display-referred PNG beside each EXR (the video is made from the EXRs without)
-  // output.display_transform: "lut" (default), the PNG's display transform through tables baked once from
-  // the OCIO processor (within a code value, renderer/image/display_lut.h); "exact", the processor itself.
-  bool exact_display = false;
+  // output.display_transform: the PNG's display transform. "lut", through tables baked once per job from the
+  // OCIO processor (within a code value, renderer/image/display_lut.h); "exact", the processor itself;
+  // "auto" (the default), the tables where the job is large enough to pay for baking them.
+  enum class DisplayTransform { kAuto, kTables, kExact };
+  DisplayTransform display_transform = DisplayTransform::kAuto;
 };
+
+// Baking the tables costs 0.08 s a process and saves 0.028 s a 1280x720 frame (bulbfarm_bench_display_lut);
+// with a bake in each worker they pay from about 8 such frames. The choice is a function of the whole job,
+// never of which frames one process renders, so every PNG of a job goes through the same transform.
+inline constexpr long long kDisplayTablesFromPixels = 8LL * 1280 * 720;
+
+inline bool uses_display_tables(const OutputSettings& o) {
+  if (o.display_transform != OutputSettings::DisplayTransform::kAuto)
+    return o.display_transform == OutputSettings::DisplayTransform::kTables;
+  const long long frames = static_cast<long long>(o.last_frame) - o.first_frame + 1;
+  return frames * o.width * o.height >= kDisplayTablesFromPixels;
+}
 
 struct Camera {
   Vec3d position{0, 0, -3};

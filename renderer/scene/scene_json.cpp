@@ -312,8 +312,12 @@ OutputSettings parse_output(JsonReader& top) {
   o.exr = parse_exr(*r, o.exr);
   parse_passes(*r, o.exr);
   o.png = r->boolean("png", o.png);
-  o.exact_display =
-      r->choice("display_transform", o.exact_display ? "exact" : "lut", {"lut", "exact"}) == "exact";
+  using Transform = OutputSettings::DisplayTransform;
+  static constexpr std::pair<const char*, Transform> kTransforms[] = {
+      {"auto", Transform::kAuto}, {"lut", Transform::kTables}, {"exact", Transform::kExact}};
+  const std::string transform = r->choice("display_transform", "auto", {"auto", "lut", "exact"});
+  for (const auto& [name, value] : kTransforms)
+    if (transform == name) o.display_transform = value;
   o.name = r->string("name", o.name);
   // The name becomes a file stem (frames/NAME.####.exr), so keep it to characters every file system takes.
   const bool safe =
@@ -585,9 +589,11 @@ std::string describe_output_files(const OutputSettings& o) {
   for (int p = 0; p < kPassCount; ++p)
     if (o.exr.passes[p] != PassStorage::kOff)
       text += std::string(", ") + kPassNames[p] + " " + pass_storage_name(o.exr.passes[p]);
-  text += !o.png            ? "; PNG off (the video is made from the EXRs)"
-          : o.exact_display ? "; PNG on (exact display transform)"
-                            : "; PNG on (display tables)";
+  const bool auto_choice = o.display_transform == OutputSettings::DisplayTransform::kAuto;
+  text += !o.png                   ? "; PNG off (the video is made from the EXRs)"
+          : uses_display_tables(o) ? "; PNG on (display tables)"
+          : auto_choice ? "; PNG on (exact display transform: too few pixels to pay for the tables)"
+                        : "; PNG on (exact display transform)";
   return text;
 }
 
