@@ -4,8 +4,10 @@
 
 #include <filesystem>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "renderer/scene/json_doc.h"
 #include "renderer/scene/scene_json.h"
@@ -62,6 +64,28 @@ TEST(Cli, BadScenesExitTwoNamingFileLineColumnAndField) {
     }
   }
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.png"))) << "bad input wrote nothing";
+}
+
+TEST(Cli, AJsonFileOverTheSizeLimitIsRefusedBeforeItIsRead) {
+  // A 50 MB array took 5 s and 943 MB of memory before check refused it (issue 27, defect 7). The file here
+  // is 17 MB of NUL bytes, sparse: had it been read, the error would be the parser's, at 1:1.
+  TempDir dir;
+  const std::string path = dir.file("huge.json");
+  write_file(path, "");
+  std::filesystem::resize_file(path, 17u << 20);
+  const CommandResult r = bulbfarm("check " + quote(path));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("huge.json is 17.0 MB, past the 16 MB a scene or timeline may be"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("BULBFARM_MAX_JSON_MB=N"), std::string::npos) << r.err;
+  // The limit is the user's to raise; then the file is read (and refused for what it holds).
+  const std::string exe = quote(BULBFARM_EXE);
+  const CommandResult raised = run("BULBFARM_MAX_JSON_MB=32 " + exe + " check " + quote(path));
+  EXPECT_EQ(raised.exit_code, 2) << raised.err;
+  EXPECT_NE(raised.err.find(path + ":1:1: error: "), std::string::npos) << raised.err;
+  const CommandResult junk = run("BULBFARM_MAX_JSON_MB=lots " + exe + " check " + quote(path));
+  EXPECT_EQ(junk.exit_code, 2) << junk.err;
+  EXPECT_NE(junk.err.find("BULBFARM_MAX_JSON_MB='lots' is not a size in MB"), std::string::npos) << junk.err;
 }
 
 TEST(Cli, UsageErrorsExitTwo) {

@@ -224,6 +224,22 @@ TEST(JsonDoc, LimitsNestingDepth) {
   EXPECT_NO_THROW(JsonDoc::parse_text(std::string(256, '[') + std::string(256, ']'), "t.json"));
 }
 
+TEST(JsonDoc, ALongPointerIsShortenedInTheMessage) {
+  // 100,000 nested '[' gave a 604-character line naming all 256 "/0" levels (issue 27, defect 8).
+  const Error e = parse_error(std::string(100000, '['));
+  EXPECT_EQ(e.pointer().size(), 514u);  // the error itself keeps the whole pointer
+  const std::string line = e.format().substr(0, e.format().find('\n'));
+  EXPECT_LE(line.size(), 160u) << line;
+  EXPECT_NE(line.find(" at /0/0/0/0/0/0/0/0/0/0/...(237 more).../0/0/0/0/0/0/0/0/0/0: "), std::string::npos)
+      << line;
+  // A key of any length is valid JSON: a long one keeps its start.
+  const Error key = parse_error("{\"" + std::string(5000, 'k') + "\": [1, }");
+  EXPECT_NE(key.format().find(" at /" + std::string(36, 'k') + ".../1: "), std::string::npos) << key.format();
+  // A short one is left alone.
+  const Error shallow = parse_error("{\"a\": [1, }");
+  EXPECT_NE(shallow.format().find("at /a/1: "), std::string::npos) << shallow.format();
+}
+
 TEST(JsonDoc, AcceptsAByteOrderMark) {
   const JsonDoc doc = JsonDoc::parse_text("\xEF\xBB\xBF{\"a\": 1}", "t.json");
   EXPECT_EQ(doc.root()["a"], 1);

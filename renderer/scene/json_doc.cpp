@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -519,10 +520,32 @@ JsonDoc JsonDoc::parse_text(const std::string& text, const std::string& file_nam
   return doc;
 }
 
+size_t JsonDoc::size_limit() {
+  if (const char* env = std::getenv("BULBFARM_MAX_JSON_MB"); env && *env) {
+    char* end = nullptr;
+    const unsigned long long mb = std::strtoull(env, &end, 10);
+    if (*end != '\0' || mb == 0 || mb > (1ULL << 20))
+      throw bad_input(std::string("BULBFARM_MAX_JSON_MB='") + env + "' is not a size in MB",
+                      "set it to a whole number of megabytes, 1 to 1048576, or unset it for " +
+                          std::to_string(kDefaultSizeLimitMb));
+    return static_cast<size_t>(mb) << 20;
+  }
+  return kDefaultSizeLimitMb << 20;
+}
+
 JsonDoc JsonDoc::parse_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw bad_input("cannot open " + path + ": it is a directory", "give the path of a .json file");
+  // Refused before it is read: a 50 MB array took 5 s and 943 MB to be refused after parsing (issue 27).
+  if (const auto bytes = std::filesystem::file_size(path, ec); !ec && bytes > size_limit()) {
+    char size[32];
+    std::snprintf(size, sizeof size, "%.1f MB", static_cast<double>(bytes) / (1 << 20));
+    throw bad_input(path + " is " + size + ", past the " + std::to_string(size_limit() >> 20) +
+                        " MB a scene or timeline may be",
+                    "check that it is the file you meant; a larger one is read with BULBFARM_MAX_JSON_MB=N "
+                    "(N megabytes; parsing takes about 20 times the file's size in memory)");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int err = errno;

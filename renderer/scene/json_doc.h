@@ -23,8 +23,11 @@ using Json = nlohmann::ordered_json;
 class JsonDoc {
  public:
   // Throws Error (kBadInput) naming file:line:col for a missing file, bad UTF-8, a syntax error, a duplicate
-  // key.
+  // key, or a file larger than size_limit() (refused before it is read).
   static JsonDoc parse_file(const std::string& path);
+  // The largest file parse_file reads: kDefaultSizeLimitMb, or $BULBFARM_MAX_JSON_MB megabytes.
+  static constexpr size_t kDefaultSizeLimitMb = 16;
+  static size_t size_limit();
   static JsonDoc parse_text(const std::string& text, const std::string& file_name);
 
   const Json& root() const { return root_; }
