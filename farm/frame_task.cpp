@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "farm/attempt_log.h"
 #include "farm/files.h"
 #include "renderer/core/build_info.h"
 #include "renderer/image/image_io.h"
@@ -164,7 +165,8 @@ RenderedFrame render_frame_attempt(const Job& job, int frame, int attempt, const
   record.precision = stats.precision;
   record.render_seconds = stats.seconds > 0 ? stats.seconds : render_wall;
   record.de_evaluations = stats.de_evaluations;
-  record.attempts = attempt;
+  record.attempt = attempt;
+  record.attempts = failed_attempts_before(job, frame, attempt) + 1;
   record.threads = options.threads;
   record.worker_pid = static_cast<int>(::getpid());
   record.host = host_name();

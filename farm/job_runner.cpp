@@ -17,7 +17,7 @@
 #include "farm/record.h"
 #include "farm/report_refresh.h"
 #include "farm/video.h"
-#include "farm/worker.h"
+#include "farm/attempt_log.h"
 #include "renderer/core/build_info.h"
 
 namespace bulbfarm::farm {

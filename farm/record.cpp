@@ -33,6 +33,7 @@ Json FrameRecord::to_json() const {
   if (publish_seconds > 0) j["publish_seconds"] = publish_seconds;
   j["de_evaluations"] = de_evaluations;
   j["peak_rss_kb"] = peak_rss_kb;
+  j["attempt"] = attempt;
   j["attempts"] = attempts;
   j["threads"] = threads;
   j["worker_pid"] = worker_pid;
@@ -115,6 +116,7 @@ FrameRecord FrameRecord::from_json(const Json& j) {
   r.publish_seconds = number_field(j, "publish_seconds", false);
   r.de_evaluations = integer_field<uint64_t>(j, "de_evaluations", false);
   r.peak_rss_kb = integer_field<uint64_t>(j, "peak_rss_kb", false);
+  r.attempt = integer_field<int>(j, "attempt", false);
   r.attempts = integer_field<int>(j, "attempts", true);
   r.threads = integer_field<int>(j, "threads", false);
   r.worker_pid = integer_field<int>(j, "worker_pid", false);

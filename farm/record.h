@@ -48,7 +48,8 @@ struct FrameRecord {
   double publish_seconds = 0;
   uint64_t de_evaluations = 0;
   uint64_t peak_rss_kb = 0;  // the worker's peak resident set during this frame
-  int attempts = 1;          // the attempt number that succeeded (counts over resumes)
+  int attempt = 0;   // the number of the attempt that succeeded, its log's (over resumes; 0: not recorded)
+  int attempts = 1;  // the failed attempts before it, plus it: interrupted ones do not count (attempt_log.h)
   int threads = 0;
   int worker_pid = 0;
   std::string host;

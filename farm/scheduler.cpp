@@ -18,11 +18,11 @@
 #include <optional>
 #include <thread>
 
+#include "farm/attempt_log.h"
 #include "farm/files.h"
 #include "farm/interrupt.h"
 #include "farm/protocol.h"
 #include "farm/record.h"
-#include "farm/worker.h"
 
 namespace bulbfarm::farm {
 
@@ -318,6 +318,12 @@ class Scheduler {
   }
 
   // One attempt of `frame` failed: retry it (first in line) or give up after 1 + retries attempts.
+  // Stopped from outside: not the frame's failure, neither retried nor counted (attempt_log.h).
+  void attempt_interrupted(int frame, int attempt, std::string_view outcome) {
+    finish_attempt_log(job_.log_path(frame, attempt), outcome);
+    journal_.append("attempt_interrupted", {{"frame", frame}, {"attempt", attempt}});
+  }
+
   void attempt_failed(int frame, int attempt, const std::string& reason, bool log_finished) {
     const std::string log = job_.log_path(frame, attempt);
     if (!log_finished) finish_attempt_log(log, "scheduler: attempt failed: " + reason);
@@ -368,7 +374,7 @@ class Scheduler {
     close_slot(slot);
     if (InterruptGuard::interrupted()) {
       for (const auto& [frame, attempt] : lost)
-        if (frame >= 0) finish_attempt_log(job_.log_path(frame, attempt), "scheduler: interrupted");
+        if (frame >= 0) attempt_interrupted(frame, attempt, kAttemptInterrupted);
       return;
     }
     for (const auto& [frame, attempt] : lost)
@@ -434,9 +440,8 @@ class Scheduler {
       for (const auto& [frame, attempt] :
            {std::pair{slot.publishing, slot.publishing_attempt}, std::pair{slot.frame, slot.attempt}})
         if (frame >= 0)
-          finish_attempt_log(job_.log_path(frame, attempt), InterruptGuard::interrupted()
-                                                                ? "scheduler: interrupted"
-                                                                : "scheduler: job stopped");
+          attempt_interrupted(frame, attempt,
+                              InterruptGuard::interrupted() ? kAttemptInterrupted : kAttemptStopped);
       close_slot(slot);
     }
   }

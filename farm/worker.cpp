@@ -16,6 +16,7 @@
 #include <optional>
 #include <thread>
 
+#include "farm/attempt_log.h"
 #include "farm/files.h"
 #include "farm/frame_task.h"
 #include "farm/journal.h"
@@ -163,20 +164,6 @@ bool overlap_publishing(int threads) {
 }
 
 }  // namespace
-
-std::string partial_log_path(const std::string& log_path) { return log_path + ".part"; }
-
-void finish_attempt_log(const std::string& log_path, const std::string& closing_line) {
-  const std::string partial = partial_log_path(log_path);
-  if (!closing_line.empty()) {
-    const std::string target = file_exists(partial) ? partial : log_path;
-    if (std::FILE* f = std::fopen(target.c_str(), "a")) {
-      std::fprintf(f, "[%s] %s\n", utc_timestamp().c_str(), closing_line.c_str());
-      std::fclose(f);
-    }
-  }
-  if (file_exists(partial)) ::rename(partial.c_str(), log_path.c_str());
-}
 
 int run_worker_loop(const std::string& job_dir, int threads) {
   // Keep the pipes on private descriptors; 0/1/2 become /dev/null (between frames) or the attempt log.

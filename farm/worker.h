@@ -17,9 +17,4 @@ int run_worker_loop(const std::string& job_dir, int threads);
 // returned and *rendered is false). Appends frame_started/frame_done/attempt_failed to the journal.
 FrameRecord run_worker_once(const std::string& job_dir, int frame, int threads, int attempt, bool* rendered);
 
-// The attempt log is written as "<log>.part" and renamed to its final name when the attempt ends; whoever
-// ends it (the worker, or the scheduler after a crash) appends the outcome first.
-std::string partial_log_path(const std::string& log_path);
-void finish_attempt_log(const std::string& log_path, const std::string& closing_line);
-
 }  // namespace bulbfarm::farm

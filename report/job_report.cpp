@@ -39,7 +39,8 @@ struct FrameInfo {
   std::optional<farm::FrameRecord> record;
   bool done = false;
   FrameMark mark = FrameMark::kPending;
-  int attempts = 0;                   // attempts made, over every run
+  int attempts = 0;                   // attempts made, over every run, not counting interrupted ones
+  int interrupted = 0;                // attempts stopped from outside (Ctrl-C, SIGTERM): not tries
   std::vector<std::string> failures;  // reasons of failed attempts, oldest first
   std::string thumb;                  // path of the thumbnail, if there is one
   std::string thumb_problem;
@@ -210,6 +211,9 @@ ReportSummary write_report(const ReportOptions& options) {
     if (event == "frame_started") {
       ++fi.attempts;
       last_start[fi.frame] = i + 1;
+    } else if (event == "attempt_interrupted") {
+      --fi.attempts;  // its frame_started counted it
+      ++fi.interrupted;
     } else if (event == "attempt_failed") {
       fi.failures.push_back(e.value("reason", std::string("(no reason recorded)")));
     } else if (event == "frame_done" || event == "frame_failed") {
@@ -413,6 +417,7 @@ ReportSummary write_report(const ReportOptions& options) {
     p.add("<figcaption><b>" + frame_number_text(frame) + "</b><span>");
     if (fi.done) p.add(escape(number(fi.record->render_seconds)) + " s");
     if (fi.attempts > 1) p.add(" &middot; " + std::to_string(fi.attempts) + " tries");
+    if (fi.interrupted > 0) p.add(" &middot; interrupted " + std::to_string(fi.interrupted) + "x");
     if (!fi.compare_verdict.empty() && fi.compare_verdict != "pass")
       p.add(" &middot; <span class=\"cmp-" + escape(fi.compare_verdict) + "\">compare " +
             escape(fi.compare_verdict) + "</span>");

@@ -277,9 +277,20 @@ TEST(Farm, SigtermThenRunAgainRendersOnlyTheMissingFrames) {
   EXPECT_EQ(resumed[0]["to_render"], Json::array({3, 4, 5}));
   EXPECT_EQ(frames_done_in_last_run(job), std::vector<int>({3, 4, 5}));
   EXPECT_EQ(hashes(job), clean_hashes());
-  // The interrupted attempt keeps its log; the rerun used the next attempt number.
+  // The interrupted attempt keeps its log; the rerun used the next attempt number. An interrupt is not a
+  // try: the record counts one attempt and the page says interrupted, not retried (issue 27, defect 5).
   EXPECT_TRUE(fs::exists(job + "/logs/small.0003.attempt-1.log"));
-  EXPECT_EQ(Json::parse(test::read_file(job + "/records/small.0003.json"))["attempts"], 2);
+  const Json record = Json::parse(test::read_file(job + "/records/small.0003.json"));
+  EXPECT_EQ(record["attempt"], 2);
+  EXPECT_EQ(record["attempts"], 1);
+  const auto stopped = events(job, "attempt_interrupted");
+  ASSERT_EQ(stopped.size(), 1u);
+  EXPECT_EQ(stopped[0]["frame"], 3);
+  EXPECT_EQ(stopped[0]["attempt"], 1);
+  ASSERT_EQ(test::bulbfarm("report " + quote(job)).exit_code, 0);
+  const std::string page = test::read_file(job + "/report/index.html");
+  EXPECT_NE(page.find("interrupted 1x"), std::string::npos);
+  EXPECT_EQ(page.find(" tries"), std::string::npos);
 }
 
 TEST(Farm, CorruptedFrameIsFoundByVerifyAndOnlyItIsRerendered) {

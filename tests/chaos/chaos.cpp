@@ -462,8 +462,7 @@ class Chaos {
     if (!video) throw Failure(when + ": no video in " + job_ + "/video");
     ++figures_.cycles;
     for (const auto& entry : fs::directory_iterator(job_ + "/records"))
-      figures_.lost_attempts +=
-          Json::parse(test::read_file(entry.path().string()))["attempts"].get<int>() - 1;
+      figures_.lost_attempts += Json::parse(test::read_file(entry.path().string()))["attempt"].get<int>() - 1;
     std::istringstream journal(test::read_file(job_ + "/journal.jsonl"));
     std::string event;
     while (std::getline(journal, event)) {
