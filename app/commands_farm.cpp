@@ -119,15 +119,19 @@ void add_execution_options(CLI::App* cmd, RunArgs& a) {
                   "seconds a frame may go without progress (about every 2% of its tiles) before its worker "
                   "is killed and the frame retried, heartbeat or not (default: 600; 0: never)")
       ->check(CLI::NonNegativeNumber);
+  // The job remembers these three: a resume makes what the run asked for unless told otherwise.
   cmd->add_flag("--video,!--no-video", a.video,
-                "assemble video/NAME.mp4 (H.264) when every frame is done (default: on)");
-  cmd->add_flag("--prores", a.prores, "also write a ProRes 422 HQ master, video/NAME.mov");
+                "assemble video/NAME.mp4 (H.264) when every frame is done (default: on, or the job's last "
+                "choice)");
+  cmd->add_flag("--prores,!--no-prores", a.prores,
+                "also write a ProRes 422 HQ master, video/NAME.mov (default: off, or the job's last choice)");
   cmd->add_flag("--report,!--no-report", a.report,
-                "keep the job's page, DIR/report/index.html, current while it renders (default: on; "
-                "local backend)");
+                "keep the job's page, DIR/report/index.html, current while it renders (local backend; "
+                "default: on, or the job's last choice)");
 }
 
-farm::RunRequest to_request(const RunArgs& a) {
+// The deliverables are set only where the command line names them: otherwise the job's own (job.h).
+farm::RunRequest to_request(const CLI::App* cmd, const RunArgs& a) {
   farm::RunRequest r;
   r.timeline_path = a.timeline;
   r.job_dir = a.job;
@@ -146,9 +150,9 @@ farm::RunRequest to_request(const RunArgs& a) {
   r.scheduler.frame_timeout = a.frame_timeout;
   r.scheduler.heartbeat_timeout = a.heartbeat_timeout;
   r.scheduler.stall_timeout = a.stall_timeout;
-  r.video = a.video;
-  r.prores = a.prores;
-  r.report = a.report;
+  if (cmd->count("--video")) r.video = a.video;
+  if (cmd->count("--prores")) r.prores = a.prores;
+  if (cmd->count("--report")) r.report = a.report;
   r.terminal = ::isatty(1);
   return r;
 }
@@ -174,7 +178,7 @@ void add_farm_commands(CLI::App& app) {
     RunArgs& a = *run_args;
     check_backend_options(run, a);
     if (a.job.empty()) a.job = farm::default_job_dir(a.timeline);
-    farm::RunRequest request = to_request(a);
+    farm::RunRequest request = to_request(run, a);
     if (!a.frames.empty()) request.frames = farm::FrameSelection::parse(a.frames);
     if (run->count("--display")) request.display = a.display;
     if (run->count("--view")) request.view = a.view;
@@ -201,7 +205,7 @@ void add_farm_commands(CLI::App& app) {
                       "to render on this machine, use 'bulbfarm run'");
     check_backend_options(submit, a);
     if (a.job.empty()) a.job = farm::default_job_dir(a.timeline);
-    farm::RunRequest request = to_request(a);
+    farm::RunRequest request = to_request(submit, a);
     if (!a.frames.empty()) request.frames = farm::FrameSelection::parse(a.frames);
     const farm::Submission s = farm::submit_to_slurm(request, a.slurm);
     std::printf("bulbfarm: submitted %s: array job %s (%zu task(s)), finishing job %s\n", a.job.c_str(),
@@ -230,7 +234,7 @@ void add_farm_commands(CLI::App& app) {
   add_backend_options(resume, *resume_args);
   resume->callback([resume, resume_args] {
     check_backend_options(resume, *resume_args);
-    farm::RunRequest request = to_request(*resume_args);
+    farm::RunRequest request = to_request(resume, *resume_args);
     request.timeline_path.clear();
     if (resume_args->backend == "slurm")
       farm::run_on_slurm(request, resume_args->slurm);

@@ -143,6 +143,8 @@ Json Job::to_json() const {
   j["timeline_hash"] = timeline_hash_;
   j["settings"] = {
       {"frames", settings_.frames.to_string()}, {"display", settings_.display}, {"view", settings_.view}};
+  j["deliverables"] = {
+      {"video", deliverables_.video}, {"prores", deliverables_.prores}, {"report", deliverables_.report}};
   j["name"] = name_;
   j["width"] = width_;
   j["height"] = height_;
@@ -200,6 +202,20 @@ Job Job::from_json(const std::string& dir, const Json& j) {
   }
   job.settings_.display = text_at(s, "display", "settings.display", false);
   job.settings_.view = text_at(s, "view", "settings.view", false);
+  // Jobs from before it was remembered have none: the defaults.
+  if (const Json d = j.value("deliverables", Json::object()); !d.is_object()) {
+    throw broken("\"deliverables\" must be an object, not " + std::string(d.type_name()));
+  } else {
+    for (auto [key, member] :
+         {std::pair{"video", &JobDeliverables::video}, std::pair{"prores", &JobDeliverables::prores},
+          std::pair{"report", &JobDeliverables::report}}) {
+      if (!d.contains(key)) continue;
+      if (!d.at(key).is_boolean())
+        throw broken(std::string("\"deliverables.") + key + "\" must be true or false, not " +
+                     d.at(key).type_name());
+      job.deliverables_.*member = d.at(key).get<bool>();
+    }
+  }
   auto timeline = std::make_shared<Timeline>(
       Timeline::from_text(job.frozen_timeline_.dump(2), where + " (the job's frozen timeline)"));
   if (timeline->content_hash() != job.timeline_hash_)
@@ -237,9 +253,13 @@ Job Job::open(const std::string& dir) {
   } catch (const Json::exception& e) {
     throw bad_input(path + " is not valid JSON: " + json_error_text(e), "start a new job with --job NEWDIR");
   }
-  Job job = from_json(dir, j);
-  job.make_directories();
-  return job;
+  return from_json(dir, j);
+}
+
+void Job::set_deliverables(const JobDeliverables& d) {
+  if (d == deliverables_) return;
+  deliverables_ = d;
+  publish_file(job_json_path(dir_), to_json().dump(2) + "\n");
 }
 
 Job Job::create_or_open(const std::string& dir, const Timeline& timeline, const std::string& timeline_path,
@@ -275,6 +295,7 @@ Job Job::create_or_open(const std::string& dir, const Timeline& timeline, const 
       job.settings_.frames = settings.frames;
       publish_file(job_json_path(dir), job.to_json().dump(2) + "\n");
     }
+    job.make_directories();
     if (resumed) *resumed = true;
     return job;
   }

@@ -6,8 +6,8 @@
 //   DIR/logs/NAME.####.attempt-K.log   one log per frame attempt
 //   DIR/journal.jsonl            append-only event log (journal.h)
 //   DIR/video/NAME.mp4 (.mov)    the assembled video
-//   DIR/cache/display-*.lut      the PNG display tables (derived: checked on load, rebuilt if absent or altered)
-//   DIR/job.lock                 flock()ed by the farm that runs the job
+//   DIR/cache/display-*.lut      the PNG display tables (derived: checked on load, rebuilt if absent or
+//   altered) DIR/job.lock                 flock()ed by the farm that runs the job
 #pragma once
 
 #include <memory>
@@ -27,6 +27,16 @@ struct JobSettings {
   std::string view;
 };
 
+// What a run makes besides the frames. The job remembers it: `resume` makes what the run it continues asked
+// for, until --video/--no-video (and the others) say otherwise (issue 27: an interrupted `run --no-video
+// --no-report` resumed into a video and a report).
+struct JobDeliverables {
+  bool video = true;    // video/NAME.mp4
+  bool prores = false;  // video/NAME.mov as well
+  bool report = true;   // report/index.html, kept current while the job renders (local backend)
+  friend bool operator==(const JobDeliverables&, const JobDeliverables&) = default;
+};
+
 class Job {
  public:
   // Creates DIR (and its subdirectories) for `timeline`, or reopens it if it already holds a job of the same
@@ -35,12 +45,18 @@ class Job {
   // keyed by number, so the records of other frames stay valid). `resumed` tells which case it was.
   static Job create_or_open(const std::string& dir, const Timeline& timeline,
                             const std::string& timeline_path, const JobSettings& settings, bool* resumed);
-  // Opens an existing job (resume, status, verify, worker). Throws Error(kBadInput) if DIR holds no job.
+  // Opens an existing job (resume, status, verify, worker) and creates nothing: the read-only commands must
+  // not, and a writer calls make_directories(). Throws Error(kBadInput) if DIR holds no job.
   static Job open(const std::string& dir);
+  // frames/, records/, logs/, video/: what a run writes into (a deleted one comes back).
+  void make_directories() const;
 
   const std::string& dir() const { return dir_; }
   const Timeline& timeline() const { return *timeline_; }
   const JobSettings& settings() const { return settings_; }
+  const JobDeliverables& deliverables() const { return deliverables_; }
+  // Remembers `d` for the runs to come (rewrites job.json if it changes); call under the job's lock.
+  void set_deliverables(const JobDeliverables& d);
   const std::string& source() const { return source_; }  // path of the timeline the job was made from
   const std::string& name() const { return name_; }      // output.name: the frame file stem
   int width() const { return width_; }
@@ -77,7 +93,6 @@ class Job {
   Job() = default;
   static Job from_json(const std::string& dir, const Json& job_json);
   Json to_json() const;
-  void make_directories() const;
 
   std::string dir_;
   std::shared_ptr<const Timeline> timeline_;
@@ -87,6 +102,7 @@ class Job {
   std::string created_;
   std::string created_by_version_;
   JobSettings settings_;
+  JobDeliverables deliverables_;
   std::string name_;
   int width_ = 0, height_ = 0;
   OutputSettings output_;

@@ -58,24 +58,24 @@ bool video_is_current(const Job& job, bool prores) {
   return true;
 }
 
-// Loads the timeline (bad input fails before anything is created), takes the job's lock, then opens or
-// creates the job, so that job.json is never rewritten under a running farm.
-Job open_or_create(const RunRequest& request, bool* resumed, std::unique_ptr<JobLock>* lock) {
-  const std::string lock_path = request.job_dir + "/job.lock";
-  if (request.timeline_path.empty()) {
-    Job::open(request.job_dir);  // throws if DIR holds no job
-    *lock = std::make_unique<JobLock>(lock_path);
-    Job job = Job::open(request.job_dir);
-    if (request.frames && !(*request.frames == job.settings().frames))
-      throw bad_input(
-          "resume keeps the job's frames (" + job.settings().frames.to_string() + ")",
-          "to change them, run 'bulbfarm run TIMELINE --job " + request.job_dir + " --frames ...'");
-    *resumed = true;
-    return job;
-  }
+// resume: the job as it is; its frames may not change.
+Job open_to_resume(const RunRequest& request, bool* resumed, std::unique_ptr<JobLock>* lock) {
+  Job::open(request.job_dir);  // throws if DIR holds no job
+  *lock = std::make_unique<JobLock>(request.job_dir + "/job.lock");
+  Job job = Job::open(request.job_dir);
+  if (request.frames && !(*request.frames == job.settings().frames))
+    throw bad_input("resume keeps the job's frames (" + job.settings().frames.to_string() + ")",
+                    "to change them, run 'bulbfarm run TIMELINE --job " + request.job_dir + " --frames ...'");
+  job.make_directories();
+  *resumed = true;
+  return job;
+}
+
+// run: a new job, or the same timeline's job reopened with the settings the run gives.
+Job create_or_reopen(const RunRequest& request, bool* resumed, std::unique_ptr<JobLock>* lock) {
   const Timeline timeline = Timeline::load(request.timeline_path);
   ensure_directory(request.job_dir);
-  *lock = std::make_unique<JobLock>(lock_path);
+  *lock = std::make_unique<JobLock>(request.job_dir + "/job.lock");
   JobSettings settings;
   settings.frames = {timeline.first_frame(), timeline.last_frame(), 1};
   if (file_exists(request.job_dir + "/job.json")) {
@@ -87,6 +87,21 @@ Job open_or_create(const RunRequest& request, bool* resumed, std::unique_ptr<Job
   if (request.display) settings.display = *request.display;
   if (request.view) settings.view = *request.view;
   return Job::create_or_open(request.job_dir, timeline, request.timeline_path, settings, resumed);
+}
+
+// Loads the timeline (bad input fails before anything is created), takes the job's lock, then opens or
+// creates the job, so that job.json is never rewritten under a running farm.
+Job open_or_create(const RunRequest& request, bool* resumed, std::unique_ptr<JobLock>* lock) {
+  Job job = [&] {
+    if (request.timeline_path.empty()) return open_to_resume(request, resumed, lock);
+    return create_or_reopen(request, resumed, lock);
+  }();
+  JobDeliverables d = job.deliverables();
+  if (request.video) d.video = *request.video;
+  if (request.prores) d.prores = *request.prores;
+  if (request.report) d.report = *request.report;
+  job.set_deliverables(d);
+  return job;
 }
 
 std::string failed_summary(const Job& job, const std::vector<int>& failed, int attempts) {
@@ -206,7 +221,7 @@ void run_job(const RunRequest& request) {
   std::fflush(out);
 
   // The job's page: written now (in the background) and refreshed from the run loop as frames finish.
-  ReportRefresher report(job.dir(), request.report);
+  ReportRefresher report(job.dir(), job.deliverables().report);
   SchedulerResult result;
   if (!to_render.empty()) {
     ProgressView progress(out, request.terminal, static_cast<int>(frames.size()), already_done);
@@ -259,13 +274,13 @@ void run_job(const RunRequest& request) {
   std::fprintf(out, "bulbfarm: all %zu frames done in %s (%s)\n", frames.size(), job.frames_dir().c_str(),
                format_duration(seconds).c_str());
 
-  if (request.video) {
-    if (result.done.empty() && video_is_current(job, request.prores)) {
+  if (job.deliverables().video) {
+    if (result.done.empty() && video_is_current(job, job.deliverables().prores)) {
       std::fprintf(out, "bulbfarm: video %s/%s.mp4 is up to date\n", job.video_dir().c_str(),
                    job.name().c_str());
     } else {
       try {
-        for (const VideoResult& v : make_videos(job, request.prores, journal))
+        for (const VideoResult& v : make_videos(job, job.deliverables().prores, journal))
           std::fprintf(out, "bulbfarm: video %s (%d frames)\n", v.path.c_str(), v.frames);
       } catch (const Error&) {
         finish_report(report, "finished", out);  // every frame is done; the page must not say rendering

@@ -20,10 +20,11 @@ struct RunRequest {
   std::optional<FrameSelection> frames;  // empty: the job's (new job: the timeline's output.frames)
   std::optional<std::string> display, view;
   SchedulerOptions scheduler;
-  bool video = true;
-  bool prores = false;
-  bool report = true;     // keep DIR/report/index.html current (report_refresh.h)
-  bool terminal = false;  // progress bar instead of log lines
+  // Unset: what the job remembers (job.h, JobDeliverables; a new job's defaults). Set: remembered from now
+  // on.
+  std::optional<bool> video, prores;
+  std::optional<bool> report;  // keep DIR/report/index.html current (report_refresh.h)
+  bool terminal = false;       // progress bar instead of log lines
 };
 
 // The part of a run before any frame is rendered, shared by every backend: the timeline loaded (bad input

@@ -262,8 +262,8 @@ Submission submit_to_slurm(const RunRequest& request, const SlurmOptions& option
   if (!dependency.empty()) args.push_back(dependency);
   std::string finish =
       shell_quote(exe) + " slurm-finish --job " + shell_quote(dir) + " --submission " + token;
-  if (!request.video) finish += " --no-video";
-  if (request.prores) finish += " --prores";
+  if (!job.deliverables().video) finish += " --no-video";
+  if (job.deliverables().prores) finish += " --prores";
   args.push_back("--wrap=" + finish);
   try {
     s.finish_id = parsable_id(slurm("sbatch", args, options, "sbatch (the finishing job)").out);
@@ -309,7 +309,7 @@ void run_on_slurm(const RunRequest& request, const SlurmOptions& options) {
     // Without a video to wait for, every frame's record is the answer, as in the local farm: a worker
     // publishes the record only after reading its EXR back and hashing it. The finishing job verifies
     // them all again; its scheduling latency and that second pass need not be the user's wait.
-    if (!request.video && seen.size() == frames.size()) {
+    if (!job.deliverables().video && seen.size() == frames.size()) {
       finished_here = true;
       break;
     }

@@ -293,6 +293,63 @@ TEST(Farm, SigtermThenRunAgainRendersOnlyTheMissingFrames) {
   EXPECT_EQ(page.find(" tries"), std::string::npos);
 }
 
+TEST(Farm, ReadOnlyCommandsCreateNothing) {
+  // Issue 27, defect 4: status, verify, report and compare on a job whose records/ was a file said "cannot
+  // create directory .../records" with a hint about permissions, and status recreated a deleted logs/.
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  ASSERT_EQ(run_farm(job, "--no-report").exit_code, 0);
+  test::write_file(dir.file("golden.txt"), hashes(job));
+  fs::remove_all(job + "/logs");
+  fs::remove_all(job + "/video");
+  fs::rename(job + "/records", dir.file("records"));
+  test::write_file(job + "/records", "not a directory");
+  for (const std::string& command :
+       {"status " + quote(job), "verify " + quote(job), "hashes " + quote(job),
+        "compare " + quote(job) + " " + quote(dir.file("golden.txt")), "report " + quote(job)}) {
+    const auto r = test::bulbfarm(command);
+    EXPECT_EQ(r.err.find("cannot create"), std::string::npos) << command << "\n" << r.err;
+    EXPECT_EQ(r.err.find("terminate"), std::string::npos) << command << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(job + "/logs")) << command;
+    EXPECT_FALSE(fs::exists(job + "/video")) << command;
+    EXPECT_TRUE(fs::is_regular_file(job + "/records")) << command;
+  }
+  // Run (a writer) puts them back; with the records restored, nothing needs rendering.
+  fs::remove(job + "/records");
+  fs::rename(dir.file("records"), job + "/records");
+  ASSERT_EQ(run_farm(job, "--no-report").exit_code, 0);
+  EXPECT_TRUE(fs::is_directory(job + "/logs"));
+  EXPECT_TRUE(fs::is_directory(job + "/video"));
+  const auto resumed = events(job, "job_resumed");
+  ASSERT_FALSE(resumed.empty());
+  EXPECT_EQ(resumed.back()["to_render"], Json::array());
+}
+
+TEST(Farm, ResumeRemembersWhatTheRunMade) {
+  // Issue 27, defect 10: `run --no-video --no-report`, interrupted, then `resume` made a video and a report.
+  test::TempDir dir;
+  const std::string job = dir.file("job");
+  const pid_t farm =
+      spawn_farm(job, "--workers 1 --no-report", "BULBFARM_FAULT=slow-frame=3:seconds=60", dir.path());
+  ASSERT_TRUE(wait_until([&] {
+    return attempt_log(job, 3, 1).find("BULBFARM_FAULT: sleeping") != std::string::npos;
+  })) << test::read_file(dir.file("err"));
+  ASSERT_EQ(::kill(farm, SIGINT), 0);
+  EXPECT_EQ(wait_exit(farm), 130);
+  const Json remembered = Json::parse(test::read_file(job + "/job.json"))["deliverables"];
+  EXPECT_EQ(remembered, (Json{{"video", false}, {"prores", false}, {"report", false}}));
+  const auto resume = test::bulbfarm("resume " + quote(job));
+  ASSERT_EQ(resume.exit_code, 0) << resume.err;
+  EXPECT_FALSE(fs::exists(job + "/report")) << resume.out;
+  EXPECT_TRUE(fs::is_empty(job + "/video")) << resume.out;
+  // Told otherwise, it makes the video, and remembers that.
+  const auto video = test::bulbfarm("resume " + quote(job) + " --video");
+  ASSERT_EQ(video.exit_code, 0) << video.err;
+  EXPECT_TRUE(fs::exists(job + "/video/small.mp4")) << video.out;
+  EXPECT_EQ(Json::parse(test::read_file(job + "/job.json"))["deliverables"]["video"], true);
+  EXPECT_FALSE(fs::exists(job + "/report"));
+}
+
 TEST(Farm, CorruptedFrameIsFoundByVerifyAndOnlyItIsRerendered) {
   test::TempDir dir;
   const std::string job = dir.file("job");

@@ -140,7 +140,8 @@ FrozenTool farm_frozen_in_video(const test::TempDir& dir) {
       test::bulbfarm("run " + quote(kSmall) + " --job " + quote(job) + " --workers 2 --no-video");
   EXPECT_EQ(frames.exit_code, 0) << frames.err;
   FrozenTool f;
-  f.farm = test::spawn({BULBFARM_EXE, "resume", job}, dir.file("out"), dir.file("err"));
+  // The frames were rendered --no-video, which the job remembers: the resume asks for the video.
+  f.farm = test::spawn({BULBFARM_EXE, "resume", job, "--video"}, dir.file("out"), dir.file("err"));
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < deadline) {
     if (!temporaries_in(job + "/video").empty())
