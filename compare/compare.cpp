@@ -16,6 +16,7 @@
 #include "farm/frame_range.h"
 #include "farm/inspect.h"
 #include "farm/job.h"
+#include "farm/record.h"
 #include "renderer/core/error.h"
 #include "renderer/image/image_io.h"
 
@@ -137,10 +138,38 @@ FrameResult compare_frame(int frame, const Side& a, const Side& b, const Options
     return std::string();
   };
   r.message = missing(a, ia);
+  r.missing_in_a = !r.message.empty();
   if (r.message.empty()) r.message = missing(b, ib);
   if (!r.message.empty()) return r;
 
   try {
+    // What the pixels alone do not show: a job's PNG deleted or altered (verify would say so, and compare
+    // passed it), an EXR that is another frame's (copied or renamed over this one).
+    for (const auto& [side, it] : {std::pair{&a, ia}, std::pair{&b, ib}}) {
+      const FrameFiles& f = it->second;
+      if (side->kind == Side::Kind::kJob && !f.png_sha1.empty()) {
+        const bool present = farm::file_exists(f.png);
+        if (!present || farm::file_sha1(f.png) != f.png_sha1) {
+          r.tier = present ? "png" : "missing";
+          r.missing_in_a = side == &a && !present;
+          r.message = "frame " + std::to_string(frame) + " in " + describe_side(*side) + ": its PNG " +
+                      f.png +
+                      (present ? " is not the one its record names (altered or damaged)" : " is missing") +
+                      "; 'bulbfarm resume " + side->path + "' renders the frame again";
+          return r;
+        }
+      }
+      if (side->kind != Side::Kind::kHashFile && ext == ".exr") {
+        const int holds = exr_frame_attribute(f.exr);
+        if (holds >= 0 && holds != frame) {
+          r.tier = "frame";
+          r.message = f.exr + " in " + describe_side(*side) + " holds frame " + std::to_string(holds) +
+                      "'s pixels (its bulbfarm:frame attribute), not frame " + std::to_string(frame) + "'s";
+          return r;
+        }
+      }
+    }
+
     r.a_hash = side_hash(a, ia->second, ext);
     r.b_hash = side_hash(b, ib->second, ext);
     if (same_hex(r.a_hash, r.b_hash)) {
@@ -190,7 +219,12 @@ void check_channels(const Side& side, const std::string& ext, const std::vector<
   for (const auto& [frame, f] : side.frames) {
     const std::string path = file_of(f, ext);
     if (!farm::file_exists(path)) continue;
-    const std::vector<std::string> have = image_channels(path);
+    std::vector<std::string> have;
+    try {
+      have = image_channels(path);
+    } catch (const Error&) {
+      continue;  // unreadable: that frame's own failure, in the table (a junk first frame ended the run)
+    }
     for (const auto& c : channels)
       if (std::find(have.begin(), have.end(), c) == have.end()) {
         std::string list;
@@ -288,8 +322,12 @@ Side open_side(const std::string& given) {
     Side side;
     side.kind = Side::Kind::kJob;
     side.path = path;
-    for (int frame : job.frames())
-      side.frames[frame] = {job.exr_name(frame), job.exr_path(frame), job.png_path(frame), {}};
+    for (int frame : job.frames()) {
+      FrameFiles& f = side.frames[frame];
+      f = {job.exr_name(frame), job.exr_path(frame), job.output().png ? job.png_path(frame) : "", {}, {}};
+      if (const auto record = farm::load_record(job.record_path(frame)); record && record->png_written)
+        f.png_sha1 = record->png_sha1;
+    }
     if (side.frames.empty()) throw bad_input(path + ": the job has no frames", kSideHint);
     return side;
   }
@@ -301,7 +339,7 @@ Side open_side(const std::string& given) {
     if (frame < 0)
       throw bad_input(path + ": golden entry '" + name + "' has no frame number",
                       "entries are 'NAME.####.exr SHA1' (as 'bulbfarm hashes' writes them)");
-    side.frames[frame] = {name, {}, {}, hash};
+    side.frames[frame] = {name, {}, {}, hash, {}};
   }
   if (side.frames.empty())
     throw bad_input(path + ": no frames (the golden hash file has no entries)", kSideHint);
@@ -337,15 +375,23 @@ std::vector<FrameResult> compare_sides(const Side& a, const Side& b, const Optio
   return results;
 }
 
-void check_verdicts(const std::vector<FrameResult>& results, const Side& b) {
-  std::vector<int> failed;
-  for (const auto& r : results)
+void check_verdicts(const std::vector<FrameResult>& results, const Side& a, const Side& b) {
+  std::vector<int> failed, missing_in_a;
+  for (const auto& r : results) {
     if (r.verdict == Verdict::kFail) failed.push_back(r.frame);
+    if (r.missing_in_a) missing_in_a.push_back(r.frame);
+  }
   if (failed.empty()) return;
+  // --update would refuse a golden with holes: frames A lacks are rendered, not accepted.
+  const std::string hint =
+      !missing_in_a.empty()
+          ? "frame(s) " + farm::describe_frames(missing_in_a) + " are missing in " + describe_side(a) +
+                (a.kind == Side::Kind::kJob ? ": render them with 'bulbfarm resume " + a.path + "'" : "")
+          : "if the change is intended, accept it with 'bulbfarm compare A GOLDEN --update'";
   throw Error(ExitCode::kFramesFailed,
               std::to_string(failed.size()) + " of " + std::to_string(results.size()) +
                   " frames fail against " + describe_side(b) + ": frame(s) " + farm::describe_frames(failed),
-              "if the change is intended, accept it with 'bulbfarm compare A GOLDEN --update'");
+              hint);
 }
 
 std::string update_golden(const Side& a, const Side& golden, const std::vector<FrameResult>& results) {

@@ -3,7 +3,7 @@
 //
 // This library is the only part of bulbfarm that links OpenImageIO. It runs in its own executable
 // (bulbfarm-compare, which `bulbfarm compare` execs), so that render workers never load OIIO's ~250 shared
-// libraries (see README: Regression testing a renderer change).
+// libraries (see docs/regression.md).
 #pragma once
 
 #include <cstdint>
@@ -68,11 +68,16 @@ ImageComparison compare_images(const std::string& a_path, const std::string& b_p
 // The channel names of an image file, in the file's order. Unreadable: Error(kFailure).
 std::vector<std::string> image_channels(const std::string& path);
 
+// The frame number bulbfarm wrote into an EXR's header (bulbfarm:frame); -1 if it has none. Unreadable:
+// Error(kFailure).
+int exr_frame_attribute(const std::string& path);
+
 // One side of a comparison: a job directory, a golden hash file or a directory of golden images.
 struct FrameFiles {
   std::string name;         // "NAME.####.exr" (or the image file's name): what reports call the frame
   std::string exr, png;     // paths; empty if the side has no such file for the frame
   std::string golden_hash;  // from a golden hash file
+  std::string png_sha1;     // a job's frame: the PNG's SHA-1 its record names (empty: no record, or no PNG)
 };
 struct Side {
   enum class Kind { kJob, kHashFile, kImages } kind = Kind::kJob;
@@ -93,9 +98,11 @@ struct FrameResult {
   std::string name;
   Verdict verdict = Verdict::kPass;
   // How the verdict was reached: "hash" (identical pixel hashes), "image" (OIIO comparison), "hash-only"
-  // (hashes differ and one side has no pixels), "missing", "size", "error".
+  // (hashes differ and one side has no pixels), "missing", "size", "error", "frame" (an EXR holds another
+  // frame's pixels), "png" (a job's PNG is not the one its record names).
   std::string tier;
-  std::string message;  // why, for failures and warnings (and the report's detail)
+  bool missing_in_a = false;  // the frame is missing from A: rendering it, not --update, is the answer
+  std::string message;        // why, for failures and warnings (and the report's detail)
   std::string a_hash, b_hash;
   std::optional<ImageStats> stats;
   std::string diff_image;
@@ -119,7 +126,7 @@ std::string to_json(const std::vector<FrameResult>& results, const Side& a, cons
 std::string to_junit(const std::vector<FrameResult>& results, const Side& a, const Side& b);
 
 // Throws Error(kFramesFailed) naming the failing frames if any failed.
-void check_verdicts(const std::vector<FrameResult>& results, const Side& b);
+void check_verdicts(const std::vector<FrameResult>& results, const Side& a, const Side& b);
 
 // Replaces the golden `golden` (a hash file or an image directory) with one made from job `a`, after
 // renaming the previous one to PATH.previous-TIMESTAMP beside it. Returns that path. Every frame of `a` must

@@ -115,6 +115,12 @@ void write_heat_map(const ImageBuf& a, const ImageBuf& b, double max_error, cons
 
 }  // namespace
 
+int exr_frame_attribute(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw failure("cannot read " + path + ": " + OIIO::geterror());
+  return in->spec().get_int_attribute("bulbfarm:frame", -1);
+}
+
 std::vector<std::string> image_channels(const std::string& path) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw failure("cannot read " + path + ": " + OIIO::geterror());

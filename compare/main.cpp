@@ -69,7 +69,7 @@ void run(const Args& args) {
                  a.path.c_str(), previous.c_str());
     return;  // the user accepted the change shown: the comparison's failures are the new golden
   }
-  compare::check_verdicts(results, b);
+  compare::check_verdicts(results, a, b);
 }
 
 }  // namespace

@@ -355,6 +355,33 @@ TEST(CompareCommand, MissingFramesAndSizesFailNamingThem) {
   EXPECT_NE(r.err.find("frame(s) 3-4"), std::string::npos) << r.err;
 }
 
+TEST(CompareCommand, WhatThePixelsAloneDoNotShowFailsFrameByFrame) {
+  // Issue 27, defects 3 and 12: a junk first golden EXR ended the run (exit 1, no table); a deleted or
+  // altered PNG passed; an EXR that is another frame's passed on its pixels' merits; and a frame missing
+  // from A got the hint to --update, which would only refuse.
+  Fixture f;
+  test::write_file(frame_exr(f.golden, 0), "not an EXR");
+  fs::remove(f.job + "/frames/small.0001.png");
+  test::write_file(f.job + "/frames/small.0002.png",
+                   test::read_file(f.job + "/frames/small.0002.png") + "tampered");
+  fs::copy_file(frame_exr(f.job, 4), frame_exr(f.golden, 5), fs::copy_options::overwrite_existing);
+  const auto r = test::bulbfarm("compare " + quote(f.job) + " " + quote(f.golden) + " --json");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  const Json doc = parse_json(r.out);
+  ASSERT_EQ(doc["frames"].size(), 6u) << r.out;
+  EXPECT_EQ(frame_of(doc, 0)["tier"], "error");
+  EXPECT_EQ(frame_of(doc, 1)["tier"], "missing");
+  EXPECT_NE(frame_of(doc, 1)["message"].get<std::string>().find("its PNG"), std::string::npos);
+  EXPECT_EQ(frame_of(doc, 2)["tier"], "png");
+  EXPECT_EQ(frame_of(doc, 3)["verdict"], "pass");
+  EXPECT_EQ(frame_of(doc, 4)["verdict"], "pass");
+  EXPECT_EQ(frame_of(doc, 5)["tier"], "frame");
+  EXPECT_NE(frame_of(doc, 5)["message"].get<std::string>().find("holds frame 4's pixels"), std::string::npos)
+      << frame_of(doc, 5)["message"];
+  EXPECT_NE(r.err.find("frame(s) 1 are missing in job"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("--update"), std::string::npos) << r.err;
+}
+
 TEST(CompareCommand, JobsAndPngSequencesCompare) {
   Fixture f(".png");
   const auto png = test::bulbfarm("compare " + quote(f.job) + " " + quote(f.golden) + " --json");

@@ -145,16 +145,25 @@ TEST(ReportCommand, GoldenAndCompareResultsAreOnThePage) {
   test::TempDir dir;
   const std::string job = dir.file("job");
   ASSERT_EQ(run_small(job, "--no-report").exit_code, 0);
-  // A golden hash file with frame 4 changed, and a golden image set with frame 1 replaced by frame 0.
+  // A golden hash file with frame 4 changed, and a golden image set whose frame 1 is another render of
+  // frame 1 (fov 41 instead of 40).
   std::string golden = test::bulbfarm("hashes " + quote(job)).out;
   const size_t at = golden.find("small.0004.exr ");
   ASSERT_NE(at, std::string::npos);
   golden[at + 15] = golden[at + 15] == '0' ? '1' : '0';
   test::write_file(dir.file("golden.txt"), golden);
+  std::string wider = test::read_file(kTimeline);
+  ASSERT_NE(wider.find("\"fov\": 40"), std::string::npos);
+  wider.replace(wider.find("\"fov\": 40"), 9, "\"fov\": 41");
+  test::write_file(dir.file("wider.json"), wider);
+  ASSERT_EQ(test::run(quote(BULBFARM_EXE) + " run " + quote(dir.file("wider.json")) + " --job " +
+                      quote(dir.file("wider")) + " --frames 1-1 --no-video --no-report")
+                .exit_code,
+            0);
   fs::create_directory(dir.file("images"));
   for (int f = 0; f < 6; ++f) {
     const std::string name = "small.000" + std::to_string(f) + ".exr";
-    fs::copy_file(job + "/frames/" + (f == 1 ? "small.0000.exr" : name), dir.file("images/" + name));
+    fs::copy_file((f == 1 ? dir.file("wider") : job) + "/frames/" + name, dir.file("images/" + name));
   }
   const auto cmp = test::run(quote(BULBFARM_EXE) + " compare " + quote(job) + " " +
                              quote(dir.file("images")) + " --json --diff-dir " + quote(dir.file("diff")));
