@@ -53,9 +53,12 @@ void add_bench_commands(CLI::App& app) {
   bench->add_option("--scene", args->scene, "Scene or timeline JSON (default: timelines/still.json)");
   bench->add_option("--frame", args->frame, "Timeline frame to measure (default: the first frame)")
       ->check(CLI::NonNegativeNumber);
-  bench->add_option("--width", args->width, "Override the bench width")->check(CLI::Range(1, 16384));
-  bench->add_option("--height", args->height, "Override the bench height")->check(CLI::Range(1, 16384));
+  bench->add_option("--width", args->width, "Override the bench width (default: the scene's)")
+      ->check(CLI::Range(1, 16384));
+  bench->add_option("--height", args->height, "Override the bench height (default: the scene's)")
+      ->check(CLI::Range(1, 16384));
   bench->add_option("--repetitions", args->repetitions, "Runs per configuration (median)")
+      ->capture_default_str()
       ->check(CLI::Range(1, 100));
   bench->add_flag("--proxies", args->proxies,
                   "Instead: every example with render.proxies off, bounds and auto, and Embree's BVH");

@@ -65,8 +65,9 @@ void add_backend_options(CLI::App* cmd, RunArgs& a) {
   slurm(cmd->add_option(
       "--chunk", a.chunk,
       "frames per array task, or auto: one task per CPU slot of the partition (default: auto)"));
-  slurm(cmd->add_option("--sbatch-arg", a.slurm.sbatch_args,
-                        "an argument passed to sbatch as is (repeatable), e.g. --sbatch-arg=--qos=low"));
+  slurm(cmd->add_option(
+      "--sbatch-arg", a.slurm.sbatch_args,
+      "an argument passed to sbatch as is (repeatable; default: none), e.g. --sbatch-arg=--qos=low"));
 }
 
 // Refuses options of the other backend (exit 2) and resolves --chunk.
@@ -195,7 +196,8 @@ void add_farm_commands(CLI::App& app) {
       "Submit a timeline's frames that are not done to a batch system and return (prints the job ids)");
   submit->add_option("timeline", submit_args->timeline, "timeline JSON file")->required();
   submit->add_option("--job", submit_args->job, "job directory (default: jobs/<timeline file stem>)");
-  submit->add_option("--frames", submit_args->frames, "frames to render: A-B or A-BxSTEP");
+  submit->add_option("--frames", submit_args->frames,
+                     "frames to render: A-B or A-BxSTEP (default: the timeline's output.frames)");
   add_execution_options(submit, *submit_args);
   add_backend_options(submit, *submit_args);
   submit->callback([submit, submit_args] {
@@ -257,8 +259,10 @@ void add_farm_commands(CLI::App& app) {
                                         "Check every frame's EXR against its record (and a golden file); "
                                         "exit 3 lists the frames that differ");
   verify->add_option("dir", *verify_dir, "job directory")->required();
-  verify->add_option("--golden", *verify_golden,
-                     "golden hash file ('NAME.####.exr SHA1' lines, from 'bulbfarm hashes')");
+  verify->add_option(
+      "--golden", *verify_golden,
+      "golden hash file ('NAME.####.exr SHA1' lines, from 'bulbfarm hashes'; default: none, the records "
+      "alone)");
   verify->add_flag("--deep", *verify_deep,
                    "decode and re-hash every EXR, even where its bytes are the ones its record names");
   verify->callback([verify_dir, verify_golden, verify_deep] {

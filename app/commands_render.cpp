@@ -122,14 +122,23 @@ void add_render_commands(CLI::App& app) {
   render->add_option("file", args->file, "Scene or timeline JSON")->required();
   render->add_option("--frame", args->frame, "Frame number (default: the first frame)")
       ->check(CLI::NonNegativeNumber);
-  render->add_option("--out", args->out, "Output image: .exr (scene-linear, passes) or .png (display)");
-  render->add_option("--threads", args->threads, "Render threads (default: all cores)")
+  render->add_option("--out", args->out,
+                     "Output image: .exr (scene-linear, passes) or .png (display) (default: FILE's stem + "
+                     ".png, in the current directory)");
+  render->add_option("--threads", args->threads, "Render threads; 0, the default: all cores")
       ->check(CLI::NonNegativeNumber);
-  render->add_option("--width", args->width, "Override output.width")->check(CLI::Range(1, 16384));
-  render->add_option("--height", args->height, "Override output.height")->check(CLI::Range(1, 16384));
-  render->add_option("--samples", args->samples, "Override output.samples")->check(CLI::Range(1, 1024));
-  render->add_option("--simd", args->simd, "SIMD path: auto, scalar, or a target name (see --version)");
-  render->add_option("--proxies", args->proxies, "Override render.proxies: auto, off, bounds or cells")
+  render->add_option("--width", args->width, "Override output.width (default: the scene's)")
+      ->check(CLI::Range(1, 16384));
+  render->add_option("--height", args->height, "Override output.height (default: the scene's)")
+      ->check(CLI::Range(1, 16384));
+  render->add_option("--samples", args->samples, "Override output.samples (default: the scene's)")
+      ->check(CLI::Range(1, 1024));
+  render->add_option(
+      "--simd", args->simd,
+      "SIMD path: auto (the default: the best this CPU runs), scalar, or a target name (see --version)");
+  render
+      ->add_option("--proxies", args->proxies,
+                   "Override render.proxies: auto, off, bounds or cells (default: the scene's)")
       ->check(CLI::IsMember({"auto", "off", "bounds", "cells"}));
   render->add_option("--display", args->display, "OCIO display for PNG output (default: sRGB)");
   render->add_option("--view", args->view, "OCIO view for PNG output (default: ACES SDR)");

@@ -1,9 +1,12 @@
 // `bulbfarm find-zoom` (plan a zoom path that keeps detail in view, renderer/zoom/find_zoom.h) and
 // `bulbfarm look` (render a timeline's frames small and say what they look like, renderer/image/look.h).
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "farm/files.h"
@@ -48,18 +51,30 @@ void run_find_zoom(FindZoomArgs a) {
 
 struct LookArgs {
   std::string file;
-  int every = 30;
+  int every = 0;  // 0: about ten frames spread over the timeline
   int width = 640, height = 360;
   int samples = 0;
   int threads = 0;
 };
 
+// The frames `look` renders: every Nth from the first, and the last always (a zoom's end is where it goes
+// wrong). The default spreads about ten over the timeline: a fixed 30 showed a 24-frame timeline's frame 0
+// alone (issue 27).
+std::vector<int> frames_to_look_at(const Timeline& timeline, int every) {
+  const int first = timeline.first_frame(), last = timeline.last_frame();
+  if (every <= 0) every = std::max(1, static_cast<int>(std::lround((last - first) / 9.0)));
+  std::vector<int> frames;
+  for (long long f = first; f <= last; f += every) frames.push_back(static_cast<int>(f));
+  if (frames.back() != last) frames.push_back(last);
+  return frames;
+}
+
 void run_look(const LookArgs& a) {
   const Timeline timeline = Timeline::load(a.file);
-  std::printf("%6s %8s %8s %10s %11s %9s %6s %9s\n", "frame", "prec", "seconds", "DE/sample", "view dist",
+  std::printf("%6s %8s %8s %10s %11s %9s %6s %9s\n", "frame", "prec", "seconds", "DE/sample", "surface",
               "coverage", "dark", "coherence");
   double seconds = 0, worst_dark = 0, worst_coherence = 0, min_cov = 1, max_cov = 0;
-  for (int f = timeline.first_frame(); f <= timeline.last_frame(); f += a.every) {
+  for (const int f : frames_to_look_at(timeline, a.every)) {
     Scene scene = timeline.evaluate(f);
     scene.output.width = a.width;
     scene.output.height = a.height;
@@ -76,11 +91,14 @@ void run_look(const LookArgs& a) {
     worst_coherence = std::max(worst_coherence, look.coherence);
     min_cov = std::min(min_cov, look.coverage);
     max_cov = std::max(max_cov, look.coverage);
-    if (f > timeline.last_frame() - a.every) break;  // no overflow past the last frame
   }
   std::printf(
-      "render %.2f s in all; dark (display luminance < %.2f) at most %.3f; coherence at most %.3f; coverage "
-      "%.3f-%.3f\n",
+      "render %.3f s in all; dark (display luminance < %.2f) at most %.3f; coherence at most %.3f; coverage "
+      "%.3f-%.3f\n"
+      "surface: the camera's distance to the nearest surface (the scene's DE at the eye; relative lengths "
+      "are "
+      "multiples of it); coverage: share of pixels on a surface; coherence: 1 where the luminance "
+      "gradients all point one way (a plain edge), near 0 for detail\n",
       seconds, kDarkLuminance, worst_dark, worst_coherence, min_cov, max_cov);
 }
 
@@ -97,7 +115,7 @@ void add_zoom_commands(CLI::App& app) {
   find->add_option("--seed", fz->plan.seed, "Seed for the candidate regions (same seed, same path)")
       ->capture_default_str();
   find->add_option("--step", fz->plan.step, "Zoom factor per planning level")->capture_default_str();
-  find->add_option("--threads", fz->plan.threads, "Render threads for the probes (default: all cores)")
+  find->add_option("--threads", fz->plan.threads, "Render threads for the probes; 0, the default: all cores")
       ->check(CLI::NonNegativeNumber);
   find->add_option("--out", fz->out, "The timeline to write")->required();
   find->add_flag("--force", fz->force, "Replace --out if it exists");
@@ -107,13 +125,13 @@ void add_zoom_commands(CLI::App& app) {
   CLI::App* look = app.add_subcommand(
       "look", "Render every Nth frame small and print coverage, dark share, gradient coherence and timing");
   look->add_option("file", lk->file, "Scene or timeline JSON")->required();
-  look->add_option("--every", lk->every, "Every Nth frame")
-      ->capture_default_str()
+  look->add_option("--every", lk->every,
+                   "Every Nth frame, and the last (default: about ten frames spread over the timeline)")
       ->check(CLI::Range(1, 1000000));
   look->add_option("--width", lk->width, "Width")->capture_default_str()->check(CLI::Range(1, 16384));
   look->add_option("--height", lk->height, "Height")->capture_default_str()->check(CLI::Range(1, 16384));
-  look->add_option("--samples", lk->samples, "Override output.samples")->check(CLI::Range(1, 1024));
-  look->add_option("--threads", lk->threads, "Render threads (default: all cores)")
+  look->add_option("--samples", lk->samples, "Override output.samples (default: the scene's)")->check(CLI::Range(1, 1024));
+  look->add_option("--threads", lk->threads, "Render threads; 0, the default: all cores")
       ->check(CLI::NonNegativeNumber);
   look->callback([lk] { run_look(*lk); });
 }

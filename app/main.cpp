@@ -10,7 +10,8 @@
 #include "renderer/render/renderer.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"bulbfarm: renders 3D fractal animations from JSON timelines and farms frames over workers"};
+  CLI::App app{"bulbfarm: renders 3D fractal animations from JSON timelines and farms frames over workers",
+               "bulbfarm"};
   app.require_subcommand(1);
   app.set_version_flag("--version", [] {
     std::string targets;

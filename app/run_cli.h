@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -13,10 +14,62 @@
 
 namespace bulbfarm::cli {
 
+// CLI11's help without its parser's notation: "--video,--no-video{false}" becomes "--video,--no-video",
+// "INT:INT in [1 - 16384]=640" becomes "N" with "(default: 640)" in the description, and the usage line
+// names the command as the user types it (issue 27).
+class HelpFormatter : public CLI::Formatter {
+ public:
+  std::string make_option_name(const CLI::Option* opt, bool positional) const override {
+    std::string name = CLI::Formatter::make_option_name(opt, positional);
+    for (size_t open; (open = name.find('{')) != std::string::npos;) {
+      const size_t close = name.find('}', open);
+      name.erase(open, close == std::string::npos ? std::string::npos : close - open + 1);
+    }
+    return name;
+  }
+
+  std::string make_option_opts(const CLI::Option* opt) const override {
+    // A flag has no value (CLI11 gives it a type size, but no type name).
+    if (opt->get_type_size() == 0 || (opt->get_type_name().empty() && opt->get_option_text().empty()))
+      return opt->get_required() ? " REQUIRED" : "";
+    std::string out = " " + metavar(opt);
+    if (opt->get_expected_max() == CLI::detail::expected_max_vector_size) out += " ...";
+    if (opt->get_required()) out += " REQUIRED";
+    return out;
+  }
+
+  std::string make_option_desc(const CLI::Option* opt) const override {
+    std::string desc = opt->get_description();
+    const std::string& def = opt->get_default_str();
+    if (!def.empty() && desc.find("default") == std::string::npos) desc += " (default: " + def + ")";
+    return desc;
+  }
+
+ private:
+  // "TEXT:{local,slurm}" -> "{local,slurm}"; "INT:POSITIVE", "INT:INT in [1 - 16384]" -> "N"; "FLOAT" -> "X".
+  static std::string metavar(const CLI::Option* opt) {
+    if (!opt->get_option_text().empty()) return opt->get_option_text();
+    const std::string type = opt->get_type_name();
+    if (const size_t open = type.find('{'); open != std::string::npos) return type.substr(open);
+    const std::string base = type.substr(0, type.find(':'));
+    if (base == "INT" || base == "UINT") return "N";
+    if (base == "FLOAT") return "X";
+    return base.empty() ? "VALUE" : base;
+  }
+};
+
+// Gives `app` and every subcommand under it the HelpFormatter (a subcommand copies its parent's formatter
+// when it is added, so one set at the end must be handed down).
+inline void use_help_formatter(CLI::App& app, const std::shared_ptr<HelpFormatter>& formatter) {
+  app.formatter(formatter);
+  for (CLI::App* sub : app.get_subcommands({})) use_help_formatter(*sub, formatter);
+}
+
 // Parses the command line, then calls `then` (if set); returns the process's exit code. `usage_hint` is
 // the hint printed under a usage error.
 inline int run_cli(CLI::App& app, int argc, char** argv, const std::string& usage_hint,
                    const std::function<void()>& then = nullptr) {
+  use_help_formatter(app, std::make_shared<HelpFormatter>());
   try {
     app.parse(argc, argv);
     if (then) then();

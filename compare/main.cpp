@@ -100,9 +100,11 @@ int main(int argc, char** argv) {
   app.add_option("--hard-fail", t.hard_fail, "a frame fails when any channel differs by more than this")
       ->capture_default_str();
   app.add_option("--diff-dir", args.diff_dir,
-                 "write a heat map of the error of each warning or failing frame here, NAME.####.diff.png");
+                 "write a heat map of the error of each warning or failing frame here, NAME.####.diff.png "
+                 "(default: none)");
   app.add_flag("--json", args.json, "print the results as JSON instead of text");
-  app.add_option("--junit", args.junit, "write a JUnit XML report here (one test case per frame)");
+  app.add_option("--junit", args.junit,
+                 "write a JUnit XML report here, one test case per frame (default: none)");
   app.add_flag("--update", args.update,
                "after the comparison, replace golden B with A's frames, keeping the old one as "
                "B.previous-TIMESTAMP (exit 0 once updated)");

@@ -23,10 +23,11 @@ int main(int argc, char** argv) {
   bool quiet = false;
   app.add_option("DIR", options.job_dir, "the job directory")->required();
   app.add_option("--out", options.out,
-                 "write the page here instead of DIR/report/index.html (its thumbnails stay in DIR/report/)");
+                 "write the page here (default: DIR/report/index.html; the thumbnails stay in DIR/report/)");
   app.add_flag("--verify", options.verify,
                "re-hash every frame against its record, as 'bulbfarm verify' does");
-  app.add_option("--golden", options.golden, "also check every frame's pixel hash against this golden file");
+  app.add_option("--golden", options.golden,
+                 "also check every frame's pixel hash against this golden file (default: none)");
   app.add_option("--compare", options.compare_json,
                  "show this 'bulbfarm compare --json' output (default: DIR/compare.json if it exists)");
   app.add_option("--thumbnail-width", options.thumbnail_width, "thumbnail width in pixels")

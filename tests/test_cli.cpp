@@ -88,6 +88,42 @@ TEST(Cli, AJsonFileOverTheSizeLimitIsRefusedBeforeItIsRead) {
   EXPECT_NE(junk.err.find("BULBFARM_MAX_JSON_MB='lots' is not a size in MB"), std::string::npos) << junk.err;
 }
 
+TEST(Cli, HelpStatesEveryDefaultInOneFormatWithoutParserNotation) {
+  // Issue 27: help showed "--video,--no-video{false}" and "INT:INT in [1 - 16384]", left defaults unstated,
+  // and `compare` and `report` said "Usage: bulbfarm ..." while the others gave the binary's path.
+  const std::vector<std::string> commands = {
+      "render", "check",  "formulas", "import-fract", "run",       "submit", "cancel",  "resume",
+      "status", "verify", "hashes",   "bench",        "find-zoom", "look",   "compare", "report"};
+  for (const std::string& command : commands) {
+    SCOPED_TRACE(command);
+    const CommandResult r = bulbfarm(command + " --help");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("Usage: bulbfarm " + command + " "), std::string::npos) << r.out;
+    for (const char* noise : {"{false}", "{true}", "INT:", "FLOAT:", "TEXT:", " in [", "UINT"})
+      EXPECT_EQ(r.out.find(noise), std::string::npos) << noise << "\n" << r.out;
+    // Every option that takes a value says its default, or that it is required. An option's text runs
+    // from its line to the next option's.
+    std::istringstream lines(r.out);
+    std::vector<std::string> options;
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind("  -", 0) == 0)
+        options.push_back(line);
+      else if (!options.empty() && line.rfind("      ", 0) == 0)
+        options.back() += line;
+      else if (line.empty() || line.back() == ':')
+        options.emplace_back();  // a section ends the option before it
+    }
+    for (const std::string& option : options) {
+      if (option.empty() || option.find("--help") != std::string::npos) continue;
+      const std::string names = option.substr(0, option.find("  ", 2));
+      const bool takes_value = names.find(' ', 2) != std::string::npos;  // "--out TEXT", not "--force"
+      if (!takes_value) continue;
+      EXPECT_TRUE(option.find("default") != std::string::npos || option.find("REQUIRED") != std::string::npos)
+          << option;
+    }
+  }
+}
+
 TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(bulbfarm("").exit_code, 2);
   EXPECT_EQ(bulbfarm("render").exit_code, 2);

@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "renderer/core/error.h"
 #include "renderer/image/look.h"
@@ -319,6 +322,33 @@ TEST(FindZoomCli, BadOptionsExit2NamingThem) {
   const auto again = test::bulbfarm("find-zoom " + view + " --depth 1e-2 --frames 4" + out);
   EXPECT_EQ(again.exit_code, 2) << "an existing timeline is not replaced without --force";
   EXPECT_NE(again.err.find("--force"), std::string::npos) << again.err;
+}
+
+TEST(LookCli, ByDefaultItLooksAtFramesSpreadOverTheTimelineAndItsLast) {
+  // A fixed --every 30 showed a 24-frame timeline's frame 0 alone, and "render 0.00 s in all" (issue 27,
+  // defect 13).
+  test::TempDir dir;
+  std::string text = test::read_file(std::string(BULBFARM_TEST_DATA) + "/farm/small.json");
+  const std::string frames = "\"frames\": [0, 5]";
+  ASSERT_NE(text.find(frames), std::string::npos);
+  text.replace(text.find(frames), frames.size(), "\"frames\": [0, 23]");
+  test::write_file(dir.file("t.json"), text);
+  auto rows = [&](const std::string& options) {
+    const auto r =
+        test::bulbfarm("look " + test::quote(dir.file("t.json")) + " --width 32 --height 18" + options);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::vector<int> frames;
+    std::istringstream lines(r.out);
+    for (std::string line; std::getline(lines, line);)
+      if (int f = 0; std::sscanf(line.c_str(), "%d", &f) == 1) frames.push_back(f);
+    EXPECT_EQ(r.out.find("render 0.00 s"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("surface: the camera's distance to the nearest surface"), std::string::npos)
+        << r.out;
+    return frames;
+  };
+  EXPECT_EQ(rows(""), (std::vector<int>{0, 3, 6, 9, 12, 15, 18, 21, 23}));
+  EXPECT_EQ(rows(" --every 10"), (std::vector<int>{0, 10, 20, 23}));
+  EXPECT_EQ(rows(" --every 30"), (std::vector<int>{0, 23}));
 }
 
 }  // namespace
