@@ -32,7 +32,7 @@ endif()
 option(BULBFARM_TESTS "Build the tests" ON)
 option(BULBFARM_BENCH "Build the benchmark" ON)
 option(BULBFARM_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; every target gets coverage)" OFF)
-# scripts/test.sh --sanitize builds with address,undefined; thread works for the farm (see README: Tests).
+# scripts/test.sh --sanitize builds with address,undefined; thread works for the farm (see docs/testing.md).
 # Every report aborts the process: a sanitizer finding is never a warning.
 set(BULBFARM_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined (empty: none)")
 if(BULBFARM_SANITIZE)

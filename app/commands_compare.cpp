@@ -1,7 +1,7 @@
 // `bulbfarm compare` and `bulbfarm report`: each hands its arguments to its own executable beside this
 // one (bulbfarm-compare, bulbfarm-report). Both load OpenImageIO, whose ~250 shared libraries would
-// otherwise load into every process of this executable, render workers included (README: Regression
-// testing a renderer change; The job as a page).
+// otherwise load into every process of this executable, render workers included (docs/regression.md,
+// docs/report.md).
 #include <unistd.h>
 
 #include <cerrno>

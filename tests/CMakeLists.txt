@@ -38,3 +38,9 @@ add_test(NAME test_mandelbulber2_match
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/mandelbulber2-match.py --check
                  --bulbfarm $<TARGET_FILE:bulbfarm>)
 set_tests_properties(test_mandelbulber2_match PROPERTIES TIMEOUT 600 LABELS test_mandelbulber2_match)
+# docs/scene-reference.md is generated from the schema and the formula library: it fails when the file is stale
+# (or edited by hand), when a schema field is missing from it, or when the schema's defaults are not the parser's.
+add_test(NAME test_scene_reference
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gen-scene-reference.py --check
+                 --bulbfarm $<TARGET_FILE:bulbfarm>)
+set_tests_properties(test_scene_reference PROPERTIES TIMEOUT 120 LABELS test_scene_reference)

@@ -1,6 +1,7 @@
 // bulbfarm_bench_display_lut: the PNG's display tables (renderer/image/display_lut.h) against the exact
 // OCIO processor on a timeline's frames: code values off per frame, and write_png's time both ways. The
-// figures behind output.display_transform's default (README, "What a frame's bookkeeping costs"). Not a test.
+// figures behind output.display_transform's default (docs/performance.md, "What a frame's bookkeeping
+// costs"). Not a test.
 //   bulbfarm_bench_display_lut [--scene FILE] [--every N] [--threads N] [--repetitions N] [--dir DIR]
 // Defaults: timelines/zoom-in.json at its own size, every 10th frame, 2 threads, best of 3, $TMPDIR.
 #include <OpenColorIO/OpenColorIO.h>

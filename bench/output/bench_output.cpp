@@ -1,6 +1,6 @@
 // bulbfarm_bench_output: what each EXR compression and pass selection costs on one rendered frame, in one
 // run, as ratios to bulbfarm 0.2's output (ZIP, every pass float). The measurements behind the defaults of
-// output.exr and output.passes (README, "Output options"). Not a test.
+// output.exr and output.passes (docs/farm.md, "Output options"). Not a test.
 //   bulbfarm_bench_output [--scene FILE] [--frame N] [--threads N] [--repetitions N] [--dir DIR]
 //                        [--floor-frames A,B,...]
 // Defaults: timelines/zoom-in.json, frame 150, 2 threads (the render's and OpenEXR's), best of 3, $TMPDIR,

@@ -17,7 +17,8 @@ namespace {
 
 constexpr const char* kTimelineOnlyKeys[] = {"tracks", "zoom", "orbit"};
 
-// render.shadow_reach in a timeline with a zoom that does not set it, in view distances (README).
+// render.shadow_reach in a timeline with a zoom that does not set it, in view distances (docs/scenes.md,
+// "Lengths that follow a zoom").
 constexpr double kZoomShadowReach = 4;
 
 // --- small helpers

@@ -7,7 +7,7 @@
 // Order of evaluation per frame: tracks, then zoom (camera position along a fixed direction toward its
 // target, distance log-linear in frame), then orbit (rotates the whole camera rig: position, target and up,
 // about an axis, so it never flips). The format is specified in timelines/schema/timeline.schema.json and
-// README.
+// docs/scenes.md (every field: docs/scene-reference.md).
 #pragma once
 
 #include <functional>
