@@ -119,6 +119,8 @@ void add_zoom_commands(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   find->add_option("--out", fz->out, "The timeline to write")->required();
   find->add_flag("--force", fz->force, "Replace --out if it exists");
+  find->add_flag("--allow-plain", fz->plan.allow_plain,
+                 "Also zoom into spheres and boxes (default: fractal surfaces only)");
   find->callback([fz] { run_find_zoom(*fz); });
 
   auto lk = std::make_shared<LookArgs>();
@@ -130,7 +132,8 @@ void add_zoom_commands(CLI::App& app) {
       ->check(CLI::Range(1, 1000000));
   look->add_option("--width", lk->width, "Width")->capture_default_str()->check(CLI::Range(1, 16384));
   look->add_option("--height", lk->height, "Height")->capture_default_str()->check(CLI::Range(1, 16384));
-  look->add_option("--samples", lk->samples, "Override output.samples (default: the scene's)")->check(CLI::Range(1, 1024));
+  look->add_option("--samples", lk->samples, "Override output.samples (default: the scene's)")
+      ->check(CLI::Range(1, 1024));
   look->add_option("--threads", lk->threads, "Render threads; 0, the default: all cores")
       ->check(CLI::NonNegativeNumber);
   look->callback([lk] { run_look(*lk); });

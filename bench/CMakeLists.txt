@@ -12,3 +12,6 @@ target_link_libraries(bulbfarm_bench_output PRIVATE bulbfarm_renderer PkgConfig:
 add_executable(bulbfarm_bench_display_lut ${CMAKE_CURRENT_SOURCE_DIR}/output/bench_display_lut.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/output/output_floor.cpp)
 target_link_libraries(bulbfarm_bench_display_lut PRIVATE bulbfarm_renderer PkgConfig::OCIO PkgConfig::OPENEXR)
+# find-zoom on random scenes of the render fuzzer's generator (docs/zooms.md).
+add_executable(bulbfarm_bench_find_zoom ${CMAKE_CURRENT_SOURCE_DIR}/zoom/bench_find_zoom.cpp)
+target_link_libraries(bulbfarm_bench_find_zoom PRIVATE bulbfarm_renderer bulbfarm_fuzz_inputs)

@@ -4,8 +4,10 @@
 // options naming them).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -295,6 +297,92 @@ TEST(FindZoom, ItsFramesKeepTheEdgeOfTheFractalInView) {
     EXPECT_GE(coverage, 0.2) << "frame " << f;
     EXPECT_LE(coverage, 0.9) << "frame " << f;
   }
+}
+
+// A Julia bulb in smooth union with a sphere, the camera aimed near the sphere's edge: find-zoom planned a
+// zoom into the sphere's flat edge, frames of plain blue against the sky (issue 27).
+constexpr const char* kJuliaBesideASphere = R"({
+  "output": {"width": 640, "height": 360, "frames": [0, 0]},
+  "camera": {"position": [0.4, 0.3, -3.2], "target": [1.0, 0.3, 0], "fov": 40},
+  "objects": [{"type": "smooth_union", "smoothness": 0.15, "objects": [
+    {"type": "julia", "power": 8, "c": [0.35, 0.2, -0.3], "iterations": 10},
+    {"type": "sphere", "radius": 0.55, "transform": {"position": [1.0, 0.0, 0.0]}}]}]
+})";
+
+// A frame of a plan as `look` sees it: at 160x90.
+FrameLook look_at(const Json& plan, int frame) {
+  Scene s = Timeline::from_text(plan.dump(), "plan.json").evaluate(frame);
+  s.output.width = 160;
+  s.output.height = 90;
+  return measure_look(render_frame(s, frame, RenderOptions{}));
+}
+
+// The highest coherence over every 4th frame of a plan.
+double worst_coherence(const Json& plan) {
+  const int last = plan["output"]["frames"][1].get<int>();
+  double worst = 0;
+  for (int f = 0; f <= last; f += 4) {
+    const FrameLook look = look_at(plan, f);
+    EXPECT_GE(look.coverage, 0.2) << "frame " << f;
+    EXPECT_LE(look.coverage, 0.9) << "frame " << f;
+    worst = std::max(worst, look.coherence);
+  }
+  return worst;
+}
+
+TEST(FindZoom, ItZoomsIntoTheFractalNotThePlainShapeBesideIt) {
+  const Timeline view = Timeline::from_text(kJuliaBesideASphere, "julia-sphere.json");
+  ZoomPlanOptions o;
+  o.depth = 1e-3;
+  o.frames = 40;
+  const Json plan = plan_zoom(view, o);
+  EXPECT_LT(worst_coherence(plan), 0.65);
+  // The planned end is on the Julia: the sphere alone is far from it, at the scale of the last view.
+  Scene end = Timeline::from_text(plan.dump(), "plan.json").evaluate(o.frames - 1);
+  const double final_distance = std::sqrt(std::pow(end.camera.target.x - end.camera.position.x, 2) +
+                                          std::pow(end.camera.target.y - end.camera.position.y, 2) +
+                                          std::pow(end.camera.target.z - end.camera.position.z, 2));
+  std::get<Csg>(end.objects[0].node).children.erase(std::get<Csg>(end.objects[0].node).children.begin());
+  end.camera.position = end.camera.target;
+  EXPECT_GT(view_distance(end), 0.1 * final_distance) << "the zoom ends on the sphere";
+  // What --allow-plain does, and the rule prevents: the sphere's edge, a flat gradient.
+  o.allow_plain = true;
+  const Json plain = plan_zoom(view, o);
+  EXPECT_NE(plain.dump(), plan.dump());
+  const Timeline into_plain = Timeline::from_text(plain.dump(), "plain.json");
+  EXPECT_GT(
+      measure_look(render_frame(into_plain.evaluate(o.frames - 1), o.frames - 1, RenderOptions{})).coherence,
+      0.65);
+}
+
+TEST(FindZoomCli, ASceneWithoutAFractalInViewIsExit2UnlessPlainShapesAreAllowed) {
+  test::TempDir dir;
+  const std::string out = " --depth 1e-2 --frames 4 --out " + test::quote(dir.file("z.json"));
+  auto find = [&](const std::string& scene, const std::string& options = "") {
+    test::write_file(dir.file("s.json"), scene);
+    std::filesystem::remove(dir.file("z.json"));
+    return test::bulbfarm("find-zoom " + test::quote(dir.file("s.json")) + out + options);
+  };
+  const std::string sphere =
+      R"({"camera": {"position": [0, 0, -3], "target": [0.5, 0, 0]}, "objects": [{"type": "sphere"}]})";
+  auto r = find(sphere);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("the scene has no fractal to zoom into"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--allow-plain"), std::string::npos) << r.err;
+  EXPECT_EQ(find(sphere, " --allow-plain").exit_code, 0);
+  // A fractal, but behind the camera: the sphere is all it sees.
+  const std::string behind = R"({"camera": {"position": [0, 0, -3], "target": [0.5, 0, 0]},
+      "objects": [{"type": "sphere"}, {"type": "mandelbulb", "transform": {"position": [0, 0, -8]}}]})";
+  r = find(behind);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("no fractal in view"), std::string::npos) << r.err;
+  EXPECT_EQ(find(behind, " --allow-plain").exit_code, 0);
+  // Inside the fractal there is no view: planning crashed on 0/0 scales (a random scene of the render
+  // fuzzer's generator found it).
+  r = find(
+      R"({"camera": {"position": [0, 0, 0.1], "target": [0.5, 0, 0]}, "objects": [{"type": "mandelbulb"}]})");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("the camera is inside a surface"), std::string::npos) << r.err;
 }
 
 TEST(FindZoomCli, BadOptionsExit2NamingThem) {

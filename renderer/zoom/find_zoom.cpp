@@ -57,7 +57,28 @@ std::vector<FractalLeaf> fractals_of(const Scene& scene) {
   return out;
 }
 
+// The tree with its plain leaves (spheres, boxes) taken out, and CSG nodes left with no child: what the
+// zoom may dive into. Its DE at a surface point says whether that point is on a fractal.
+std::vector<Object> fractals_only(const std::vector<Object>& objects) {
+  std::vector<Object> kept;
+  for (const Object& o : objects) {
+    if (const auto* csg = std::get_if<Csg>(&o.node)) {
+      Object node = o;
+      std::get<Csg>(node.node).children = fractals_only(csg->children);
+      if (!std::get<Csg>(node.node).children.empty()) kept.push_back(std::move(node));
+    } else if (std::holds_alternative<Fractal>(std::get<ShapeParams>(o.node))) {
+      kept.push_back(o);
+    }
+  }
+  return kept;
+}
+
+// A surface point is a fractal's when the fractals alone come this close to it, in units of the view
+// distance there (a blend of a smooth union passes; a sphere beside the fractal does not).
+constexpr double kOnFractal = 0.02;
+
 int iterations_at(const FractalLeaf& leaf, double scale) {
+  if (!(scale > 0 && scale <= 1)) return leaf.base;  // NaN would reach the int cast below
   const double extra = std::ceil(std::log(1 / scale) / std::log(leaf.growth) - 1e-9);
   return static_cast<int>(std::clamp(leaf.base + std::max(extra, 0.0), 1.0, 1000.0));
 }
@@ -167,6 +188,7 @@ constexpr double kClearance = 0.1;
 struct ProbeResult {
   double coverage = 0;
   std::vector<Candidate> ranked;
+  int on_plain = 0;  // candidates refused because their centre ray met a plain shape
 };
 
 ProbeResult rank_regions(const Scene& output, const Scene& probe, const Level& level, int index,
@@ -179,6 +201,8 @@ ProbeResult rank_regions(const Scene& output, const Scene& probe, const Level& l
   constexpr int kGrid = 9;
   ProbeResult result;
   result.coverage = measure_look(film).coverage;
+  Scene fractals = probe;
+  fractals.objects = fractals_only(probe.objects);
   std::vector<Candidate>& ranked = result.ranked;
   for (int gy = 0; gy < kGrid; ++gy)
     for (int gx = 0; gx < kGrid; ++gx) {
@@ -199,6 +223,13 @@ ProbeResult rank_regions(const Scene& output, const Scene& probe, const Level& l
       // The next camera sits on this ray, next_distance before the surface: it must stay ahead of this one.
       if (!t || *t < 1.5 * next_distance) continue;
       c.t = *t;
+      if (!o.allow_plain) {
+        if (fractals.objects.empty() ||
+            clearance(fractals, level.camera() + c.dir * c.t) > kOnFractal * next_distance) {
+          ++result.on_plain;
+          continue;
+        }
+      }
       // The camera must stay clear of the surface on its way in, or the surface's relative lengths
       // shrink with it and filaments sweep past the lens.
       const Vec3d next_camera = level.camera() + c.dir * (c.t - next_distance);
@@ -249,6 +280,9 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
   if (!base["render"].contains("shadow_reach")) base["render"]["shadow_reach"] = Json{{"relative", 4}};
   const Scene scene = parse_scene(JsonDoc::parse_text(base.dump(), source.file()));
   const std::vector<FractalLeaf> fractals = fractals_of(scene);
+  if (fractals.empty() && !o.allow_plain)
+    throw bad_input("the scene has no fractal to zoom into (only spheres and boxes)",
+                    "add a fractal object, or pass --allow-plain to zoom into a plain shape's surface");
 
   // Levels from the start view down to the depth, an equal zoom factor apart.
   const int levels =
@@ -259,6 +293,10 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
       dot(scene.camera.target - scene.camera.position, scene.camera.target - scene.camera.position));
   const std::optional<double> t0 =
       cast_ray(scene, scene.camera.position, start_dir, epsilon_at(scene, start));
+  // A camera inside a surface sees it at t = 0, and every scale below would be 0/0.
+  if (!(view_distance(scene) > 0) || (t0 && !(*t0 > 0)))
+    throw bad_input("the camera is inside a surface: there is no view to zoom from",
+                    "move camera.position out of the objects (bulbfarm render FILE and look)");
   const double d0 = t0 ? *t0 : start;
   std::vector<Level> path{{scene.camera.position + start_dir * d0, start_dir, d0}};
   // Greedy with one level of look-ahead: of the best few regions, the one whose own best region scores
@@ -273,7 +311,8 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
   constexpr size_t kLookAhead = 4;
   for (int k = 0; k < levels; ++k) {
     const Level& level = path.back();
-    const std::vector<Candidate> ranked = ranked_at(level, k).ranked;
+    const ProbeResult here = ranked_at(level, k);
+    const std::vector<Candidate>& ranked = here.ranked;
     std::optional<Candidate> c;
     double best_total = -std::numeric_limits<double>::infinity();
     for (size_t i = 0; i < ranked.size() && i < kLookAhead; ++i) {
@@ -287,6 +326,11 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
         c = ranked[i];
       }
     }
+    if (!c && k == 0 && here.on_plain > 0)
+      throw bad_input(
+          "no fractal in view: the camera's probe rays meet only plain shapes (spheres, boxes)",
+          "point the camera at the fractal (bulbfarm render FILE and look), or pass --allow-plain "
+          "to zoom into a plain shape's surface");
     if (!c)
       throw bad_input(
           k == 0 ? "no surface in view: no probe ray of the scene's camera meets the fractal"

@@ -26,6 +26,8 @@ struct ZoomPlanOptions {
   double step = 4;      // zoom factor per level (each level probes a region 1/step of the view)
   int probe_width = 192, probe_height = 108;  // the probes' resolution
   int threads = 0;                            // render threads for the probes (0: all cores)
+  // Zoom into any surface; by default only a fractal's (a sphere's or a box's edge is no zoom to watch).
+  bool allow_plain = false;
   // Called after each level with (level, levels, a line describing it).
   std::function<void(int, int, const std::string&)> progress;
 };
@@ -36,8 +38,8 @@ class Timeline;
 
 // Plans the zoom into `source` as at its first frame (a plain scene is a timeline too) and returns the new
 // timeline's JSON: that scene with "version": 1, output.frames [0, frames - 1], render.shadow_reach
-// relative unless set, per-frame camera keys and the iteration tracks. Bad options or a scene with no
-// surface in view: Error(kBadInput) naming them.
+// relative unless set, per-frame camera keys and the iteration tracks. Bad options, or a scene with no
+// surface (no fractal surface, unless allow_plain) in view: Error(kBadInput) naming them.
 Json plan_zoom(const Timeline& source, const ZoomPlanOptions& options);
 
 }  // namespace bulbfarm

@@ -1,0 +1,153 @@
+// find-zoom on random scenes from the render fuzzer's generator (issue 27: "find-zoom on any scene"): of the
+// first N seeds whose scene has a fractal in view, how many get a plan, whether each plan passes `check`,
+// and the coverage and coherence of every 10th frame of it (the aim: coverage 0.2-0.9, coherence below
+// 0.65, as `look` measures them). A measurement, not a test: it prints what it finds.
+//
+//   bulbfarm_bench_find_zoom [--scenes 20] [--frames 60] [--depth 1e-4] [--threads 0]
+//   bulbfarm_bench_find_zoom --print SEED     (the seed's scene, to look at or to run find-zoom on)
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "fuzz/random_scene.h"
+#include "renderer/core/error.h"
+#include "renderer/image/look.h"
+#include "renderer/render/renderer.h"
+#include "renderer/scene/timeline.h"
+#include "renderer/zoom/find_zoom.h"
+
+using namespace bulbfarm;
+
+namespace {
+
+struct Args {
+  int scenes = 20;
+  int frames = 60;
+  double depth = 1e-4;
+  int threads = 0;
+  long long print = -1;
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i];
+    if (flag == "--scenes")
+      a.scenes = std::atoi(argv[i + 1]);
+    else if (flag == "--frames")
+      a.frames = std::atoi(argv[i + 1]);
+    else if (flag == "--depth")
+      a.depth = std::atof(argv[i + 1]);
+    else if (flag == "--threads")
+      a.threads = std::atoi(argv[i + 1]);
+    else if (flag == "--print")
+      a.print = std::atoll(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "unknown option %s\n", argv[i]);
+      std::exit(2);
+    }
+  }
+  return a;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+bool not_in_view(const std::string& message) {
+  for (const char* m : {"no fractal in view", "no surface in view", "has no fractal", "inside a surface"})
+    if (message.find(m) != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args a = parse(argc, argv);
+  if (a.print >= 0) {
+    fuzz::Choices choices(static_cast<uint64_t>(a.print));
+    std::printf("%s\n", fuzz::random_timeline(choices).text.c_str());
+    return 0;
+  }
+  std::printf("find-zoom on the render fuzzer's scenes: %d with a fractal in view, %d frames, depth %g\n",
+              a.scenes, a.frames, a.depth);
+  std::printf("%6s %8s %6s %14s %14s  %s\n", "seed", "plan s", "check", "coverage", "coherence max",
+              "verdict");
+  int counted = 0, planned = 0, checked = 0, within = 0, skipped = 0, invalid = 0;
+  double cov_lo = 1, cov_hi = 0, coh_hi = 0;
+  for (uint64_t seed = 1; counted < a.scenes && seed < 100000; ++seed) {
+    fuzz::Choices choices(seed);
+    const fuzz::RandomTimeline input = fuzz::random_timeline(choices);
+    if (!input.valid) {
+      ++invalid;
+      continue;
+    }
+    std::optional<Timeline> source;
+    try {
+      source = Timeline::from_text(input.text, "seed-" + std::to_string(seed) + ".json");
+    } catch (const Error&) {
+      ++invalid;
+      continue;
+    }
+    ZoomPlanOptions o;
+    o.frames = a.frames;
+    o.depth = a.depth;
+    o.threads = a.threads;
+    const auto start = std::chrono::steady_clock::now();
+    Json plan;
+    try {
+      plan = plan_zoom(*source, o);
+    } catch (const Error& e) {
+      if (not_in_view(e.what())) {
+        ++skipped;
+        continue;
+      }
+      ++counted;
+      std::printf("%6llu %8.1f %6s %14s %14s  no plan: %s\n", static_cast<unsigned long long>(seed),
+                  seconds_since(start), "-", "-", "-", e.what());
+      continue;
+    }
+    ++counted;
+    ++planned;
+    const double plan_seconds = seconds_since(start);
+    std::optional<Timeline> zoom;
+    try {
+      zoom = Timeline::from_text(plan.dump(), "plan.json");
+      ++checked;
+    } catch (const Error& e) {
+      std::printf("%6llu %8.1f %6s %14s %14s  refused: %s\n", static_cast<unsigned long long>(seed),
+                  plan_seconds, "no", "-", "-", e.what());
+      continue;
+    }
+    double lo = 1, hi = 0, coh = 0;
+    for (int f = 0; f < a.frames; f += 10) {
+      Scene s = zoom->evaluate(f);
+      s.output.width = 160;
+      s.output.height = 90;
+      s.output.samples = 1;
+      const FrameLook look = measure_look(render_frame(s, f, RenderOptions{a.threads}));
+      lo = std::min(lo, look.coverage);
+      hi = std::max(hi, look.coverage);
+      coh = std::max(coh, look.coherence);
+    }
+    const bool ok = lo >= 0.2 && hi <= 0.9 && coh < 0.65;
+    within += ok;
+    cov_lo = std::min(cov_lo, lo);
+    cov_hi = std::max(cov_hi, hi);
+    coh_hi = std::max(coh_hi, coh);
+    char coverage[32];
+    std::snprintf(coverage, sizeof coverage, "%.2f-%.2f", lo, hi);
+    std::printf("%6llu %8.1f %6s %14s %14.2f  %s\n", static_cast<unsigned long long>(seed), plan_seconds,
+                "ok", coverage, coh, ok ? "within" : "outside");
+    std::fflush(stdout);
+  }
+  std::printf(
+      "%d scenes with a fractal in view (%d seeds skipped: no fractal in view, or the camera inside a "
+      "surface; %d invalid on purpose): %d "
+      "planned, %d pass check, %d keep coverage in 0.2-0.9 and coherence below 0.65 on every 10th frame; "
+      "coverage %.2f-%.2f, coherence at most %.2f\n",
+      counted, skipped, invalid, planned, checked, within, cov_lo, cov_hi, coh_hi);
+}
