@@ -46,7 +46,12 @@ std::string printable_char(unsigned char c) {
 
 class JsonParser {
  public:
-  JsonParser(const std::string& text, JsonDoc& doc) : text_(text), doc_(doc) {}
+  // With `wanted`, the parser only looks for that pointer (JsonDoc::find_in_text): it notes the deepest of it
+  // and its ancestors that it passes, and stops (throws Stop) once it has the value itself.
+  JsonParser(const std::string& text, JsonDoc& doc, const std::string* wanted = nullptr)
+      : text_(text), doc_(doc), wanted_(wanted) {}
+  struct Stop {};
+  const std::optional<JsonDoc::Found>& found() const { return found_; }
 
   void run() {
     check_utf8();
@@ -183,7 +188,7 @@ class JsonParser {
     if (depth > kMaxDepth)
       fail_here(pointer, "values are nested deeper than " + std::to_string(kMaxDepth) + " levels");
     if (at_end()) fail_eof(pointer, "a value");
-    doc_.value_at_[pointer] = here();
+    if (wanted_) note_value(pointer);
     const unsigned char c = peek();
     switch (c) {
       case '{':
@@ -451,12 +456,12 @@ class JsonParser {
       std::string key = parse_string(pointer);
       const std::string member = pointer + "/" + pointer_token(key);
       if (object.contains(key)) {
-        const SourceLocation& first = doc_.key_at_[member];
+        const SourceLocation first = doc_.key_location(member);
         throw Error::at(key_where, member, "duplicate key '" + key + "'",
                         "first given at line " + std::to_string(first.line) + ", column " +
                             std::to_string(first.column) + "; keep only one");
       }
-      doc_.key_at_[member] = key_where;
+      if (wanted_ && member == *wanted_) key_of_wanted_ = key_where;
       skip_space();
       if (at_end() || peek() != ':') fail_unexpected(member, "':' after the key");
       advance();
@@ -503,8 +508,29 @@ class JsonParser {
     }
   }
 
+  // Locate mode: the value at `pointer` is about to be parsed.
+  void note_value(const std::string& pointer) {
+    const std::string& w = *wanted_;
+    const bool exact = pointer == w;
+    const bool ancestor =
+        pointer.size() < w.size() && w.compare(0, pointer.size(), pointer) == 0 && w[pointer.size()] == '/';
+    if (!exact && !ancestor) return;
+    if (!found_ || pointer.size() >= found_->pointer.size())
+      found_ = JsonDoc::Found{pointer, here(), {}, false};
+    if (exact) {
+      if (key_of_wanted_) {
+        found_->key = *key_of_wanted_;
+        found_->has_key = true;
+      }
+      throw Stop{};
+    }
+  }
+
   const std::string& text_;
   JsonDoc& doc_;
+  const std::string* wanted_ = nullptr;
+  std::optional<JsonDoc::Found> found_;
+  std::optional<SourceLocation> key_of_wanted_;
   size_t pos_ = 0;
   int line_ = 1, column_ = 1;
   Mark last_token_end_{0, 1, 1};
@@ -516,7 +542,8 @@ class JsonParser {
 JsonDoc JsonDoc::parse_text(const std::string& text, const std::string& file_name) {
   JsonDoc doc;
   doc.file_ = file_name;
-  JsonParser(text, doc).run();
+  doc.text_ = std::make_shared<const std::string>(text);
+  JsonParser(*doc.text_, doc).run();
   return doc;
 }
 
@@ -559,22 +586,57 @@ JsonDoc JsonDoc::parse_file(const std::string& path) {
   return parse_text(buffer.str(), path);
 }
 
+std::optional<JsonDoc::Found> JsonDoc::find_in_text(const std::string& pointer) const {
+  if (!text_) return std::nullopt;
+  JsonDoc scratch;
+  scratch.file_ = file_;
+  scratch.text_ = text_;
+  JsonParser parser(*text_, scratch, &pointer);
+  try {
+    parser.run();
+  } catch (const JsonParser::Stop&) {
+  } catch (const Error&) {
+    // Only a text that did not parse fails here; what was found before the error stands.
+  }
+  return parser.found();
+}
+
 SourceLocation JsonDoc::location(const std::string& pointer) const {
+  // The deepest of pointer and its ancestors given a location (set_location, set_source), against the
+  // deepest the text has: the deeper wins, a given one on a tie (it replaced the text's value).
   std::string p = pointer;
+  std::optional<SourceLocation> given;
   while (true) {
-    if (auto it = value_at_.find(p); it != value_at_.end()) return it->second;
-    if (p.empty()) return {file_, 0, 0};
+    if (auto it = located_.find(p); it != located_.end()) {
+      given = it->second;
+      break;
+    }
+    if (auto it = source_of_.find(p); it != source_of_.end()) {
+      const auto source = find_in_text(it->second);
+      given = source ? source->value : SourceLocation{file_, 0, 0};
+      break;
+    }
+    if (p.empty()) break;
     p.erase(p.rfind('/') == std::string::npos ? 0 : p.rfind('/'));
   }
+  const auto found = find_in_text(pointer);
+  if (found && (!given || found->pointer.size() > p.size())) return found->value;
+  return given ? *given : SourceLocation{file_, 0, 0};
 }
 
 SourceLocation JsonDoc::key_location(const std::string& pointer) const {
-  if (auto it = key_at_.find(pointer); it != key_at_.end()) return it->second;
+  if (!located_.count(pointer) && !source_of_.count(pointer))
+    if (const auto found = find_in_text(pointer); found && found->has_key && found->pointer == pointer)
+      return found->key;
   return location(pointer);
 }
 
 void JsonDoc::set_location(const std::string& pointer, SourceLocation where) {
-  value_at_[pointer] = std::move(where);
+  located_[pointer] = std::move(where);
+}
+
+void JsonDoc::set_source(const std::string& pointer, const std::string& source_pointer) {
+  source_of_[pointer] = source_pointer;
 }
 
 Error JsonDoc::error_at(const std::string& pointer, const std::string& message,

@@ -32,23 +32,48 @@ class JsonDoc {
 
   const Json& root() const { return root_; }
   Json& root() { return root_; }
+  // This document (its text, file and given locations) around another root: a timeline's frame without
+  // copying the timeline's whole tree first.
+  JsonDoc with_root(Json root) const {
+    JsonDoc doc;
+    doc.root_ = std::move(root);
+    doc.file_ = file_;
+    doc.text_ = text_;
+    doc.located_ = located_;
+    doc.source_of_ = source_of_;
+    return doc;
+  }
   const std::string& file() const { return file_; }
 
   // Position of the value at `pointer`; falls back to the nearest ancestor that has one (values that were
-  // substituted by a timeline have none of their own).
+  // substituted by a timeline have none of their own). Positions are found when asked, by reading the text
+  // again: a table of every value's position cost 20 times the file's size in memory (a 14 MB array took
+  // 2 GB), and they are wanted only for messages.
   SourceLocation location(const std::string& pointer) const;
   // Position of the key (not the value) of an object member; for "unknown field" messages.
   SourceLocation key_location(const std::string& pointer) const;
-  // Give a substituted value a location of its own (e.g. the timeline key it came from).
+  // Give a substituted value a location of its own: a position, or (cheaper, resolved only when asked) the
+  // pointer of a value in this document's text (e.g. the timeline key it came from).
   void set_location(const std::string& pointer, SourceLocation where);
+  void set_source(const std::string& pointer, const std::string& source_pointer);
 
   Error error_at(const std::string& pointer, const std::string& message, const std::string& hint = {}) const;
 
  private:
+  // The deepest of `pointer` and its ancestors that the text has, with its value's position (and its key's,
+  // when that is `pointer` itself and a member); nothing for a document without text.
+  struct Found {
+    std::string pointer;
+    SourceLocation value, key;
+    bool has_key = false;
+  };
+  std::optional<Found> find_in_text(const std::string& pointer) const;
+
   Json root_;
   std::string file_;
-  std::map<std::string, SourceLocation> value_at_;
-  std::map<std::string, SourceLocation> key_at_;
+  std::shared_ptr<const std::string> text_;  // shared by copies: an evaluated frame's doc copies no text
+  std::map<std::string, SourceLocation> located_;
+  std::map<std::string, std::string> source_of_;
   friend class JsonParser;
 };
 

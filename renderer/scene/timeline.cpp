@@ -370,8 +370,7 @@ Timeline::Timeline(JsonDoc doc) : doc_(std::move(doc)) {
   }
 
   // The file as a plain scene: validates everything static and gives the frame range and the defaults.
-  JsonDoc stripped = doc_;
-  stripped.root() = without_timeline_keys(root);
+  const JsonDoc stripped = doc_.with_root(without_timeline_keys(root));
   base_ = parse_scene(stripped);
   first_ = base_.output.first_frame;
   last_ = base_.output.last_frame;
@@ -653,8 +652,7 @@ Timeline Timeline::from_text(const std::string& text, const std::string& file_na
 // ----------------------------------------------------------------------------------------------
 
 JsonDoc Timeline::evaluate_doc(int frame) const {
-  JsonDoc out = doc_;
-  out.root() = without_timeline_keys(doc_.root());
+  JsonDoc out = doc_.with_root(without_timeline_keys(doc_.root()));
   Json& root = out.root();
   const std::string at_frame = " at frame " + std::to_string(frame);
 
@@ -685,8 +683,7 @@ JsonDoc Timeline::evaluate_doc(int frame) const {
     // Messages about the substituted value point at the key that produced it.
     std::vector<std::string> pointers;
     all_pointers(value, "", &pointers);
-    for (const std::string& p : pointers)
-      out.set_location(track->path + p, doc_.location(source + "/value" + p));
+    for (const std::string& p : pointers) out.set_source(track->path + p, source + "/value" + p);
   }
 
   if (rig_) {
@@ -707,7 +704,7 @@ JsonDoc Timeline::evaluate_doc(int frame) const {
       target = zoom.target;
       position = zoom.target + zoom.direction * zoom.distance(frame);
       for (const char* member : {"position", "target"})
-        out.set_location(std::string("/camera/") + member, doc_.location("/zoom"));
+        out.set_source(std::string("/camera/") + member, "/zoom");
     }
     if (rig_->orbit) {
       const Orbit& orbit = *rig_->orbit;
@@ -716,7 +713,7 @@ JsonDoc Timeline::evaluate_doc(int frame) const {
       target = orbit.center + rotate(target - orbit.center, orbit.axis, angle);
       up = rotate(up, orbit.axis, angle);
       for (const char* member : {"position", "target", "up"})
-        out.set_location(std::string("/camera/") + member, doc_.location("/orbit"));
+        out.set_source(std::string("/camera/") + member, "/orbit");
     }
     for (const Vec3d* v : {&position, &target, &up})
       if (!std::isfinite(v->x) || !std::isfinite(v->y) || !std::isfinite(v->z))
