@@ -571,7 +571,7 @@ JsonDoc JsonDoc::parse_file(const std::string& path) {
     throw bad_input(path + " is " + size + ", past the " + std::to_string(size_limit() >> 20) +
                         " MB a scene or timeline may be",
                     "check that it is the file you meant; a larger one is read with BULBFARM_MAX_JSON_MB=N "
-                    "(N megabytes; parsing takes about 20 times the file's size in memory)");
+                    "(N megabytes; checking one takes up to about 30 times its size in memory)");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
