@@ -49,7 +49,7 @@ int failed_attempts_before(const Job& job, int frame, int attempt) {
     const std::string log = job.log_path(frame, k);
     if (!file_exists(log)) continue;  // a number skipped, or a log deleted: nothing to count
     const std::string outcome = outcome_of(log);
-    if (outcome != kAttemptInterrupted && outcome != kAttemptStopped) ++failed;
+    if (outcome.starts_with(kAttemptFailed) || outcome.starts_with(kSchedulerFailed)) ++failed;
   }
   return failed;
 }

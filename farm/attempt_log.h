@@ -11,17 +11,23 @@ namespace bulbfarm::farm {
 
 class Job;
 
-// Outcomes the scheduler writes for an attempt it stopped (Ctrl-C or SIGTERM; the job stopping for another
-// reason): no fault of the frame's, so they are not counted among its attempts.
+// The outcomes an attempt's log ends with. A worker writes kAttemptDone or kAttemptFailed + why; the
+// scheduler writes kSchedulerFailed + why for a worker that died or hung, and kAttemptInterrupted or
+// kAttemptStopped for one it stopped (Ctrl-C or SIGTERM; the job stopping for another reason).
+inline constexpr std::string_view kAttemptDone = "attempt done";
+inline constexpr std::string_view kAttemptFailed = "attempt failed: ";
+inline constexpr std::string_view kSchedulerFailed = "scheduler: attempt failed: ";
 inline constexpr std::string_view kAttemptInterrupted = "scheduler: interrupted";
 inline constexpr std::string_view kAttemptStopped = "scheduler: job stopped";
 
 std::string partial_log_path(const std::string& log_path);
 void finish_attempt_log(const std::string& log_path, std::string_view closing_line);
 
-// The frame's attempts numbered below `attempt` that ended in failure: finished logs whose outcome is not
-// kAttemptInterrupted or kAttemptStopped. A frame's record counts these plus the attempt that succeeded
-// (issue 27: an interrupted frame rendered on resume was recorded as a second attempt, and "retried").
+// The frame's attempts numbered below `attempt` that failed: finished logs whose outcome is kAttemptFailed
+// or kSchedulerFailed. Neither an interrupted attempt nor an earlier success (a frame rendered again because
+// its files were deleted or damaged) is one, nor a log whose farm was killed before it could say (closed by
+// clean_up_after_crashes). A frame's record counts these plus the attempt that succeeded (issue 27: an
+// interrupted frame rendered on resume was recorded as a second attempt, and "retried").
 int failed_attempts_before(const Job& job, int frame, int attempt);
 
 }  // namespace bulbfarm::farm

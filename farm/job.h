@@ -1,13 +1,14 @@
 // A job directory: the truth about one render of one timeline.
 //
 //   DIR/job.json                 frozen timeline JSON + its content hash + bulbfarm version + settings
+//                                + deliverables (what a run makes besides the frames)
 //   DIR/frames/NAME.####.exr     scene-linear EXR with passes;  NAME.####.png  display-referred (OCIO)
 //   DIR/records/NAME.####.json   the frame record (record.h); a frame is done iff it matches the files
 //   DIR/logs/NAME.####.attempt-K.log   one log per frame attempt
 //   DIR/journal.jsonl            append-only event log (journal.h)
 //   DIR/video/NAME.mp4 (.mov)    the assembled video
-//   DIR/cache/display-*.lut      the PNG display tables (derived: checked on load, rebuilt if absent or
-//   altered) DIR/job.lock                 flock()ed by the farm that runs the job
+//   DIR/cache/display-*.lut      the PNG display tables (derived: checked on load, rebuilt if bad)
+//   DIR/job.lock                 flock()ed by the farm that runs the job
 #pragma once
 
 #include <memory>

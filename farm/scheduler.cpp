@@ -317,16 +317,17 @@ class Scheduler {
     progress_.frame_done(frame, slot.index, record->total_seconds);
   }
 
-  // One attempt of `frame` failed: retry it (first in line) or give up after 1 + retries attempts.
   // Stopped from outside: not the frame's failure, neither retried nor counted (attempt_log.h).
   void attempt_interrupted(int frame, int attempt, std::string_view outcome) {
     finish_attempt_log(job_.log_path(frame, attempt), outcome);
     journal_.append("attempt_interrupted", {{"frame", frame}, {"attempt", attempt}});
   }
 
+  // One attempt of `frame` failed: retry it (first in line) or give up after 1 + retries attempts.
+
   void attempt_failed(int frame, int attempt, const std::string& reason, bool log_finished) {
     const std::string log = job_.log_path(frame, attempt);
-    if (!log_finished) finish_attempt_log(log, "scheduler: attempt failed: " + reason);
+    if (!log_finished) finish_attempt_log(log, std::string(kSchedulerFailed) + reason);
     journal_.append("attempt_failed",
                     {{"frame", frame}, {"attempt", attempt}, {"reason", reason}, {"log", log}});
     const int failures = ++failures_[frame];

@@ -382,6 +382,7 @@ int run_slurm_task(const std::string& job_dir, const std::string& token, const S
     throw bad_input("slurm-task runs inside a Slurm array task ($SLURM_ARRAY_TASK_ID is not set)");
   const int task = std::atoi(task_env);
   const Job job = Job::open(job_dir);
+  job.make_directories();  // a task writes frames, records and logs
   const Json sub = Json::parse(read_file(submission_path(job_dir, token)));
   const Json& chunks = sub.at("chunks");
   if (task < 0 || static_cast<size_t>(task) >= chunks.size())

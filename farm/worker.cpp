@@ -136,19 +136,19 @@ Message attempt_outcome(int frame, AttemptLog& log, const std::function<void()>&
   try {
     step();
     reply.kind = success;
-    if (success == Message::kDone) log.close("attempt done");
+    if (success == Message::kDone) log.close(std::string(kAttemptDone));
   } catch (const OutputError& e) {
     reply.kind = Message::kFatal;
     reply.text = e.what();
-    log.close(std::string("attempt failed: ") + e.format());
+    log.close(std::string(kAttemptFailed) + e.format());
   } catch (const Error& e) {
     reply.kind = Message::kError;
     reply.text = e.what();
-    log.close(std::string("attempt failed: ") + e.format());
+    log.close(std::string(kAttemptFailed) + e.format());
   } catch (const std::exception& e) {
     reply.kind = Message::kError;
     reply.text = e.what();
-    log.close(std::string("attempt failed: ") + e.what());
+    log.close(std::string(kAttemptFailed) + e.what());
   }
   return reply;
 }
@@ -255,6 +255,7 @@ int run_worker_loop(const std::string& job_dir, int threads) {
 
 FrameRecord run_worker_once(const std::string& job_dir, int frame, int threads, int attempt, bool* rendered) {
   const Job job = Job::open(job_dir);
+  job.make_directories();  // it writes: a frames/ or logs/ deleted since the run is made again
   const auto frames = job.frames();
   if (std::find(frames.begin(), frames.end(), frame) == frames.end())
     throw bad_input("frame " + std::to_string(frame) + " is not one of the job's frames (" +
@@ -276,7 +277,7 @@ FrameRecord run_worker_once(const std::string& job_dir, int frame, int threads, 
   try {
     FrameRecord record = render_and_publish_frame(job, frame, attempt, options);
     if (log) std::fclose(log);
-    finish_attempt_log(log_path, "attempt done");
+    finish_attempt_log(log_path, kAttemptDone);
     journal.append("frame_done", {{"frame", frame},
                                   {"attempt", attempt},
                                   {"pid", ::getpid()},
@@ -286,7 +287,7 @@ FrameRecord run_worker_once(const std::string& job_dir, int frame, int threads, 
     return record;
   } catch (const std::exception& e) {
     if (log) std::fclose(log);
-    finish_attempt_log(log_path, std::string("attempt failed: ") + e.what());
+    finish_attempt_log(log_path, std::string(kAttemptFailed) + e.what());
     journal.append("attempt_failed",
                    {{"frame", frame}, {"attempt", attempt}, {"reason", e.what()}, {"log", log_path}});
     throw;

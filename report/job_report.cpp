@@ -212,7 +212,7 @@ ReportSummary write_report(const ReportOptions& options) {
       ++fi.attempts;
       last_start[fi.frame] = i + 1;
     } else if (event == "attempt_interrupted") {
-      --fi.attempts;  // its frame_started counted it
+      fi.attempts = std::max(0, fi.attempts - 1);  // its frame_started counted it
       ++fi.interrupted;
     } else if (event == "attempt_failed") {
       fi.failures.push_back(e.value("reason", std::string("(no reason recorded)")));

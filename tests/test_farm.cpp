@@ -323,6 +323,13 @@ TEST(Farm, ReadOnlyCommandsCreateNothing) {
   const auto resumed = events(job, "job_resumed");
   ASSERT_FALSE(resumed.empty());
   EXPECT_EQ(resumed.back()["to_render"], Json::array());
+  // The one-shot worker (what the scheduler's hint suggests, and a Slurm task) is a writer too.
+  fs::remove_all(job + "/logs");
+  fs::remove(job + "/records/small.0001.json");
+  const auto one = test::bulbfarm("worker --job " + quote(job) + " --frame 1");
+  EXPECT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_TRUE(fs::exists(job + "/records/small.0001.json"));
+  EXPECT_TRUE(fs::is_directory(job + "/logs"));
 }
 
 TEST(Farm, ResumeRemembersWhatTheRunMade) {
@@ -382,6 +389,12 @@ TEST(Farm, CorruptedFrameIsFoundByVerifyAndOnlyItIsRerendered) {
   EXPECT_EQ(frames_done_in_last_run(job), std::vector<int>({2, 4, 5}));
   EXPECT_EQ(test::bulbfarm("verify " + quote(job)).exit_code, 0);
   EXPECT_EQ(hashes(job), clean_hashes());
+  // Rendered again, but after a success, not a failure: the second attempt is the frame's first try.
+  for (const char* record : {"/records/small.0002.json", "/records/small.0004.json"}) {
+    const Json r = Json::parse(test::read_file(job + record));
+    EXPECT_EQ(r["attempt"], 2) << record;
+    EXPECT_EQ(r["attempts"], 1) << record;
+  }
 }
 
 TEST(Farm, FrameThatAlwaysFailsIsReportedAfterItsAttemptsWhileTheRestCompletes) {
