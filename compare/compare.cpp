@@ -130,15 +130,21 @@ FrameResult compare_frame(int frame, const Side& a, const Side& b, const Options
   r.verdict = Verdict::kFail;
   r.tier = "missing";
   const std::string ext = compared_ext(a, b);
+  bool& no_png = r.no_png;
   auto missing = [&](const Side& s, const std::map<int, FrameFiles>::const_iterator& it) {
     if (it == s.frames.end()) return "frame " + std::to_string(frame) + " is missing in " + describe_side(s);
+    if (s.kind == Side::Kind::kJob && file_of(it->second, ext).empty()) {
+      no_png = true;
+      return "frame " + std::to_string(frame) + ": " + describe_side(s) +
+             " writes no PNGs (output.png is false); compare it against EXRs";
+    }
     if (s.kind != Side::Kind::kHashFile && !farm::file_exists(file_of(it->second, ext)))
       return "frame " + std::to_string(frame) + " is missing in " + describe_side(s) + ": no " +
              file_of(it->second, ext);
     return std::string();
   };
   r.message = missing(a, ia);
-  r.missing_in_a = !r.message.empty();
+  r.missing_in_a = !r.message.empty() && !no_png;
   if (r.message.empty()) r.message = missing(b, ib);
   if (!r.message.empty()) return r;
 
@@ -377,9 +383,11 @@ std::vector<FrameResult> compare_sides(const Side& a, const Side& b, const Optio
 
 void check_verdicts(const std::vector<FrameResult>& results, const Side& a, const Side& b) {
   std::vector<int> failed, missing_in_a;
+  bool no_png = false;
   for (const auto& r : results) {
     if (r.verdict == Verdict::kFail) failed.push_back(r.frame);
     if (r.missing_in_a) missing_in_a.push_back(r.frame);
+    no_png |= r.no_png;
   }
   if (failed.empty()) return;
   // --update would refuse a golden with holes: frames A lacks are rendered, not accepted.
@@ -387,7 +395,9 @@ void check_verdicts(const std::vector<FrameResult>& results, const Side& a, cons
       !missing_in_a.empty()
           ? "frame(s) " + farm::describe_frames(missing_in_a) + " are missing in " + describe_side(a) +
                 (a.kind == Side::Kind::kJob ? ": render them with 'bulbfarm resume " + a.path + "'" : "")
-          : "if the change is intended, accept it with 'bulbfarm compare A GOLDEN --update'";
+      : no_png ? "a job without PNGs (output.png false) compares against EXRs: a golden of NAME.####.exr "
+                 "files, a hash file or a job"
+               : "if the change is intended, accept it with 'bulbfarm compare A GOLDEN --update'";
   throw Error(ExitCode::kFramesFailed,
               std::to_string(failed.size()) + " of " + std::to_string(results.size()) +
                   " frames fail against " + describe_side(b) + ": frame(s) " + farm::describe_frames(failed),

@@ -102,6 +102,7 @@ struct FrameResult {
   // frame's pixels), "png" (a job's PNG is not the one its record names).
   std::string tier;
   bool missing_in_a = false;  // the frame is missing from A: rendering it, not --update, is the answer
+  bool no_png = false;        // a job that writes no PNGs against a PNG sequence: compare EXRs instead
   std::string message;        // why, for failures and warnings (and the report's detail)
   std::string a_hash, b_hash;
   std::optional<ImageStats> stats;

@@ -382,6 +382,26 @@ TEST(CompareCommand, WhatThePixelsAloneDoNotShowFailsFrameByFrame) {
   EXPECT_EQ(r.err.find("--update"), std::string::npos) << r.err;
 }
 
+TEST(CompareCommand, AJobWithoutPngsAgainstPngsSaysToCompareExrs) {
+  // The PNG path was empty: "is missing in job ...: no " and a hint to resume, which renders nothing.
+  Fixture f(".png");
+  std::string text = test::read_file(kTimeline);
+  const std::string name = "\"name\": \"small\"";
+  ASSERT_NE(text.find(name), std::string::npos);
+  text.replace(text.find(name), name.size(), name + ", \"png\": false");
+  test::write_file(f.dir.file("nopng.json"), text);
+  const std::string job = f.dir.file("nopng");
+  ASSERT_EQ(test::run(quote(BULBFARM_EXE) + " run " + quote(f.dir.file("nopng.json")) + " --job " +
+                      quote(job) + " --no-video --no-report")
+                .exit_code,
+            0);
+  const auto r = test::bulbfarm("compare " + quote(job) + " " + quote(f.golden));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.out.find("writes no PNGs (output.png is false)"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("compares against EXRs"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("resume"), std::string::npos) << r.err;
+}
+
 TEST(CompareCommand, JobsAndPngSequencesCompare) {
   Fixture f(".png");
   const auto png = test::bulbfarm("compare " + quote(f.job) + " " + quote(f.golden) + " --json");

@@ -235,6 +235,13 @@ TEST(JsonDoc, ALongPointerIsShortenedInTheMessage) {
   // A key of any length is valid JSON: a long one keeps its start.
   const Error key = parse_error("{\"" + std::string(5000, 'k') + "\": [1, }");
   EXPECT_NE(key.format().find(" at /" + std::string(36, 'k') + ".../1: "), std::string::npos) << key.format();
+  // The cut never splits a character: "/a" then three-byte characters, cut back to a character's start.
+  std::string euros;
+  for (int i = 0; i < 30; ++i) euros += "\u20AC";
+  std::string eleven;
+  for (int i = 0; i < 11; ++i) eleven += "\xE2\x82\xAC";
+  const Error wide = parse_error("{\"a" + euros + "\": [1, }");
+  EXPECT_NE(wide.format().find(" at /a" + eleven + ".../1: "), std::string::npos) << wide.format();
   // A short one is left alone.
   const Error shallow = parse_error("{\"a\": [1, }");
   EXPECT_NE(shallow.format().find("at /a/1: "), std::string::npos) << shallow.format();

@@ -26,7 +26,14 @@ std::string shortened_pointer(const std::string& pointer) {
       continue;
     }
     const std::string& s = segments[i];
-    out += s.size() > kLongestSegment ? s.substr(0, kLongestSegment - 3) + "..." : s;
+    if (s.size() <= kLongestSegment) {
+      out += s;
+      continue;
+    }
+    // Cut before a UTF-8 continuation byte never, and never inside a "~0"/"~1" escape.
+    size_t cut = kLongestSegment - 3;
+    while (cut > 1 && ((static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80 || s[cut - 1] == '~')) --cut;
+    out += s.substr(0, cut) + "...";
   }
   return out;
 }

@@ -1,5 +1,6 @@
-// A strict RFC 8259 parser that builds an ordered_json and remembers the line:column of every value and key,
-// plus JsonReader, the field-by-field validator that every scene and timeline reader goes through.
+// A strict RFC 8259 parser that builds an ordered_json, and in its locate mode finds the line:column of one
+// value and key (JsonDoc::find_in_text), plus JsonReader, the field-by-field validator that every scene and
+// timeline reader goes through.
 #include "renderer/scene/json_doc.h"
 
 #include <algorithm>

@@ -1,7 +1,7 @@
-// A JSON document that remembers where every value came from, so that any message about a value can name
+// A JSON document that can say where every value came from, so that any message about a value can name
 // file:line:column and the value's JSON pointer. nlohmann::json does not track positions, so json_doc.cpp has
-// its own small strict parser (UTF-8 checked, duplicate keys refused) that builds an ordered_json plus a map
-// from JSON pointer to source position.
+// its own small strict parser (UTF-8 checked, duplicate keys refused) that builds an ordered_json; the
+// document keeps its text, and the parser reads it again to find a pointer's position when one is asked.
 #pragma once
 
 #include <initializer_list>
@@ -47,8 +47,8 @@ class JsonDoc {
 
   // Position of the value at `pointer`; falls back to the nearest ancestor that has one (values that were
   // substituted by a timeline have none of their own). Positions are found when asked, by reading the text
-  // again: a table of every value's position cost 20 times the file's size in memory (a 14 MB array took
-  // 2 GB), and they are wanted only for messages.
+  // again: a table of every value's position cost about 280 bytes a value (checking a 14 MB array of zeros
+  // took 2 GB), and they are wanted only for messages.
   SourceLocation location(const std::string& pointer) const;
   // Position of the key (not the value) of an object member; for "unknown field" messages.
   SourceLocation key_location(const std::string& pointer) const;

@@ -54,8 +54,9 @@ struct OutputSettings {
 };
 
 // Baking the tables costs 0.08 s a process and saves 0.028 s a 1280x720 frame (bulbfarm_bench_display_lut);
-// with a bake in each worker they pay from about 8 such frames. The choice is a function of the whole job,
-// never of which frames one process renders, so every PNG of a job goes through the same transform.
+// with a bake in each worker they pay from about 8 such frames. The choice goes by the timeline's
+// output.frames (not a run's --frames, nor the frames one process renders), so every PNG of a timeline,
+// whichever process or command renders it, goes through the same transform.
 inline constexpr long long kDisplayTablesFromPixels = 8LL * 1280 * 720;
 
 inline bool uses_display_tables(const OutputSettings& o) {
