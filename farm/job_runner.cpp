@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 
+#include "farm/attempt_log.h"
 #include "farm/files.h"
 #include "farm/interrupt.h"
 #include "farm/job_lock.h"
@@ -17,7 +18,6 @@
 #include "farm/record.h"
 #include "farm/report_refresh.h"
 #include "farm/video.h"
-#include "farm/attempt_log.h"
 #include "renderer/core/build_info.h"
 
 namespace bulbfarm::farm {
