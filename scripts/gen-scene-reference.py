@@ -334,6 +334,16 @@ def generate(schema, formulas, order):
 
     L = []
     add = L.append
+
+    def section(heading, intro, prefix, items):
+        # A heading, a sentence or none, then the fields' table: the shape of most of the reference.
+        add(heading)
+        add("")
+        if intro:
+            add(intro)
+            add("")
+        L.extend(table(schema, prefix, items))
+        add("")
     add("# Scene reference")
     add("")
     add("Every field of a scene or timeline file: its JSON path, type, range, default, unit and meaning.")
@@ -353,33 +363,12 @@ def generate(schema, formulas, order):
     add("Contents: " + ", ".join(f"[{t}](#{a})" for t, a in sections) + ".")
     add("")
 
-    add("## Top level")
-    add("")
-    add(sentence(schema["description"].split(". ")[0]) + " Only `objects` is required.")
-    add("")
-    L += table(schema, "", fields(schema, schema))
-    add("")
-
-    add("## output")
-    add("")
-    add("Image size, samples, frames and files.")
-    add("")
-    out_fields = fields(schema, defs["output"])
-    L += table(schema, "/output", out_fields)
-    add("")
-    add("### output.exr")
-    add("")
-    add("How each frame's EXR is written; R, G, B, A are always written, as half.")
-    add("")
-    L += table(schema, "/output/exr", fields(schema, defs["output"]["properties"]["exr"]))
-    add("")
-
-    add("## camera")
-    add("")
-    add("A pinhole camera.")
-    add("")
-    L += table(schema, "/camera", fields(schema, defs["camera"]))
-    add("")
+    section("## Top level", sentence(schema["description"].split(". ")[0]) + " Only `objects` is required.", "",
+            fields(schema, schema))
+    section("## output", "Image size, samples, frames and files.", "/output", fields(schema, defs["output"]))
+    section("### output.exr", "How each frame's EXR is written; R, G, B, A are always written, as half.",
+            "/output/exr", fields(schema, defs["output"]["properties"]["exr"]))
+    section("## camera", "A pinhole camera.", "/camera", fields(schema, defs["camera"]))
 
     add("## Objects")
     add("")
@@ -387,45 +376,20 @@ def generate(schema, formulas, order):
         "objects in their own `objects`, which take the same fields (paths `/objects/N/objects/K/...`), "
         "nested at most 16 levels deep.")
     add("")
-    add("### Every object")
-    add("")
     base = fields(schema, defs["object"])
-    L += table(schema, "/objects/N", base)
-    add("")
-    add("### transform")
-    add("")
-    L += table(schema, "/objects/N/transform", fields(schema, defs["transform"]))
-    add("")
-    add("### material")
-    add("")
-    add("Leaves use it; a CSG node's material is the default of its children's, field by field.")
-    add("")
-    L += table(schema, "/objects/N/material", fields(schema, defs["material"]))
-    add("")
+    section("### Every object", None, "/objects/N", base)
+    section("### transform", None, "/objects/N/transform", fields(schema, defs["transform"]))
+    section("### material", "Leaves use it; a CSG node's material is the default of its children's, field by field.",
+            "/objects/N/material", fields(schema, defs["material"]))
     base_names = {n for n, _, _ in base}
 
     def own(type_value):
         return [(n, s, r) for n, s, r in fields(schema, defs["object"], ("type", type_value))
                 if n not in base_names and n not in common and n not in by_type.get(type_value, {})]
 
-    add("### `sphere`")
-    add("")
-    add("An exact sphere about the object's origin.")
-    add("")
-    L += table(schema, "/objects/N", own("sphere"))
-    add("")
-    add("### `box`")
-    add("")
-    add("An exact box about the object's origin.")
-    add("")
-    L += table(schema, "/objects/N", own("box"))
-    add("")
+    for shape in ("sphere", "box"):
+        section(f"### `{shape}`", f"An exact {shape} about the object's origin.", "/objects/N", own(shape))
     csg_types = ["union", "intersection", "difference", "smooth_union"]
-    add("### CSG: " + ", ".join(f"`{t}`" for t in csg_types))
-    add("")
-    add("union is the minimum of the children's distances, intersection the maximum, difference max(a, -b), "
-        "smooth_union a union whose seams are blended over `smoothness`.")
-    add("")
     seen, items = set(), []
     for t in csg_types:
         for n, s, r in own(t):
@@ -433,8 +397,9 @@ def generate(schema, formulas, order):
             if key not in seen:
                 seen.add(key)
                 items.append((n, s, r))
-    L += table(schema, "/objects/N", items)
-    add("")
+    section("### CSG: " + ", ".join(f"`{t}`" for t in csg_types),
+            "union is the minimum of the children's distances, intersection the maximum, difference max(a, -b), "
+            "smooth_union a union whose seams are blended over `smoothness`.", "/objects/N", items)
 
     add("### Every fractal")
     add("")
@@ -509,11 +474,8 @@ def generate(schema, formulas, order):
     add("`lights` is an array of at most 8; without `lights` a scene gets the default lights below (top "
         "level), and `\"lights\": []` means ambient light only.")
     add("")
-    add("### Every light")
-    add("")
     light_base = fields(schema, defs["light"])
-    L += table(schema, "/lights/N", light_base)
-    add("")
+    section("### Every light", None, "/lights/N", light_base)
     lb = {n for n, _, _ in light_base}
     for t, text in (("directional", "Parallel rays from one direction."),
                     ("point", "Light from a point; its intensity falls off with the square of the distance."),
@@ -530,23 +492,14 @@ def generate(schema, formulas, order):
             add("No fields besides `type`, `color` and `intensity`.")
         add("")
 
-    add("## background and fog")
-    add("")
-    add(sentence(schema["properties"]["background"]["description"]))
-    add("")
-    L += table(schema, "/background", fields(schema, schema["properties"]["background"]))
-    add("")
+    section("## background and fog", sentence(schema["properties"]["background"]["description"]),
+            "/background", fields(schema, schema["properties"]["background"]))
     add(sentence(schema["properties"]["fog"]["description"]) + " Give `density` or `distance`, not both.")
     add("")
     L += table(schema, "/fog", fields(schema, schema["properties"]["fog"]))
     add("")
 
-    add("## render")
-    add("")
-    add("How rays are marched and shaded.")
-    add("")
-    L += table(schema, "/render", fields(schema, defs["render"]))
-    add("")
+    section("## render", "How rays are marched and shaded.", "/render", fields(schema, defs["render"]))
 
     add("## Lengths")
     add("")
@@ -566,23 +519,11 @@ def generate(schema, formulas, order):
     add("A timeline is a scene plus `\"version\": 1` and any of `tracks`, `zoom` and `orbit`. Per frame the "
         "tracks are applied first, then the zoom, then the orbit.")
     add("")
-    add("### tracks")
-    add("")
-    add("Any number, vector or colour of the scene can be keyed; other values (strings, booleans) step.")
-    add("")
-    L += table(schema, "/tracks/N", fields(schema, defs["track"]))
-    add("")
-    add("### keys")
-    add("")
-    L += table(schema, "/tracks/N/keys/K", fields(schema, defs["key"]))
-    add("")
+    section("### tracks", "Any number, vector or colour of the scene can be keyed; other values (strings, booleans) "
+            "step.", "/tracks/N", fields(schema, defs["track"]))
+    section("### keys", None, "/tracks/N/keys/K", fields(schema, defs["key"]))
     for helper in ("zoom", "orbit"):
-        add(f"### {helper}")
-        add("")
-        add(sentence(defs[helper]["description"]))
-        add("")
-        L += table(schema, f"/{helper}", fields(schema, defs[helper]))
-        add("")
+        section(f"### {helper}", sentence(defs[helper]["description"]), f"/{helper}", fields(schema, defs[helper]))
 
     add("## Interpolations and eases")
     add("")
