@@ -385,11 +385,7 @@ TEST(CompareCommand, WhatThePixelsAloneDoNotShowFailsFrameByFrame) {
 TEST(CompareCommand, AJobWithoutPngsAgainstPngsSaysToCompareExrs) {
   // The PNG path was empty: "is missing in job ...: no " and a hint to resume, which renders nothing.
   Fixture f(".png");
-  std::string text = test::read_file(kTimeline);
-  const std::string name = "\"name\": \"small\"";
-  ASSERT_NE(text.find(name), std::string::npos);
-  text.replace(text.find(name), name.size(), name + ", \"png\": false");
-  test::write_file(f.dir.file("nopng.json"), text);
+  test::small_timeline(f.dir, Json{{"output", {{"png", false}}}}, "nopng.json");
   const std::string job = f.dir.file("nopng");
   ASSERT_EQ(test::run(quote(BULBFARM_EXE) + " run " + quote(f.dir.file("nopng.json")) + " --job " +
                       quote(job) + " --no-video --no-report")

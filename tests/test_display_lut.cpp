@@ -148,12 +148,8 @@ TEST(DisplayLut, TheCacheFileIsNamedCheckedAndRebuilt) {
   // render bakes again, writes the same picture and puts an intact file back.
   test::TempDir dir;
   // small.json asking for the tables: a job its size would take the exact processor by default.
-  std::string text = test::read_file(std::string(BULBFARM_TEST_DATA) + "/farm/small.json");
-  const std::string name = "\"name\": \"small\"";
-  ASSERT_NE(text.find(name), std::string::npos);
-  text.replace(text.find(name), name.size(), name + ", \"display_transform\": \"lut\"");
-  const std::string timeline = dir.file("small-lut.json");
-  test::write_file(timeline, text);
+  const std::string timeline =
+      test::small_timeline(dir, Json{{"output", {{"display_transform", "lut"}}}}, "small-lut.json");
   const std::string render = "XDG_CACHE_HOME=" + test::quote(dir.path()) + " " + BULBFARM_EXE + " render " +
                              test::quote(timeline) + " --out ";
   ASSERT_EQ(test::run(render + test::quote(dir.file("a.png"))).exit_code, 0);

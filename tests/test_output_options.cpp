@@ -246,11 +246,7 @@ const std::string kSmall = std::string(BULBFARM_TEST_DATA) + "/farm/small.json";
 
 // small.json with `output` merged in.
 std::string timeline_with_output(const TempDir& dir, const Json& output, const std::string& name = "t.json") {
-  Json timeline = Json::parse(test::read_file(kSmall));
-  for (const auto& item : output.items()) timeline["output"][item.key()] = item.value();
-  const std::string path = dir.file(name);
-  test::write_file(path, timeline.dump(2));
-  return path;
+  return test::small_timeline(dir, Json{{"output", output}}, name);
 }
 
 // Offset of a byte in the middle of the first chunk's compressed pixel data of a scanline EXR: past the

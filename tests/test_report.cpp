@@ -152,10 +152,7 @@ TEST(ReportCommand, GoldenAndCompareResultsAreOnThePage) {
   ASSERT_NE(at, std::string::npos);
   golden[at + 15] = golden[at + 15] == '0' ? '1' : '0';
   test::write_file(dir.file("golden.txt"), golden);
-  std::string wider = test::read_file(kTimeline);
-  ASSERT_NE(wider.find("\"fov\": 40"), std::string::npos);
-  wider.replace(wider.find("\"fov\": 40"), 9, "\"fov\": 41");
-  test::write_file(dir.file("wider.json"), wider);
+  test::small_timeline(dir, Json{{"camera", {{"fov", 41}}}}, "wider.json");
   ASSERT_EQ(test::run(quote(BULBFARM_EXE) + " run " + quote(dir.file("wider.json")) + " --job " +
                       quote(dir.file("wider")) + " --frames 1-1 --no-video --no-report")
                 .exit_code,

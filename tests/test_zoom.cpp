@@ -416,11 +416,7 @@ TEST(LookCli, ByDefaultItLooksAtFramesSpreadOverTheTimelineAndItsLast) {
   // A fixed --every 30 showed a 24-frame timeline's frame 0 alone, and "render 0.00 s in all" (issue 27,
   // defect 13).
   test::TempDir dir;
-  std::string text = test::read_file(std::string(BULBFARM_TEST_DATA) + "/farm/small.json");
-  const std::string frames = "\"frames\": [0, 5]";
-  ASSERT_NE(text.find(frames), std::string::npos);
-  text.replace(text.find(frames), frames.size(), "\"frames\": [0, 23]");
-  test::write_file(dir.file("t.json"), text);
+  test::small_timeline(dir, Json{{"output", {{"frames", {0, 23}}}}}, "t.json");
   auto rows = [&](const std::string& options) {
     const auto r =
         test::bulbfarm("look " + test::quote(dir.file("t.json")) + " --width 32 --height 18" + options);

@@ -63,6 +63,19 @@ std::string read_file(const std::string& path) {
   return ss.str();
 }
 
+std::string small_timeline(const TempDir& dir, const Json& changes, const std::string& name) {
+  Json timeline = Json::parse(read_file(std::string(BULBFARM_TEST_DATA) + "/farm/small.json"));
+  for (const auto& [key, value] : changes.items()) {
+    if (value.is_object() && timeline[key].is_object())
+      for (const auto& [member, v] : value.items()) timeline[key][member] = v;
+    else
+      timeline[key] = value;
+  }
+  const std::string path = dir.file(name);
+  write_file(path, timeline.dump(2));
+  return path;
+}
+
 pid_t spawn(const std::vector<std::string>& args, const std::string& out, const std::string& err) {
   const int out_fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "renderer/scene/json_doc.h"  // Json
+
 namespace bulbfarm::test {
 
 struct CommandResult {
@@ -40,6 +42,10 @@ class TempDir {
 
 void write_file(const std::string& path, const std::string& contents);
 std::string read_file(const std::string& path);
+
+// tests/data/farm/small.json (frames 0-5, 48x32) with `changes` merged in (an object's members into the
+// timeline's object of that name, anything else replacing it), written to dir/name; returns its path.
+std::string small_timeline(const TempDir& dir, const Json& changes, const std::string& name = "small.json");
 
 // Starts `args` (args[0] is the executable's path) in the background with stdin from /dev/null and stdout
 // and stderr to the files named, for a test that signals it while it runs. The process is killed if the
