@@ -112,14 +112,4 @@ OutputFloor measure_output_floor(const Film& film, int repetitions) {
   return floor;
 }
 
-void parse_flags(int argc, char** argv, const FlagHandlers& flags, const std::string& usage) {
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const auto handler = flags.find(argv[i]);
-    if (handler == flags.end()) throw bad_input(std::string("unknown option ") + argv[i], usage);
-    handler->second(argv[i + 1]);
-  }
-}
-
-int at_least_one(const std::string& value) { return std::max(1, std::atoi(value.c_str())); }
-
 }  // namespace bulbfarm::bench

@@ -7,10 +7,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <functional>
-#include <map>
 #include <string>
 
+#include "bench/support/flags.h"  // the output benchmarks' command lines
 #include "renderer/render/film.h"
 
 namespace bulbfarm::bench {
@@ -39,12 +38,5 @@ struct OutputFloor {
 
 // Best of `repetitions` for each part, on one thread.
 OutputFloor measure_output_floor(const Film& film, int repetitions);
-
-// The output benchmarks' command lines: "--flag value" pairs, each value given to its flag's handler; an
-// unknown flag is Error(kBadInput) with `usage` as the hint.
-using FlagHandlers = std::map<std::string, std::function<void(const std::string&)>>;
-void parse_flags(int argc, char** argv, const FlagHandlers& flags, const std::string& usage);
-// A count that must be at least 1 (threads, repetitions, a frame step).
-int at_least_one(const std::string& value);
 
 }  // namespace bulbfarm::bench

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <string>
 
+#include "bench/support/flags.h"
 #include "fuzz/random_scene.h"
 #include "renderer/core/error.h"
 #include "renderer/image/look.h"
@@ -33,23 +34,14 @@ struct Args {
 
 Args parse(int argc, char** argv) {
   Args a;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i];
-    if (flag == "--scenes")
-      a.scenes = std::atoi(argv[i + 1]);
-    else if (flag == "--frames")
-      a.frames = std::atoi(argv[i + 1]);
-    else if (flag == "--depth")
-      a.depth = std::atof(argv[i + 1]);
-    else if (flag == "--threads")
-      a.threads = std::atoi(argv[i + 1]);
-    else if (flag == "--print")
-      a.print = std::atoll(argv[i + 1]);
-    else {
-      std::fprintf(stderr, "unknown option %s\n", argv[i]);
-      std::exit(2);
-    }
-  }
+  bench::parse_flags(
+      argc, argv,
+      {{"--scenes", [&](const std::string& v) { a.scenes = std::atoi(v.c_str()); }},
+       {"--frames", [&](const std::string& v) { a.frames = std::atoi(v.c_str()); }},
+       {"--depth", [&](const std::string& v) { a.depth = std::atof(v.c_str()); }},
+       {"--threads", [&](const std::string& v) { a.threads = std::atoi(v.c_str()); }},
+       {"--print", [&](const std::string& v) { a.print = std::atoll(v.c_str()); }}},
+      "bulbfarm_bench_find_zoom [--scenes N] [--frames N] [--depth D] [--threads N] [--print SEED]");
   return a;
 }
 
@@ -65,7 +57,7 @@ bool not_in_view(const std::string& message) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   const Args a = parse(argc, argv);
   if (a.print >= 0) {
     fuzz::Choices choices(static_cast<uint64_t>(a.print));
@@ -150,4 +142,7 @@ int main(int argc, char** argv) {
       "planned, %d pass check, %d keep coverage in 0.2-0.9 and coherence below 0.65 on every 10th frame; "
       "coverage %.2f-%.2f, coherence at most %.2f\n",
       counted, skipped, invalid, planned, checked, within, cov_lo, cov_hi, coh_hi);
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "bulbfarm_bench_find_zoom: %s\n", e.what());
+  return 2;
 }
