@@ -93,6 +93,23 @@ TEST(JobDirJobFile, AWrongTypeInsideTheSettingsIsRefused) {
   }
 }
 
+TEST(JobDirJobFile, WrongDeliverablesAreRefusedAndMissingOnesAreTheDefaults) {
+  expect_edited_job_refused([](Json& j) { j["deliverables"] = "video"; },
+                            "\"deliverables\" must be an object");
+  for (const std::string key : {"video", "prores", "report"}) {
+    SCOPED_TRACE(key);
+    expect_edited_job_refused([&](Json& j) { j["deliverables"][key] = 1; },
+                              "\"deliverables." + key + "\" must be true or false");
+  }
+  // A job from before the field: what a run makes by default, and status reads it as it is.
+  test::TempDir dir;
+  const std::string job = copy_of_reference(dir);
+  Json j = read_json(job + "/job.json");
+  j.erase("deliverables");
+  write_json(job + "/job.json", j);
+  EXPECT_EQ(test::bulbfarm("status " + quote(job)).exit_code, 0);
+}
+
 TEST(JobDirJobFile, MissingFieldsAreRefusedNamingThem) {
   for (const std::string key : {"timeline", "timeline_hash", "settings", "source"}) {
     SCOPED_TRACE(key);
