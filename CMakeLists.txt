@@ -44,17 +44,27 @@ if(BULBFARM_FUZZ)
 endif()
 
 include(cmake/Dependencies.cmake)
+include(cmake/Layers.cmake)
 
+# The layers, bottom up (docs/architecture.md); each folder's CMakeLists names the layers it may use.
+add_subdirectory(base)
 add_subdirectory(renderer)
 add_subdirectory(farm)
 add_subdirectory(compare)
 add_subdirectory(report)
+add_subdirectory(bench)
 add_subdirectory(app)
 add_subdirectory(fuzz)
 if(BULBFARM_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(BULBFARM_BENCH)
-  add_subdirectory(bench)
-endif()
+
+# Every build holds the tree's includes against the layers: an include that runs up a layer fails it.
+bulbfarm_write_layers()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_custom_target(bulbfarm_check_layers ALL
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layers.py
+          --layers ${PROJECT_BINARY_DIR}/layers.json --root ${PROJECT_SOURCE_DIR}
+  COMMENT "Checking that no include runs up a layer"
+  VERBATIM)

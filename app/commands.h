@@ -2,7 +2,7 @@
 // where errors become messages and exit codes.
 #pragma once
 
-#include <CLI/CLI.hpp>
+#include "base/run_cli.h"  // CLI11, and the checks every command uses
 
 namespace bulbfarm::cli {
 

@@ -1,4 +1,4 @@
-// `bulbfarm bench`: the performance figures of issue 3 against their targets (renderer/render/benchmark.h).
+// `bulbfarm bench`: the performance figures of issue 3 against their targets (bench/runner/benchmark.h).
 // The peak-RSS figure comes from this same binary run as a child (/proc/self/exe).
 #include <cstdio>
 #include <filesystem>
@@ -6,7 +6,7 @@
 #include <string>
 
 #include "app/commands.h"
-#include "renderer/render/benchmark.h"
+#include "bench/runner/benchmark.h"
 
 namespace bulbfarm::cli {
 namespace {
@@ -52,7 +52,7 @@ void add_bench_commands(CLI::App& app) {
   bench->add_flag("--json", args->json, "Print the report as JSON (fields: bench/README.md)");
   bench->add_option("--scene", args->scene, "Scene or timeline JSON (default: timelines/still.json)");
   bench->add_option("--frame", args->frame, "Timeline frame to measure (default: the first frame)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::kNonNegative);
   bench->add_option("--width", args->width, "Override the bench width (default: the scene's)")
       ->check(CLI::Range(1, 16384));
   bench->add_option("--height", args->height, "Override the bench height (default: the scene's)")

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "base/error.h"
 #include "farm/process.h"
-#include "renderer/core/error.h"
 
 namespace bulbfarm::cli {
 

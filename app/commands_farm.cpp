@@ -8,13 +8,13 @@
 #include <thread>
 
 #include "app/commands.h"
+#include "base/error.h"
 #include "farm/files.h"
 #include "farm/frame_range.h"
 #include "farm/inspect.h"
 #include "farm/job_runner.h"
 #include "farm/slurm.h"
 #include "farm/worker.h"
-#include "renderer/core/error.h"
 #include "renderer/image/image_io.h"
 
 namespace bulbfarm::cli {
@@ -57,7 +57,7 @@ void add_backend_options(CLI::App* cmd, RunArgs& a) {
       cmd->add_option("--partition", a.slurm.partition, "Slurm partition (default: the cluster's default)"));
   slurm(cmd->add_option("--max-running", a.slurm.max_running,
                         "array tasks running at once (sbatch --array=...%K; default: no limit)")
-            ->check(CLI::PositiveNumber));
+            ->check(cli::kPositive));
   slurm(cmd->add_option("--time-limit", a.slurm.time_limit,
                         "per array task, sbatch --time format (e.g. 30, 1:30:00; default: the partition's)"));
   slurm(cmd->add_option("--mem", a.slurm.mem,
@@ -101,25 +101,25 @@ void add_execution_options(CLI::App* cmd, RunArgs& a) {
   cmd->add_option(
          "--workers", a.workers,
          "worker processes (default: cores / threads-per-worker, here " + std::to_string(cores) + ")")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::kPositive);
   cmd->add_option("--threads-per-worker", a.threads, "render threads in each worker (default: 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::kPositive);
   cmd->add_option("--retries", a.retries,
                   "extra attempts for a frame that fails before it counts as failed (default: 2)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::kNonNegative);
   cmd->add_option(
          "--frame-timeout", a.frame_timeout,
          "seconds a frame attempt may take before its worker is killed and the frame retried (default 0: "
          "automatic, no limit until a frame finished, then max(600, 10 x the slowest frame))")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::kNonNegative);
   cmd->add_option("--heartbeat-timeout", a.heartbeat_timeout,
                   "seconds of worker silence before it is presumed hung")
-      ->check(CLI::PositiveNumber)
+      ->check(cli::kPositive)
       ->group("");  // for tests; the default suits every machine
   cmd->add_option("--stall-timeout", a.stall_timeout,
                   "seconds a frame may go without progress (about every 2% of its tiles) before its worker "
                   "is killed and the frame retried, heartbeat or not (default: 600; 0: never)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::kNonNegative);
   // The job remembers these three: a resume makes what the run asked for unless told otherwise.
   cmd->add_flag("--video,!--no-video", a.video,
                 "assemble video/NAME.mp4 (H.264) when every frame is done (default: on, or the job's last "
@@ -158,10 +158,8 @@ farm::RunRequest to_request(const CLI::App* cmd, const RunArgs& a) {
   return r;
 }
 
-}  // namespace
-
-void add_farm_commands(CLI::App& app) {
-  // run
+// run: a job on this machine's worker processes (or on Slurm with --backend slurm).
+void add_run_command(CLI::App& app) {
   auto run_args = std::make_shared<RunArgs>();
   CLI::App* run = app.add_subcommand(
       "run",
@@ -188,8 +186,10 @@ void add_farm_commands(CLI::App& app) {
     else
       farm::run_job(request);
   });
+}
 
-  // submit
+// submit: a job to a batch system, returning at once.
+void add_submit_command(CLI::App& app) {
   auto submit_args = std::make_shared<RunArgs>();
   CLI::App* submit = app.add_subcommand(
       "submit",
@@ -216,8 +216,10 @@ void add_farm_commands(CLI::App& app) {
     std::printf("  follow it with 'bulbfarm status %s'; cancel it with 'bulbfarm cancel %s'\n", a.job.c_str(),
                 a.job.c_str());
   });
+}
 
-  // cancel
+// cancel: a job's Slurm jobs.
+void add_cancel_command(CLI::App& app) {
   auto cancel_dir = std::make_shared<std::string>();
   CLI::App* cancel = app.add_subcommand("cancel", "Cancel a job's Slurm jobs; finished frames are kept");
   cancel->add_option("dir", *cancel_dir, "job directory")->required();
@@ -225,8 +227,10 @@ void add_farm_commands(CLI::App& app) {
     const int n = farm::cancel_slurm_jobs(*cancel_dir);
     std::printf("bulbfarm: cancelled %d Slurm job(s) of %s\n", n, cancel_dir->c_str());
   });
+}
 
-  // resume
+// resume: a job directory's frames that are not done.
+void add_resume_command(CLI::App& app) {
   auto resume_args = std::make_shared<RunArgs>();
   CLI::App* resume = app.add_subcommand(
       "resume",
@@ -243,15 +247,19 @@ void add_farm_commands(CLI::App& app) {
     else
       farm::run_job(request);
   });
+}
 
-  // status
+// status: a job's progress.
+void add_status_command(CLI::App& app) {
   auto status_dir = std::make_shared<std::string>();
   CLI::App* status =
       app.add_subcommand("status", "Show a job's progress: frames done, failed (with logs), not done");
   status->add_option("dir", *status_dir, "job directory")->required();
   status->callback([status_dir] { farm::print_status(*status_dir, stdout); });
+}
 
-  // verify
+// verify: every frame re-proven, optionally against a golden file.
+void add_verify_command(CLI::App& app) {
   auto verify_dir = std::make_shared<std::string>();
   auto verify_golden = std::make_shared<std::string>();
   auto verify_deep = std::make_shared<bool>(false);
@@ -268,8 +276,10 @@ void add_farm_commands(CLI::App& app) {
   verify->callback([verify_dir, verify_golden, verify_deep] {
     farm::verify_job(*verify_dir, *verify_golden, stdout, *verify_deep);
   });
+}
 
-  // hashes
+// hashes: a job's pixel hashes as a golden file.
+void add_hashes_command(CLI::App& app) {
   auto hashes_dir = std::make_shared<std::string>();
   auto hashes_out = std::make_shared<std::string>();
   CLI::App* hashes = app.add_subcommand(
@@ -285,8 +295,10 @@ void add_farm_commands(CLI::App& app) {
       std::printf("bulbfarm: wrote %s\n", hashes_out->c_str());
     }
   });
+}
 
-  // slurm-task and slurm-finish (hidden): what the Slurm submission's jobs run
+// slurm-task and slurm-finish (hidden): what the Slurm submission's jobs run.
+void add_slurm_internal_commands(CLI::App& app) {
   struct SlurmTaskArgs {
     std::string job, submission;
     int threads = 1;
@@ -322,8 +334,10 @@ void add_farm_commands(CLI::App& app) {
         farm::run_slurm_finish(task_args->job, task_args->submission, task_args->video, task_args->prores);
     if (status != 0) std::exit(status);
   });
+}
 
-  // worker (hidden): what the scheduler spawns, and the one-shot form a batch system can call
+// worker (hidden): what the scheduler spawns, and the one-shot form a batch system can call.
+void add_worker_command(CLI::App& app) {
   struct WorkerArgs {
     std::string job;
     int threads = 1;
@@ -334,7 +348,7 @@ void add_farm_commands(CLI::App& app) {
   CLI::App* worker = app.add_subcommand("worker", "Render frames for the scheduler (internal)");
   worker->group("");
   worker->add_option("--job", worker_args->job, "job directory")->required();
-  worker->add_option("--threads", worker_args->threads, "render threads")->check(CLI::NonNegativeNumber);
+  worker->add_option("--threads", worker_args->threads, "render threads")->check(cli::kNonNegative);
   worker->add_option("--frame", worker_args->frame, "render this one frame and exit (one-shot mode)");
   worker->add_option("--attempt", worker_args->attempt,
                      "attempt number for the one-shot mode (default: the next)");
@@ -351,6 +365,20 @@ void add_farm_commands(CLI::App& app) {
     if (!rendered) std::fprintf(stderr, "bulbfarm: frame %d is already done\n", a.frame);
     std::printf("%s\n", record.to_json().dump(2).c_str());
   });
+}
+
+}  // namespace
+
+void add_farm_commands(CLI::App& app) {
+  add_run_command(app);
+  add_submit_command(app);
+  add_cancel_command(app);
+  add_resume_command(app);
+  add_status_command(app);
+  add_verify_command(app);
+  add_hashes_command(app);
+  add_slurm_internal_commands(app);
+  add_worker_command(app);
 }
 
 }  // namespace bulbfarm::cli

@@ -1,14 +1,14 @@
 // `bulbfarm import-fract`: a Mandelbulber2 settings file to a bulbfarm timeline
-// (renderer/scene/import_fract.h).
+// (renderer/timeline/import_fract.h).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
 
 #include "app/commands.h"
+#include "base/error.h"
 #include "farm/files.h"
-#include "renderer/core/error.h"
-#include "renderer/scene/import_fract.h"
+#include "renderer/timeline/import_fract.h"
 
 namespace bulbfarm::cli {
 namespace {

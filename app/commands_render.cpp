@@ -5,13 +5,13 @@
 #include <string>
 
 #include "app/commands.h"
-#include "renderer/core/build_info.h"
-#include "renderer/core/error.h"
+#include "base/error.h"
 #include "renderer/image/image_io.h"
+#include "renderer/render/build_fingerprint.h"
 #include "renderer/render/renderer.h"
 #include "renderer/scene/scene_json.h"
-#include "renderer/scene/timeline.h"
 #include "renderer/shapes/fractal.h"
+#include "renderer/timeline/timeline.h"
 
 namespace bulbfarm::cli {
 namespace {
@@ -121,12 +121,12 @@ void add_render_commands(CLI::App& app) {
   CLI::App* render = app.add_subcommand("render", "Render one frame of a scene or timeline to an EXR or PNG");
   render->add_option("file", args->file, "Scene or timeline JSON")->required();
   render->add_option("--frame", args->frame, "Frame number (default: the first frame)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::kNonNegative);
   render->add_option("--out", args->out,
                      "Output image: .exr (scene-linear, passes) or .png (display) (default: FILE's stem + "
                      ".png, in the current directory)");
   render->add_option("--threads", args->threads, "Render threads; 0, the default: all cores")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::kNonNegative);
   render->add_option("--width", args->width, "Override output.width (default: the scene's)")
       ->check(CLI::Range(1, 16384));
   render->add_option("--height", args->height, "Override output.height (default: the scene's)")

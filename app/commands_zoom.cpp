@@ -9,11 +9,11 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "base/error.h"
 #include "farm/files.h"
-#include "renderer/core/error.h"
 #include "renderer/image/look.h"
 #include "renderer/render/renderer.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 #include "renderer/zoom/find_zoom.h"
 
 namespace bulbfarm::cli {
@@ -116,7 +116,7 @@ void add_zoom_commands(CLI::App& app) {
       ->capture_default_str();
   find->add_option("--step", fz->plan.step, "Zoom factor per planning level")->capture_default_str();
   find->add_option("--threads", fz->plan.threads, "Render threads for the probes; 0, the default: all cores")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::kNonNegative);
   find->add_option("--out", fz->out, "The timeline to write")->required();
   find->add_flag("--force", fz->force, "Replace --out if it exists");
   find->add_flag("--allow-plain", fz->plan.allow_plain,
@@ -135,7 +135,7 @@ void add_zoom_commands(CLI::App& app) {
   look->add_option("--samples", lk->samples, "Override output.samples (default: the scene's)")
       ->check(CLI::Range(1, 1024));
   look->add_option("--threads", lk->threads, "Render threads; 0, the default: all cores")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::kNonNegative);
   look->callback([lk] { run_look(*lk); });
 }
 

@@ -1,12 +1,13 @@
 // bulbfarm: the command-line front end. Every failure ends in run_cli as one message format and a
-// documented exit code (renderer/core/error.h, README "Exit codes").
+// documented exit code (base/error.h, README "Exit codes").
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "app/commands.h"
-#include "app/run_cli.h"
-#include "renderer/core/build_info.h"
+#include "base/build_info.h"
+#include "base/run_cli.h"
+#include "renderer/render/build_fingerprint.h"
 #include "renderer/render/renderer.h"
 
 int main(int argc, char** argv) {

@@ -1,89 +1,62 @@
-// bulbfarm_bench: the same benchmark as `bulbfarm bench` (renderer/render/benchmark.h), as its own program.
+// bulbfarm_bench: the same benchmark as `bulbfarm bench` (bench/runner/benchmark.h), as its own program.
 // The peak-RSS figure runs the bulbfarm binary as a child: by default the one next to this build
 // (../app/bulbfarm), or --bulbfarm PATH.
 #include <cstdio>
-#include <cstdlib>
-#include <exception>
 #include <filesystem>
 #include <string>
 
-#include "renderer/core/error.h"
-#include "renderer/render/benchmark.h"
+#include "base/error.h"
+#include "base/run_cli.h"
+#include "bench/runner/benchmark.h"
 
 namespace {
 
-const char* kUsage =
-    "usage: bulbfarm_bench [--json] [--quick] [--scene FILE] [--frame N] [--width W --height H]\n"
-    "                      [--repetitions N] [--bulbfarm PATH] [--no-rss]\n";
+using namespace bulbfarm;
 
-int to_int(const std::string& flag, const char* value, long lowest = 1, long highest = 16384) {
-  char* end = nullptr;
-  const long v = value ? std::strtol(value, &end, 10) : 0;
-  if (!value || *end != '\0' || v < lowest || v > highest)
-    throw bulbfarm::bad_input(
-        flag + " needs a whole number from " + std::to_string(lowest) + " to " + std::to_string(highest),
-        kUsage);
-  return static_cast<int>(v);
+// The bulbfarm binary of this build tree, for the peak-RSS child.
+std::string sibling_bulbfarm() {
+  namespace fs = std::filesystem;
+  const fs::path sibling =
+      fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "app" / "bulbfarm";
+  if (!fs::exists(sibling))
+    throw bad_input("cannot find the bulbfarm binary at " + sibling.string() + " for the peak-RSS figure",
+                    "pass --bulbfarm PATH, or --no-rss to skip that figure");
+  return sibling.string();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    bulbfarm::BenchOptions options;
-    bool json = false, rss = true;
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      const char* next = i + 1 < argc ? argv[i + 1] : nullptr;
-      if (a == "--json")
-        json = true;
-      else if (a == "--quick")
-        options.quick = true;
-      else if (a == "--no-rss")
-        rss = false;
-      else if (a == "--scene" && next)
-        options.scene_path = argv[++i];
-      else if (a == "--bulbfarm" && next)
-        options.render_exe = argv[++i];
-      else if (a == "--frame")
-        options.frame = to_int(a, next, 0, 1000000000), ++i;
-      else if (a == "--width")
-        options.width = to_int(a, next), ++i;
-      else if (a == "--height")
-        options.height = to_int(a, next), ++i;
-      else if (a == "--repetitions")
-        options.repetitions = to_int(a, next), ++i;
-      else if (a == "--help" || a == "-h") {
-        std::fputs(kUsage, stdout);
-        return 0;
-      } else {
-        throw bulbfarm::bad_input("unknown argument '" + a + "'", kUsage);
-      }
-    }
-    if (!rss) {
+  CLI::App app{
+      "Mpix/s, DE throughput against the FMA ceiling, SIMD and thread scaling, peak RSS (bench/README.md)",
+      "bulbfarm_bench"};
+  BenchOptions options;
+  bool json = false, no_rss = false;
+  app.add_flag("--json", json, "Print the report as JSON");
+  app.add_flag("--quick", options.quick, "One repetition, short ceiling runs, RSS render at the bench size");
+  app.add_option("--scene", options.scene_path, "Scene or timeline JSON (default: timelines/still.json)");
+  app.add_option("--frame", options.frame, "Timeline frame to measure (default: the first frame)")
+      ->check(cli::kNonNegative);
+  app.add_option("--width", options.width, "Override the bench width (default: the scene's)")
+      ->check(CLI::Range(1, 16384));
+  app.add_option("--height", options.height, "Override the bench height (default: the scene's)")
+      ->check(CLI::Range(1, 16384));
+  app.add_option("--repetitions", options.repetitions, "Runs per configuration (median)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  app.add_option("--bulbfarm", options.render_exe,
+                 "The bulbfarm binary for the peak-RSS child (default: this build's)");
+  app.add_flag("--no-rss", no_rss, "Skip the peak-RSS figure");
+  return cli::run_cli(app, argc, argv, "bulbfarm_bench --help", [&] {
+    if (no_rss)
       options.render_exe.clear();
-    } else if (options.render_exe.empty()) {
-      namespace fs = std::filesystem;
-      const fs::path self = fs::read_symlink("/proc/self/exe");
-      const fs::path sibling = self.parent_path().parent_path() / "app" / "bulbfarm";
-      if (!fs::exists(sibling))
-        throw bulbfarm::bad_input(
-            "cannot find the bulbfarm binary at " + sibling.string() + " for the peak-RSS figure",
-            "pass --bulbfarm PATH, or --no-rss to skip that figure");
-      options.render_exe = sibling.string();
-    }
+    else if (options.render_exe.empty())
+      options.render_exe = sibling_bulbfarm();
     options.progress = [](const std::string& line) { std::fprintf(stderr, "bench: %s\n", line.c_str()); };
-    const nlohmann::ordered_json report = bulbfarm::run_benchmark(options);
+    const nlohmann::ordered_json report = run_benchmark(options);
     if (json)
       std::printf("%s\n", report.dump(2).c_str());
     else
-      std::fputs(bulbfarm::format_benchmark(report).c_str(), stdout);
-    return 0;
-  } catch (const bulbfarm::Error& e) {
-    std::fprintf(stderr, "bulbfarm_bench: %s\n", e.format().c_str());
-    return static_cast<int>(e.code());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bulbfarm_bench: error: %s\n", e.what());
-    return 1;
-  }
+      std::fputs(format_benchmark(report).c_str(), stdout);
+  });
 }

@@ -1,8 +1,8 @@
 # Every dependency comes from a Debian 12 package (scripts/setup.sh installs them).
-# OpenImageIO and OpenColorIO through pkg-config: their CMake configs are broken on Debian 12 (see NOTES).
-# The product links OpenEXR, libpng, OpenColorIO and libcrypto directly. OpenImageIO pulls ~250 shared
-# libraries into a process, so only bulbfarm-compare (compare/) links it, and the tests (an independent
-# reader to check our files with); the bulbfarm executable and its workers never load it.
+# OpenImageIO and OpenColorIO through pkg-config: their CMake config files do not work as Debian 12 ships
+# them. The product links OpenEXR, libpng, OpenColorIO and libcrypto directly. OpenImageIO pulls ~250
+# shared libraries into a process, so only bulbfarm-compare and bulbfarm-report link it, and the tests (an
+# independent reader to check our files with); the bulbfarm executable and its workers never load it.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
 pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
@@ -17,7 +17,4 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 if(BULBFARM_TESTS)
   find_package(GTest REQUIRED)
-endif()
-if(BULBFARM_BENCH)
-  find_package(benchmark REQUIRED)
 endif()

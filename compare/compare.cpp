@@ -12,12 +12,13 @@
 #include <set>
 #include <thread>
 
+#include "base/error.h"
+#include "base/format.h"
 #include "farm/files.h"
 #include "farm/frame_range.h"
 #include "farm/inspect.h"
 #include "farm/job.h"
 #include "farm/record.h"
-#include "renderer/core/error.h"
 #include "renderer/image/image_io.h"
 
 namespace bulbfarm::compare {
@@ -102,24 +103,17 @@ std::string side_hash(const Side& side, const FrameFiles& f, const std::string& 
   }
 }
 
-std::string fmt(double v) {
-  if (std::isinf(v)) return "inf";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-std::string percent(uint64_t n, uint64_t of) { return fmt(of ? 100.0 * n / of : 0) + "%"; }
+std::string percent(uint64_t n, uint64_t of) { return significant(of ? 100.0 * n / of : 0) + "%"; }
 
 std::string describe_stats(const ImageStats& s, const Options& o) {
   std::string channels;
   for (const auto& c : o.channels) channels += (channels.empty() ? "" : ",") + c;
-  return channels + ": max error " + fmt(s.max_error) + " at (" + std::to_string(s.max_x) + ", " +
-         std::to_string(s.max_y) + ") " + s.max_channel + ", mean " + fmt(s.mean_error) + ", " +
-         percent(s.over_fail, s.pixels) + " of pixels over --fail " + fmt(o.thresholds.fail) + " (" +
+  return channels + ": max error " + significant(s.max_error) + " at (" + std::to_string(s.max_x) + ", " +
+         std::to_string(s.max_y) + ") " + s.max_channel + ", mean " + significant(s.mean_error) + ", " +
+         percent(s.over_fail, s.pixels) + " of pixels over --fail " + significant(o.thresholds.fail) + " (" +
          std::to_string(s.over_fail) + " of " + std::to_string(s.pixels) + "), " +
-         percent(s.over_warn, s.pixels) + " over --warn " + fmt(o.thresholds.warn) + ", PSNR " + fmt(s.psnr) +
-         " dB";
+         percent(s.over_warn, s.pixels) + " over --warn " + significant(o.thresholds.warn) + ", PSNR " +
+         significant(s.psnr) + " dB";
 }
 
 FrameResult compare_frame(int frame, const Side& a, const Side& b, const Options& o) {
@@ -292,11 +286,11 @@ void check_thresholds(const Thresholds& t) {
                                                    {"--hard-fail", t.hard_fail}};
   for (const auto& [option, v] : values) {
     if (std::isnan(v) || v < 0)
-      throw bad_input(std::string(option) + " must be 0 or more, got " + fmt(v),
+      throw bad_input(std::string(option) + " must be 0 or more, got " + significant(v),
                       "thresholds are absolute channel differences, percentages are of the frame's pixels");
   }
   for (const auto& [option, v] : {values[1], values[3]})
-    if (v > 100) throw bad_input(std::string(option) + " is a percentage (0 to 100), got " + fmt(v));
+    if (v > 100) throw bad_input(std::string(option) + " is a percentage (0 to 100), got " + significant(v));
 }
 
 std::vector<std::string> parse_channels(const std::string& list) {

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "base/error.h"
+#include "base/publish.h"
 #include "compare/compare.h"
-#include "renderer/core/error.h"
-#include "renderer/core/temp_path.h"
 
 namespace bulbfarm::compare {
 
@@ -106,11 +106,13 @@ void write_heat_map(const ImageBuf& a, const ImageBuf& b, double max_error, cons
       (void)heat.geterror();
   }
   heat.specmod().attribute("ImageDescription", caption);
-  const std::string tmp = temp_path_for(path);
-  if (!heat.write(tmp, TypeDesc::UINT8, "png") || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw failure("cannot write the heat map " + path + ": " + heat.geterror());
-  }
+  publish_with(
+      path,
+      [&](const std::string& temp) {
+        if (!heat.write(temp, TypeDesc::UINT8, "png"))
+          throw failure("cannot write the heat map " + path + ": " + heat.geterror());
+      },
+      Durability::kRenamed);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // bulbfarm-compare: the `bulbfarm compare` command in its own executable, because it links OpenImageIO and
 // the bulbfarm executable (and so every render worker) must not load it. `bulbfarm compare ARGS` execs
-// this with ARGS; errors and exit codes are bulbfarm's (renderer/core/error.h, README "Exit codes").
+// this with ARGS; errors and exit codes are bulbfarm's (base/error.h, README "Exit codes").
 #include <OpenImageIO/imageio.h>
 
 #include <cstdio>
@@ -8,11 +8,11 @@
 
 #include <CLI/CLI.hpp>
 
-#include "app/run_cli.h"
+#include "base/build_info.h"
+#include "base/error.h"
+#include "base/run_cli.h"
 #include "compare/compare.h"
 #include "farm/files.h"
-#include "renderer/core/build_info.h"
-#include "renderer/core/error.h"
 #include "renderer/image/image_io.h"
 
 namespace {
@@ -109,6 +109,6 @@ int main(int argc, char** argv) {
                "after the comparison, replace golden B with A's frames, keeping the old one as "
                "B.previous-TIMESTAMP (exit 0 once updated)");
   app.add_option("--threads", args.threads, "frames compared at once (default: all cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::kPositive);
   return cli::run_cli(app, argc, argv, "run 'bulbfarm compare --help'", [&] { run(args); });
 }

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "base/markup.h"
 #include "compare/compare.h"
-#include "report/html.h"
 
 namespace bulbfarm::compare {
 
@@ -27,7 +27,7 @@ Counts count(const std::vector<FrameResult>& results) {
 
 // The report's markup escape serves XML too: &#39; and U+FFFD (for control characters, which XML 1.0
 // does not allow) are both valid XML.
-std::string xml_escape(const std::string& s) { return report::escape(s); }
+std::string xml_escape(const std::string& s) { return markup::escape(s); }
 
 // JSON has no infinity: an identical comparison's PSNR is null.
 nlohmann::ordered_json number(double v) {

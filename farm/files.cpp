@@ -13,7 +13,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "renderer/core/sha1.h"
+#include "base/publish.h"
+#include "base/sha1.h"
 
 namespace bulbfarm::farm {
 
@@ -28,51 +29,15 @@ const char* const kWritableHint =
 
 std::string errno_text(int err) { return std::strerror(err); }
 
-void write_all(int fd, const std::string& data, const std::string& path) {
-  size_t done = 0;
-  while (done < data.size()) {
-    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw OutputError("cannot write " + path + ": " + errno_text(errno), kWritableHint);
-    }
-    done += static_cast<size_t>(n);
-  }
-}
-
-void fsync_directory(const std::string& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) return;  // best effort: the rename itself already happened
-  ::fsync(fd);
-  ::close(fd);
-}
-
 }  // namespace
 
 void publish_file(const std::string& path, const std::string& contents) {
-  const std::string temp = temp_path_for(path);
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw OutputError("cannot write " + path + ": " + errno_text(errno), kWritableHint);
   try {
-    write_all(fd, contents, path);
-    if (::fsync(fd) != 0) throw OutputError("cannot write " + path + ": " + errno_text(errno), kWritableHint);
-  } catch (...) {
-    ::close(fd);
-    ::unlink(temp.c_str());
-    throw;
+    publish_bytes(path, contents, Durability::kSynced);
+  } catch (const Error& e) {
+    if (e.code() != ExitCode::kFailure) throw;
+    throw OutputError(e.what(), kWritableHint);
   }
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(temp.c_str());
-    throw OutputError("cannot write " + path + ": " + errno_text(err), kWritableHint);
-  }
-  if (::rename(temp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(temp.c_str());
-    throw OutputError("cannot write " + path + ": " + errno_text(err), kWritableHint);
-  }
-  const std::string dir = fs::path(path).parent_path().string();
-  fsync_directory(dir.empty() ? "." : dir);
 }
 
 std::string read_file(const std::string& path) {

@@ -1,14 +1,14 @@
-// File-system primitives of the job directory: atomic publication, temp-file sweeping, free-space checks,
-// SHA-1 of file bytes. Every file the farm publishes goes through publish_file (or the renderer's own
-// write_exr/write_png, which follow the same "<dir>/.<name>.tmp-<pid>" + rename rule).
+// File-system primitives of the job directory: publication, temp-file sweeping, free-space checks, SHA-1
+// of file bytes. Every file the farm publishes goes through publish_file, and the renderer's write_exr and
+// write_png through the same base/publish.h.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "renderer/core/error.h"
-#include "renderer/core/temp_path.h"  // temp_path_for, is_temp_name: the farm publishes under the same names
+#include "base/error.h"
+#include "base/temp_path.h"  // temp_path_for, is_temp_name: the farm publishes under the same names
 
 namespace bulbfarm::farm {
 
@@ -20,8 +20,8 @@ class OutputError : public Error {
       : Error(ExitCode::kFailure, std::move(message), std::move(hint)) {}
 };
 
-// Writes `contents` to a temporary file in the same directory, fsyncs it, renames it onto `path` and
-// fsyncs the directory. Throws OutputError naming the path.
+// publish_bytes with Durability::kSynced (the file, then its directory, fsync'd). Throws OutputError
+// naming the path.
 void publish_file(const std::string& path, const std::string& contents);
 
 // Whole file; throws Error(kFailure) naming the file if it cannot be read.

@@ -2,7 +2,7 @@
 
 #include <charconv>
 
-#include "renderer/core/error.h"
+#include "base/error.h"
 #include "renderer/scene/limits.h"
 
 namespace bulbfarm::farm {

@@ -9,10 +9,11 @@
 #include <sstream>
 #include <thread>
 
+#include "base/measure.h"
 #include "farm/attempt_log.h"
 #include "farm/files.h"
-#include "renderer/core/build_info.h"
 #include "renderer/image/image_io.h"
+#include "renderer/render/build_fingerprint.h"
 #include "renderer/render/renderer.h"
 #include "renderer/scene/scene_json.h"
 
@@ -21,10 +22,6 @@ namespace bulbfarm::farm {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // The kernel keeps the highest RSS since the last reset of /proc/self/clear_refs ("5"), so a long-lived
 // worker can report the peak of each frame rather than of its whole life.

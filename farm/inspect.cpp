@@ -37,11 +37,11 @@ void print_status(const std::string& job_dir, std::FILE* out, std::FILE* warning
 
   // The journal says which frames ran out of attempts; the files say which are done.
   std::vector<std::string> journal_problems;
-  std::map<int, std::string> last_outcome;
+  std::map<int, JournalEvent> last_outcome;
   for (const Json& e : read_job_journals(job.dir(), &journal_problems)) {
-    const std::string& event = e.at("event").get_ref<const std::string&>();
-    if ((event == "frame_done" || event == "frame_failed") && e.contains("frame"))
-      last_outcome[e.at("frame").get<int>()] = event;
+    const std::optional<JournalEvent> event = journal_event_of(e);
+    if ((event == JournalEvent::kFrameDone || event == JournalEvent::kFrameFailed) && e.contains("frame"))
+      last_outcome[e.at("frame").get<int>()] = *event;
   }
   for (const std::string& problem : journal_problems)
     std::fprintf(warnings, "bulbfarm: warning: %s\n", problem.c_str());
@@ -64,7 +64,8 @@ void print_status(const std::string& job_dir, std::FILE* out, std::FILE* warning
       max_rss = std::max(max_rss, check.record->peak_rss_kb);
       continue;
     }
-    (last_outcome[frame] == "frame_failed" ? failed : not_done).push_back(frame);
+    (last_outcome.count(frame) && last_outcome.at(frame) == JournalEvent::kFrameFailed ? failed : not_done)
+        .push_back(frame);
     if (check.reason != "no record")
       why_not_done.push_back("frame " + std::to_string(frame) + ": " + check.reason);
   }

@@ -5,7 +5,7 @@
 
 #include <cerrno>
 
-#include "renderer/core/error.h"
+#include "base/error.h"
 
 namespace bulbfarm::farm {
 
@@ -52,14 +52,8 @@ InterruptGuard::~InterruptGuard() {
   sigaction(SIGPIPE, &old_pipe_, nullptr);
 }
 
-bool InterruptGuard::interrupted() {
-  return g_signal != 0;
-}
-int InterruptGuard::signal_number() {
-  return g_signal;
-}
-int InterruptGuard::wake_fd() {
-  return g_pipe[0];
-}
+bool InterruptGuard::interrupted() { return g_signal != 0; }
+int InterruptGuard::signal_number() { return g_signal; }
+int InterruptGuard::wake_fd() { return g_pipe[0]; }
 
 }  // namespace bulbfarm::farm

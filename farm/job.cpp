@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "base/build_info.h"
 #include "farm/files.h"
 #include "farm/json_text.h"
-#include "renderer/core/build_info.h"
 
 namespace bulbfarm::farm {
 

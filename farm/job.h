@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "base/json_doc.h"
 #include "farm/frame_range.h"
-#include "renderer/scene/json_doc.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 
 namespace bulbfarm::farm {
 

@@ -10,6 +10,8 @@
 #include <map>
 #include <memory>
 
+#include "base/build_info.h"
+#include "base/measure.h"
 #include "farm/attempt_log.h"
 #include "farm/files.h"
 #include "farm/interrupt.h"
@@ -18,7 +20,6 @@
 #include "farm/record.h"
 #include "farm/report_refresh.h"
 #include "farm/video.h"
-#include "renderer/core/build_info.h"
 
 namespace bulbfarm::farm {
 
@@ -206,7 +207,7 @@ void run_job(const RunRequest& request) {
                              {"bulbfarm_version", version()}};
   Json started = run_settings;
   if (resumed) started["redo"] = redo;
-  journal.append(resumed ? "job_resumed" : "job_started", started);
+  journal.append(resumed ? JournalEvent::kJobResumed : JournalEvent::kJobStarted, started);
 
   std::FILE* out = stdout;
   std::fprintf(out, "bulbfarm: %s job %s: %zu frames (%s), %d done, %zu to render",
@@ -234,7 +235,7 @@ void run_job(const RunRequest& request) {
       result = schedule_frames(job, to_render, sched, journal, progress);
     } catch (const Error& e) {
       progress.finish();
-      journal.append("job_stopped", {{"reason", e.what()}});
+      journal.append(JournalEvent::kJobStopped, {{"reason", e.what()}});
       clean_up_after_crashes(job);
       finish_report(report, "stopped", out);
       throw;
@@ -242,7 +243,7 @@ void run_job(const RunRequest& request) {
     progress.finish();
   }
   const int done = already_done + static_cast<int>(result.done.size());
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const double seconds = seconds_since(start);
 
   if (result.interrupted) {
     clean_up_after_crashes(job);
@@ -251,19 +252,19 @@ void run_job(const RunRequest& request) {
       if (std::find(result.done.begin(), result.done.end(), frame) == result.done.end())
         not_done.push_back(frame);
     const char* name = sigabbrev_np(InterruptGuard::signal_number());
-    journal.append("job_interrupted", {{"signal", std::string("SIG") + (name ? name : "?")},
-                                       {"rendered", result.done},
-                                       {"not_done", not_done},
-                                       {"seconds", seconds}});
+    journal.append(JournalEvent::kJobInterrupted, {{"signal", std::string("SIG") + (name ? name : "?")},
+                                                   {"rendered", result.done},
+                                                   {"not_done", not_done},
+                                                   {"seconds", seconds}});
     finish_report(report, "interrupted", out);
     throw interrupted_error(job, done, static_cast<int>(frames.size()));
   }
 
   journal.append(
-      "job_finished",
+      JournalEvent::kJobFinished,
       {{"done", done}, {"rendered", result.done}, {"failed", result.failed}, {"seconds", seconds}});
   if (!result.failed.empty()) {
-    journal.append("video_failed", {{"reason", "frames failed"}, {"missing", result.failed}});
+    journal.append(JournalEvent::kVideoFailed, {{"reason", "frames failed"}, {"missing", result.failed}});
     finish_report(report, "failed", out);
     throw Error(ExitCode::kFramesFailed,
                 failed_summary(job, result.failed, 1 + sched.retries) + "\n  no video was made: frame(s) " +

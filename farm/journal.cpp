@@ -16,11 +16,56 @@
 #include "renderer/scene/limits.h"
 
 namespace bulbfarm::farm {
+namespace {
 
-void Journal::append(const std::string& event, Json fields) const {
+struct EventName {
+  JournalEvent event;
+  const char* name;
+};
+constexpr EventName kEventNames[] = {
+    {JournalEvent::kJobStarted, "job_started"},
+    {JournalEvent::kJobResumed, "job_resumed"},
+    {JournalEvent::kWorkerStarted, "worker_started"},
+    {JournalEvent::kWorkerReplaced, "worker_replaced"},
+    {JournalEvent::kFrameStarted, "frame_started"},
+    {JournalEvent::kFrameDone, "frame_done"},
+    {JournalEvent::kAttemptFailed, "attempt_failed"},
+    {JournalEvent::kAttemptInterrupted, "attempt_interrupted"},
+    {JournalEvent::kFrameRetried, "frame_retried"},
+    {JournalEvent::kFrameFailed, "frame_failed"},
+    {JournalEvent::kJobInterrupted, "job_interrupted"},
+    {JournalEvent::kJobStopped, "job_stopped"},
+    {JournalEvent::kJobFinished, "job_finished"},
+    {JournalEvent::kVideoWritten, "video_written"},
+    {JournalEvent::kVideoFailed, "video_failed"},
+    {JournalEvent::kSlurmSubmitted, "slurm_submitted"},
+    {JournalEvent::kSlurmCancelled, "slurm_cancelled"},
+    {JournalEvent::kSlurmFinished, "slurm_finished"},
+    {JournalEvent::kTaskStarted, "task_started"},
+    {JournalEvent::kTaskFinished, "task_finished"},
+};
+
+}  // namespace
+
+const char* journal_event_name(JournalEvent event) {
+  for (const EventName& e : kEventNames)
+    if (e.event == event) return e.name;
+  return "unknown";  // unreachable: every enumerator is in the table
+}
+
+std::optional<JournalEvent> journal_event_of(const Json& line) {
+  const auto it = line.find("event");
+  if (it == line.end() || !it->is_string()) return std::nullopt;
+  const std::string& name = it->get_ref<const std::string&>();
+  for (const EventName& e : kEventNames)
+    if (name == e.name) return e.event;
+  return std::nullopt;
+}
+
+void Journal::append(JournalEvent event, Json fields) const {
   Json line;
   line["time"] = utc_timestamp();
-  line["event"] = event;
+  line["event"] = journal_event_name(event);
   for (auto& [key, value] : fields.items()) line[key] = value;
   // Paths and worker messages are bytes from outside, not necessarily UTF-8: replace what is invalid
   // (U+FFFD) rather than throw, which would end the scheduler's loop in the middle of a job.

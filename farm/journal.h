@@ -1,22 +1,49 @@
 // journal.jsonl: an append-only log of what happened to a job, one JSON object per line, each line written
 // with one write() on an O_APPEND descriptor and fsync'd, so a crash loses at most the line being written
-// and never garbles an earlier one. Events: job_started, job_resumed, worker_started, worker_replaced,
-// frame_started, frame_done, attempt_failed, frame_retried, frame_failed, job_interrupted, job_stopped,
-// job_finished, video_written, video_failed.
+// and never garbles an earlier one. The events are JournalEvent's; docs/farm.md describes each.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "renderer/scene/json_doc.h"
+#include "base/json_doc.h"
 
 namespace bulbfarm::farm {
+
+// Every event a journal line can name. Its name in the file ("frame_done") is journal_event_name's: the
+// one place the names are spelled, for writers and readers alike.
+enum class JournalEvent {
+  kJobStarted,
+  kJobResumed,
+  kWorkerStarted,
+  kWorkerReplaced,
+  kFrameStarted,
+  kFrameDone,
+  kAttemptFailed,
+  kAttemptInterrupted,
+  kFrameRetried,
+  kFrameFailed,
+  kJobInterrupted,
+  kJobStopped,
+  kJobFinished,
+  kVideoWritten,
+  kVideoFailed,
+  kSlurmSubmitted,
+  kSlurmCancelled,
+  kSlurmFinished,
+  kTaskStarted,
+  kTaskFinished,
+};
+const char* journal_event_name(JournalEvent event);
+// The event a journal line names; nullopt for one this build does not know (a newer bulbfarm's).
+std::optional<JournalEvent> journal_event_of(const Json& line);
 
 class Journal {
  public:
   explicit Journal(std::string path) : path_(std::move(path)) {}
   // Adds "time" and "event" to `fields` and appends the line. Throws OutputError if it cannot be written.
-  void append(const std::string& event, Json fields = Json::object()) const;
+  void append(JournalEvent event, Json fields = Json::object()) const;
   const std::string& path() const { return path_; }
 
  private:

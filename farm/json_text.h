@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "renderer/scene/json_doc.h"
+#include "base/json_doc.h"
 
 namespace bulbfarm::farm {
 

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,12 +14,41 @@
 #include <filesystem>
 #include <thread>
 
+#include "base/error.h"
 #include "farm/interrupt.h"
-#include "renderer/core/error.h"
 
 namespace bulbfarm::farm {
 
 namespace fs = std::filesystem;
+
+pid_t spawn_child(const ChildSpec& spec, const std::string& what) {
+  std::vector<std::string> args = spec.argv;
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw failure("cannot start " + what + ": " + std::strerror(errno));
+  if (pid > 0) return pid;
+  // The child: only async-signal-safe calls from here to exec.
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) _exit(127);  // the parent died before prctl took hold
+  if (spec.own_process_group) ::setpgid(0, 0);
+  if (spec.nice) ::setpriority(PRIO_PROCESS, 0, spec.nice);
+  const int null_fd = ::open("/dev/null", O_RDWR);
+  const int streams[3] = {spec.in, spec.out, spec.err};
+  for (int fd = 0; fd < 3; ++fd) {
+    if (streams[fd] == kInherit) continue;
+    const int from = streams[fd] == kDevNull ? null_fd : streams[fd];
+    if (from >= 0) ::dup2(from, fd);
+  }
+  for (const int sig : {SIGINT, SIGTERM, SIGPIPE}) ::signal(sig, SIG_DFL);
+  sigset_t none;
+  sigemptyset(&none);
+  ::sigprocmask(SIG_SETMASK, &none, nullptr);
+  ::execv(argv[0], argv.data());
+  _exit(127);
+}
 
 // Runs `program args...` with stdout captured and stderr appended to `log_path`. Honours SIGINT/SIGTERM
 // (the child is killed and Error(kInterrupted) thrown).
@@ -41,37 +71,27 @@ ProcessResult run_tool(const std::string& program, const std::vector<std::string
   const int log_fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   std::vector<std::string> all = {program};
   all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
   if (log_fd >= 0 && err_fd < 0) {  // a log says what ran; captured stderr is the tool's own words only
     std::string command = "$";
     for (const std::string& a : all) command += " " + a;
     command += "\n";
     [[maybe_unused]] ssize_t n = ::write(log_fd, command.data(), command.size());
   }
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    const int err = errno;
+  ChildSpec spec;
+  spec.argv = all;
+  spec.out = out_pipe[1];
+  spec.err = log_fd >= 0 ? log_fd : kDevNull;
+  pid_t pid = -1;
+  try {
+    // A tool is killed when bulbfarm is interrupted (below); when bulbfarm is killed, the kernel does it.
+    // Otherwise an ffmpeg outlives a killed farm and goes on writing into the job directory.
+    pid = spawn_child(spec, program);
+  } catch (const Error&) {
     ::close(out_pipe[0]);
     ::close(out_pipe[1]);
     if (log_fd >= 0) ::close(log_fd);
     if (err_fd >= 0) ::close(err_fd);
-    throw failure(std::string("cannot start ") + program + ": " + std::strerror(err));
-  }
-  if (pid == 0) {
-    // A tool is killed when bulbfarm is interrupted (below); when bulbfarm is killed, the kernel does it.
-    // Otherwise an ffmpeg outlives a killed farm and goes on writing into the job directory.
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) _exit(127);
-    const int null_fd = ::open("/dev/null", O_RDONLY);
-    if (null_fd >= 0) ::dup2(null_fd, 0);
-    ::dup2(out_pipe[1], 1);
-    if (log_fd >= 0) ::dup2(log_fd, 2);
-    ::signal(SIGPIPE, SIG_DFL);
-    ::execv(program.c_str(), argv.data());
-    _exit(127);
+    throw;
   }
   ::close(out_pipe[1]);
   if (log_fd >= 0) ::close(log_fd);

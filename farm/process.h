@@ -1,11 +1,31 @@
-// Running a tool (ffmpeg, ffprobe, sbatch, squeue, scancel) as a child process: one helper for every
-// caller, so that argument passing, descriptor hygiene and interruption behave the same everywhere.
+// Child processes: the workers, the report's refreshes, and the tools (ffmpeg, ffprobe, sbatch, squeue,
+// scancel). One way to start them, so that argument passing, descriptor hygiene, signals and dying with
+// the farm behave the same everywhere. (`bench`'s peak-RSS child is the one exception: posix_spawn, whose
+// vfork leaves the parent's peak out of the child's ru_maxrss; bench/runner/benchmark.cpp.)
 #pragma once
+
+#include <sys/types.h>
 
 #include <string>
 #include <vector>
 
 namespace bulbfarm::farm {
+
+// Where a child's standard stream goes: one of our descriptors, /dev/null, or the parent's own.
+inline constexpr int kDevNull = -1;
+inline constexpr int kInherit = -2;
+
+struct ChildSpec {
+  std::vector<std::string> argv;  // argv[0] is the program's path (no PATH search, no shell)
+  int in = kDevNull, out = kDevNull, err = kInherit;
+  bool own_process_group = false;  // a Ctrl-C meant for the farm does not reach it
+  int nice = 0;                    // added to its scheduling priority
+};
+
+// Starts `spec` as a child that is killed when this process dies (PR_SET_PDEATHSIG), with default signal
+// dispositions and no signal blocked. The descriptors of ours it gets are only in, out and err: every
+// other one the farm opens is close-on-exec. Throws Error(kFailure), naming `what`, when fork fails.
+pid_t spawn_child(const ChildSpec& spec, const std::string& what);
 
 struct ProcessResult {
   int status = 0;   // the wait status (WIFEXITED / WEXITSTATUS apply)

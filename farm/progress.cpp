@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "base/measure.h"
 #include "farm/files.h"
 
 namespace bulbfarm::farm {
@@ -31,7 +32,7 @@ ProgressView::ProgressView(std::FILE* out, bool terminal, int total_frames, int 
     : out_(out), terminal_(terminal), total_(total_frames), done_(already_done), start_(Clock::now()) {}
 
 double ProgressView::frames_per_minute() const {
-  const double minutes = std::chrono::duration<double>(Clock::now() - start_).count() / 60;
+  const double minutes = seconds_since(start_) / 60;
   return minutes > 0 && done_this_run_ > 0 ? done_this_run_ / minutes : 0;
 }
 

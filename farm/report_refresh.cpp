@@ -2,8 +2,6 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "base/measure.h"
 #include "farm/files.h"
 #include "farm/process.h"
 
@@ -45,39 +44,28 @@ void ReportRefresher::stop_child() {
 }
 
 bool ReportRefresher::start(const std::string& state) {
-  std::vector<std::string> args = {exe_, job_dir_, "--run-state", state, "--quiet"};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
   const std::string log = job_dir_ + "/report/refresh.log";
   try {
     ensure_directory(job_dir_ + "/report");
   } catch (const Error&) {
     return false;  // the refresh itself says why, below, when it cannot write either
   }
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid < 0) return false;
-  if (pid == 0) {
-    // Only async-signal-safe calls until exec. Dies with the farm; its own process group, so that a
-    // Ctrl-C meant for the farm does not cut a page short (the farm ends it); below the workers' priority.
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) _exit(127);
-    ::setpgid(0, 0);
-    ::setpriority(PRIO_PROCESS, 0, 10);
-    const int null_fd = ::open("/dev/null", O_RDWR);
-    const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (null_fd >= 0) ::dup2(null_fd, 0);
-    if (null_fd >= 0) ::dup2(null_fd, 1);
-    if (log_fd >= 0) ::dup2(log_fd, 2);
-    ::signal(SIGINT, SIG_DFL);
-    ::signal(SIGTERM, SIG_DFL);
-    sigset_t none;
-    sigemptyset(&none);
-    ::sigprocmask(SIG_SETMASK, &none, nullptr);
-    ::execv(argv[0], argv.data());
-    _exit(127);
+  // Dies with the farm; its own process group, so that a Ctrl-C meant for the farm does not cut a page
+  // short (the farm ends it); below the workers' priority.
+  ChildSpec spec;
+  spec.argv = {exe_, job_dir_, "--run-state", state, "--quiet"};
+  const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  spec.err = log_fd >= 0 ? log_fd : kDevNull;
+  spec.own_process_group = true;
+  spec.nice = 10;
+  pid_t pid = -1;
+  try {
+    pid = spawn_child(spec, "the report's refresh");
+  } catch (const Error&) {
+    if (log_fd >= 0) ::close(log_fd);
+    return false;
   }
+  if (log_fd >= 0) ::close(log_fd);
   child_ = pid;
   last_start_ = Clock::now();
   return true;
@@ -114,8 +102,7 @@ std::string ReportRefresher::poll(bool changed) {
   if (!enabled_ || exe_.empty()) return {};
   pending_ = pending_ || changed;
   std::string warning = reap(false, 0);
-  if (child_ <= 0 && pending_ &&
-      std::chrono::duration<double>(Clock::now() - last_start_).count() >= kIntervalSeconds) {
+  if (child_ <= 0 && pending_ && seconds_since(last_start_) >= kIntervalSeconds) {
     pending_ = false;
     start("running");
   }

@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,6 +20,7 @@
 #include "farm/attempt_log.h"
 #include "farm/files.h"
 #include "farm/interrupt.h"
+#include "farm/process.h"
 #include "farm/protocol.h"
 #include "farm/record.h"
 
@@ -116,7 +116,7 @@ class Scheduler {
       for (int i = 0; i < count; ++i) {
         slots_[i].index = i + 1;
         spawn(slots_[i]);
-        journal_.append("worker_started", {{"worker", slots_[i].index}, {"pid", slots_[i].pid}});
+        journal_.append(JournalEvent::kWorkerStarted, {{"worker", slots_[i].index}, {"pid", slots_[i].pid}});
       }
       while (!stop_error_ && !InterruptGuard::interrupted() && (!pending_.empty() || any_busy())) {
         dispatch();
@@ -165,28 +165,19 @@ class Scheduler {
       ::close(to_child[1]);
       throw failure(std::string("cannot create a pipe: ") + std::strerror(errno));
     }
-    const std::string threads = std::to_string(options_.threads_per_worker);
-    std::vector<std::string> args = {"bulbfarm", "worker", "--job", job_.dir(), "--threads", threads};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const pid_t parent = ::getpid();
-    const pid_t pid = ::fork();
-    if (pid < 0) throw failure(std::string("cannot start a worker process: ") + std::strerror(errno));
-    if (pid == 0) {
-      // Only async-signal-safe calls from here to exec. A worker must not outlive its scheduler.
-      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      if (::getppid() != parent) _exit(1);
-      ::dup2(to_child[0], 0);
-      ::dup2(from_child[1], 1);
-      ::signal(SIGINT, SIG_DFL);
-      ::signal(SIGTERM, SIG_DFL);
-      ::signal(SIGPIPE, SIG_DFL);
-      sigset_t none;
-      sigemptyset(&none);
-      ::sigprocmask(SIG_SETMASK, &none, nullptr);
-      ::execv(options_.worker_exe.c_str(), argv.data());
-      _exit(127);
+    // A worker must not outlive its scheduler; its stderr is the farm's.
+    ChildSpec spec;
+    spec.argv = {options_.worker_exe, "worker",    "--job",
+                 job_.dir(),          "--threads", std::to_string(options_.threads_per_worker)};
+    spec.in = to_child[0];
+    spec.out = from_child[1];
+    spec.err = kInherit;
+    pid_t pid = -1;
+    try {
+      pid = spawn_child(spec, "a worker process");
+    } catch (const Error&) {
+      for (const int fd : {to_child[0], to_child[1], from_child[0], from_child[1]}) ::close(fd);
+      throw;
     }
     ::close(to_child[0]);
     ::close(from_child[1]);
@@ -219,7 +210,7 @@ class Scheduler {
       // A failed write means the worker is dead; its EOF arrives through poll() and fails the attempt.
       [[maybe_unused]] ssize_t n = ::write(slot.to_fd, line.data(), line.size());
       journal_.append(
-          "frame_started",
+          JournalEvent::kFrameStarted,
           {{"frame", frame}, {"attempt", slot.attempt}, {"worker", slot.index}, {"pid", slot.pid}});
     }
   }
@@ -308,19 +299,19 @@ class Scheduler {
     }
     slowest_ = std::max(slowest_, record->total_seconds);
     result_.done.push_back(frame);
-    journal_.append("frame_done", {{"frame", frame},
-                                   {"attempt", attempt},
-                                   {"worker", slot.index},
-                                   {"pid", slot.pid},
-                                   {"render_seconds", record->render_seconds},
-                                   {"pixel_sha1", record->pixel_sha1}});
+    journal_.append(JournalEvent::kFrameDone, {{"frame", frame},
+                                               {"attempt", attempt},
+                                               {"worker", slot.index},
+                                               {"pid", slot.pid},
+                                               {"render_seconds", record->render_seconds},
+                                               {"pixel_sha1", record->pixel_sha1}});
     progress_.frame_done(frame, slot.index, record->total_seconds);
   }
 
   // Stopped from outside: not the frame's failure, neither retried nor counted (attempt_log.h).
   void attempt_interrupted(int frame, int attempt, std::string_view outcome) {
     finish_attempt_log(job_.log_path(frame, attempt), outcome);
-    journal_.append("attempt_interrupted", {{"frame", frame}, {"attempt", attempt}});
+    journal_.append(JournalEvent::kAttemptInterrupted, {{"frame", frame}, {"attempt", attempt}});
   }
 
   // One attempt of `frame` failed: retry it (first in line) or give up after 1 + retries attempts.
@@ -328,16 +319,16 @@ class Scheduler {
   void attempt_failed(int frame, int attempt, const std::string& reason, bool log_finished) {
     const std::string log = job_.log_path(frame, attempt);
     if (!log_finished) finish_attempt_log(log, std::string(kSchedulerFailed) + reason);
-    journal_.append("attempt_failed",
+    journal_.append(JournalEvent::kAttemptFailed,
                     {{"frame", frame}, {"attempt", attempt}, {"reason", reason}, {"log", log}});
     const int failures = ++failures_[frame];
     if (failures <= options_.retries) {
-      journal_.append("frame_retried", {{"frame", frame}, {"attempt", next_attempt_[frame]}});
+      journal_.append(JournalEvent::kFrameRetried, {{"frame", frame}, {"attempt", next_attempt_[frame]}});
       progress_.event("frame " + std::to_string(frame) + " attempt " + std::to_string(attempt) + " failed (" +
                       reason + "); retrying");
       pending_.push_front(frame);
     } else {
-      journal_.append("frame_failed",
+      journal_.append(JournalEvent::kFrameFailed,
                       {{"frame", frame}, {"attempts", failures}, {"reason", reason}, {"log", log}});
       progress_.event("frame " + std::to_string(frame) + " FAILED after " + std::to_string(failures) +
                       " attempts (" + reason + "); log: " + log);
@@ -387,7 +378,7 @@ class Scheduler {
     }
     if (pending_.empty() || stop_error_) return;
     spawn(slot);
-    journal_.append("worker_replaced",
+    journal_.append(JournalEvent::kWorkerReplaced,
                     {{"worker", slot.index}, {"old_pid", pid}, {"pid", slot.pid}, {"reason", what}});
     progress_.event("worker " + std::to_string(slot.index) + " (pid " + std::to_string(pid) + ") " +
                     (cause ? *cause : describe_wait_status(status)) + "; replaced by pid " +

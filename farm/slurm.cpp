@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "base/measure.h"
 #include "farm/files.h"
 #include "farm/frame_range.h"
 #include "farm/interrupt.h"
@@ -275,12 +276,12 @@ Submission submit_to_slurm(const RunRequest& request, const SlurmOptions& option
   record["finish_id"] = s.finish_id;
   publish_file(submission_path(dir, token), record.dump(2) + "\n");
   const Journal journal(job.journal_path());
-  journal.append("slurm_submitted", {{"submission", token},
-                                     {"array_id", s.id},
-                                     {"finish_id", s.finish_id},
-                                     {"tasks", s.chunks.size()},
-                                     {"to_render", prepared.to_render},
-                                     {"already_done", prepared.already_done}});
+  journal.append(JournalEvent::kSlurmSubmitted, {{"submission", token},
+                                                 {"array_id", s.id},
+                                                 {"finish_id", s.finish_id},
+                                                 {"tasks", s.chunks.size()},
+                                                 {"to_render", prepared.to_render},
+                                                 {"already_done", prepared.already_done}});
   return s;
 }
 
@@ -319,7 +320,8 @@ void run_on_slurm(const RunRequest& request, const SlurmOptions& options) {
       if (!s.id.empty()) ids.push_back(s.id);
       ids.push_back(s.finish_id);
       run_tool(slurm_tool("scancel"), ids);
-      Journal(job.journal_path()).append("slurm_cancelled", {{"submission", token}, {"ids", ids}});
+      Journal(job.journal_path())
+          .append(JournalEvent::kSlurmCancelled, {{"submission", token}, {"ids", ids}});
       throw Error(ExitCode::kInterrupted,
                   "interrupted: the job's Slurm jobs are cancelled; finished frames are kept",
                   "run 'bulbfarm resume " + job.dir() + " --backend slurm' to render the rest");
@@ -350,7 +352,7 @@ void run_on_slurm(const RunRequest& request, const SlurmOptions& options) {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
   progress.finish();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = seconds_since(start);
   if (finished_here) {
     std::fprintf(
         stdout, "bulbfarm: all %zu frames done in %s (%s); the finishing job %s verifies them again\n",
@@ -396,12 +398,12 @@ int run_slurm_task(const std::string& job_dir, const std::string& token, const S
   for (size_t i = 0; i < frames.size(); ++i)
     if (!checks[i].done) to_render.push_back(frames[i]);
   const char* host = std::getenv("SLURMD_NODENAME");
-  journal.append("task_started", {{"submission", token},
-                                  {"task", task},
-                                  {"frames", frames},
-                                  {"to_render", to_render},
-                                  {"node", host ? host : ""},
-                                  {"pid", ::getpid()}});
+  journal.append(JournalEvent::kTaskStarted, {{"submission", token},
+                                              {"task", task},
+                                              {"frames", frames},
+                                              {"to_render", to_render},
+                                              {"node", host ? host : ""},
+                                              {"pid", ::getpid()}});
   std::printf("bulbfarm: task %d of %s on %s: frames %s, %zu to render\n", task, token.c_str(),
               host ? host : "?", describe_frames(frames).c_str(), to_render.size());
   std::fflush(stdout);
@@ -412,11 +414,11 @@ int run_slurm_task(const std::string& job_dir, const std::string& token, const S
   SchedulerResult result;
   if (!to_render.empty()) result = schedule_frames(job, to_render, sched, journal, progress);
   progress.finish();
-  journal.append("task_finished", {{"submission", token},
-                                   {"task", task},
-                                   {"rendered", result.done},
-                                   {"failed", result.failed},
-                                   {"interrupted", result.interrupted}});
+  journal.append(JournalEvent::kTaskFinished, {{"submission", token},
+                                               {"task", task},
+                                               {"rendered", result.done},
+                                               {"failed", result.failed},
+                                               {"interrupted", result.interrupted}});
   if (result.interrupted) return static_cast<int>(ExitCode::kInterrupted);
   return result.failed.empty() ? 0 : static_cast<int>(ExitCode::kFramesFailed);
 }
@@ -478,7 +480,7 @@ int run_slurm_finish(const std::string& job_dir, const std::string& token, bool 
     }
   }
   if (!report["not_done"].empty()) status = static_cast<int>(ExitCode::kFramesFailed);
-  journal.append("slurm_finished", report);
+  journal.append(JournalEvent::kSlurmFinished, report);
   publish_file(finished_path(job_dir, token), report.dump(2) + "\n");
   std::fflush(stdout);
   return status;
@@ -496,7 +498,7 @@ int cancel_slurm_jobs(const std::string& job_dir) {
   std::vector<std::string> args(live.begin(), live.end());
   const ProcessResult r = run_tool(slurm_tool("scancel"), args);
   if (exit_code_of(r.status) != 0) throw slurm_error("scancel", r, SlurmOptions{});
-  Journal(job_dir + "/journal.jsonl").append("slurm_cancelled", {{"ids", args}});
+  Journal(job_dir + "/journal.jsonl").append(JournalEvent::kSlurmCancelled, {{"ids", args}});
   return static_cast<int>(live.size());
 }
 

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "base/format.h"
 #include "farm/files.h"
 #include "farm/frame_range.h"
 #include "farm/interrupt.h"
@@ -24,12 +25,6 @@ namespace bulbfarm::farm {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string number_text(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", value);
-  return text;
-}
 
 const char* const kPadEven = "pad=ceil(iw/2)*2:ceil(ih/2)*2";
 
@@ -89,7 +84,7 @@ std::vector<std::string> sequence_input(const std::string& pattern, int start_nu
           "error",
           "-y",
           "-framerate",
-          number_text(fps),
+          significant(fps),
           "-start_number",
           std::to_string(start_number),
           "-i",
@@ -169,7 +164,7 @@ std::vector<VideoResult> make_videos(const Job& job, bool prores, const Journal&
   if (!missing.empty()) {
     std::string names;
     for (size_t i = 0; i < missing.size() && i < 5; ++i) names += (i ? ", " : "") + source_name(missing[i]);
-    journal.append("video_failed", {{"reason", "frames missing"}, {"missing", missing}});
+    journal.append(JournalEvent::kVideoFailed, {{"reason", "frames missing"}, {"missing", missing}});
     throw failure(
         "no video: " + std::to_string(missing.size()) + " frame(s) missing: " + describe_frames(missing) +
             " (" + names + (missing.size() > 5 ? ", ..." : "") + ")",
@@ -178,7 +173,7 @@ std::vector<VideoResult> make_videos(const Job& job, bool prores, const Journal&
   const std::string ffmpeg = find_on_path("ffmpeg"), ffprobe = find_on_path("ffprobe");
   for (const auto& [tool, found] : {std::pair{"ffmpeg", ffmpeg}, std::pair{"ffprobe", ffprobe}}) {
     if (!found.empty()) continue;
-    journal.append("video_failed", {{"reason", std::string(tool) + " not found on PATH"}});
+    journal.append(JournalEvent::kVideoFailed, {{"reason", std::string(tool) + " not found on PATH"}});
     throw failure(std::string(tool) + " not found on PATH: no video was made; all " +
                       std::to_string(frames.size()) + " frames are kept in " + job.frames_dir(),
                   "install it (Debian: apt-get install ffmpeg), then run 'bulbfarm resume " + job.dir() +
@@ -217,7 +212,7 @@ std::vector<VideoResult> make_videos(const Job& job, bool prores, const Journal&
       const int count = static_cast<int>(frames.size());
       const ProcessResult encoded = run_tool(ffmpeg, kind.arguments(pattern, start, fps, count, temp), log);
       if (encoded.status != 0) {
-        journal.append("video_failed",
+        journal.append(JournalEvent::kVideoFailed,
                        {{"reason", "ffmpeg " + std::string(kind.codec) + " failed"}, {"log", log}});
         throw failure(
             "ffmpeg failed to encode " + final_path + " (status " + std::to_string(encoded.status) + ")",
@@ -230,7 +225,7 @@ std::vector<VideoResult> make_videos(const Job& job, bool prores, const Journal&
                    log);
       const int counted = std::atoi(probed.out.c_str());
       if (probed.status != 0 || counted != count) {
-        journal.append("video_failed",
+        journal.append(JournalEvent::kVideoFailed,
                        {{"reason", "frame count"}, {"expected", count}, {"counted", counted}});
         throw failure("the encoded " + final_path + " has " + std::to_string(counted) + " frames, the job " +
                           std::to_string(count) + "; it was not published",
@@ -239,7 +234,7 @@ std::vector<VideoResult> make_videos(const Job& job, bool prores, const Journal&
       std::error_code renamed;
       fs::rename(temp, final_path, renamed);  // the throwing overload's filesystem_error is not an Error
       if (renamed) {
-        journal.append("video_failed",
+        journal.append(JournalEvent::kVideoFailed,
                        {{"reason", "cannot publish " + final_path + ": " + renamed.message()}});
         throw failure("cannot publish " + final_path + ": " + renamed.message(),
                       "make " + job.video_dir() + " writable and remove anything named " +
@@ -247,7 +242,8 @@ std::vector<VideoResult> make_videos(const Job& job, bool prores, const Journal&
                           job.dir() + "'");
       }
       temp.clear();
-      journal.append("video_written", {{"path", final_path}, {"codec", kind.codec}, {"frames", count}});
+      journal.append(JournalEvent::kVideoWritten,
+                     {{"path", final_path}, {"codec", kind.codec}, {"frames", count}});
       results.push_back({final_path, count});
     }
   } catch (...) {

@@ -268,7 +268,7 @@ FrameRecord run_worker_once(const std::string& job_dir, int frame, int threads, 
   if (attempt <= 0) attempt = job.next_attempt(frame);
   const Journal journal(job.journal_path());
   const std::string log_path = job.log_path(frame, attempt);
-  journal.append("frame_started",
+  journal.append(JournalEvent::kFrameStarted,
                  {{"frame", frame}, {"attempt", attempt}, {"pid", ::getpid()}, {"mode", "one-shot"}});
   std::FILE* log = std::fopen(partial_log_path(log_path).c_str(), "ae");
   FrameTaskOptions options;
@@ -278,17 +278,17 @@ FrameRecord run_worker_once(const std::string& job_dir, int frame, int threads, 
     FrameRecord record = render_and_publish_frame(job, frame, attempt, options);
     if (log) std::fclose(log);
     finish_attempt_log(log_path, kAttemptDone);
-    journal.append("frame_done", {{"frame", frame},
-                                  {"attempt", attempt},
-                                  {"pid", ::getpid()},
-                                  {"render_seconds", record.render_seconds},
-                                  {"pixel_sha1", record.pixel_sha1}});
+    journal.append(JournalEvent::kFrameDone, {{"frame", frame},
+                                              {"attempt", attempt},
+                                              {"pid", ::getpid()},
+                                              {"render_seconds", record.render_seconds},
+                                              {"pixel_sha1", record.pixel_sha1}});
     if (rendered) *rendered = true;
     return record;
   } catch (const std::exception& e) {
     if (log) std::fclose(log);
     finish_attempt_log(log_path, std::string(kAttemptFailed) + e.what());
-    journal.append("attempt_failed",
+    journal.append(JournalEvent::kAttemptFailed,
                    {{"frame", frame}, {"attempt", attempt}, {"reason", e.what()}, {"log", log_path}});
     throw;
   }

@@ -14,8 +14,8 @@ cxx=${CXX_FUZZ:-clang++-14}
 mkdir -p "$out"
 
 # The sources a timeline needs: errors, the JSON document, the scene parser, the timeline itself.
-sources="renderer/core/error.cpp renderer/core/sha1.cpp renderer/scene/json_doc.cpp renderer/scene/scene_json.cpp
-         renderer/scene/timeline.cpp renderer/scene/interpolate.cpp fuzz/fuzz_timeline.cpp"
+sources="base/error.cpp base/sha1.cpp base/json_doc.cpp base/format.cpp renderer/scene/scene_json.cpp
+         renderer/timeline/timeline.cpp renderer/timeline/interpolate.cpp fuzz/fuzz_timeline.cpp"
 # Compiles each source of $1 (with coverage and the sanitizers) unless its object is newer than it and every
 # header; sets $objects to the list.
 compile() {
@@ -23,7 +23,7 @@ compile() {
   for s in $1; do
     o="$out/$(echo "$s" | tr / _).o"
     if [ ! -f "$o" ] || [ "$root/$s" -nt "$o" ] ||
-      [ -n "$(find "$root/renderer" "$root/farm" "$root/fuzz" -name '*.h' -newer "$o")" ]; then
+      [ -n "$(find "$root/base" "$root/renderer" "$root/farm" "$root/fuzz" -name '*.h' -newer "$o")" ]; then
       echo "compiling $s"
       # shellcheck disable=SC2046
       "$cxx" -std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined \
@@ -39,7 +39,10 @@ compile() {
 build="$root/build"
 normal_build_libs=""
 if [ -x "$build/app/bulbfarm" ] && [ -f "$build/farm/libbulbfarm_farm.a" ]; then
-  normal_build_libs="$build/farm/libbulbfarm_farm.a $build/renderer/libbulbfarm_renderer.a
+  # The layers from the top down, as the linker wants static libraries.
+  normal_build_libs="$build/farm/libbulbfarm_farm.a $build/renderer/libbulbfarm_timeline.a
+    $build/renderer/libbulbfarm_image.a $build/renderer/libbulbfarm_render.a $build/renderer/libbulbfarm_scene.a
+    $build/renderer/libbulbfarm_shapes.a $build/renderer/libbulbfarm_proxies.a $build/base/libbulbfarm_base.a
     $(pkg-config --libs OpenColorIO OpenEXR libpng) -lembree3 -ltbb -lpthread"
 fi
 
@@ -54,8 +57,8 @@ echo "built $out/fuzz_timeline"
 # prepare_job and status link to, the build fingerprint) comes from the normal build's libraries, and the
 # template job is rendered by its binary. So the normal build comes first.
 if [ -n "$normal_build_libs" ]; then
-  compile "renderer/core/error.cpp renderer/scene/json_doc.cpp renderer/scene/scene_json.cpp
-           renderer/scene/timeline.cpp renderer/scene/interpolate.cpp farm/files.cpp farm/frame_range.cpp
+  compile "base/error.cpp base/json_doc.cpp renderer/scene/scene_json.cpp
+           renderer/timeline/timeline.cpp renderer/timeline/interpolate.cpp farm/files.cpp farm/frame_range.cpp
            farm/job.cpp farm/record.cpp farm/journal.cpp farm/inspect.cpp fuzz/fuzz_job_dir.cpp"
   # shellcheck disable=SC2086
   "$cxx" -fsanitize=fuzzer,address,undefined $objects -o "$out/fuzz_job_dir" $normal_build_libs \

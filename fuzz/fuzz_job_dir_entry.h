@@ -29,13 +29,13 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "farm/files.h"
 #include "farm/inspect.h"
 #include "farm/job.h"
 #include "farm/job_runner.h"
 #include "farm/journal.h"
 #include "farm/record.h"
-#include "renderer/core/error.h"
 
 #if !defined(BULBFARM_EXE) || !defined(BULBFARM_TEST_DATA)
 #error "BULBFARM_EXE (the bulbfarm binary) and BULBFARM_TEST_DATA (tests/data) must be defined"

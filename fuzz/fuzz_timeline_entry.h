@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <string>
 
-#include "renderer/core/error.h"
+#include "base/error.h"
 #include "renderer/scene/scene_json.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 
 namespace bulbfarm::fuzz {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "renderer/scene/json_doc.h"
+#include "base/json_doc.h"
 #include "renderer/scene/limits.h"
 #include "renderer/shapes/fractal.h"
 

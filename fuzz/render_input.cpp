@@ -4,10 +4,10 @@
 #include <exception>
 #include <string>
 
-#include "renderer/core/error.h"
+#include "base/error.h"
 #include "renderer/image/image_io.h"
 #include "renderer/render/renderer.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 
 namespace bulbfarm::fuzz {
 namespace {

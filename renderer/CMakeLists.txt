@@ -1,34 +1,46 @@
-# bulbfarm_renderer: scene description, timelines, the kernels (one source, every SIMD width), images.
-# Sources are globbed per module folder so that a new formula or module is one new file.
-file(GLOB BULBFARM_RENDERER_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/shapes/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/proxies/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/zoom/*.cpp)
+# The renderer's layers, from the bottom up (cmake/Layers.cmake; docs/architecture.md draws the graph).
+# A frame's description (scene) sits below the code that renders it (kernel, render); what builds on
+# rendered frames (image output, timelines, the zoom finder) sits above.
 
-# The commit goes into every frame's build fingerprint. A generated source, refreshed at every build and
-# rewritten only when the commit changes (see cmake/GitCommit.cmake).
-set(BULBFARM_GIT_COMMIT_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/git_commit.cpp)
-add_custom_target(bulbfarm_git_commit
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${BULBFARM_GIT_COMMIT_SOURCE}
-          -P ${PROJECT_SOURCE_DIR}/cmake/GitCommit.cmake
-  BYPRODUCTS ${BULBFARM_GIT_COMMIT_SOURCE}
-  COMMENT "Reading the git commit for the build fingerprint"
-  VERBATIM)
-
-add_library(bulbfarm_renderer STATIC ${BULBFARM_RENDERER_SOURCES} ${BULBFARM_GIT_COMMIT_SOURCE})
-add_dependencies(bulbfarm_renderer bulbfarm_git_commit)
-target_include_directories(bulbfarm_renderer PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(bulbfarm_renderer
-  PUBLIC nlohmann_json::nlohmann_json hwy::hwy
-  PRIVATE PkgConfig::OCIO PkgConfig::OPENEXR PkgConfig::PNG PkgConfig::CRYPTO embree TBB::tbb Threads::Threads)
-target_compile_definitions(bulbfarm_renderer PUBLIC
-  BULBFARM_VERSION="${PROJECT_VERSION}"
-  BULBFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# The kernels must never compute a float expression in double behind our back (scalar vs SIMD identity).
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/render/kernel_dispatch.cpp
-                            ${CMAKE_CURRENT_SOURCE_DIR}/render/fractal_dispatch.cpp
-  PROPERTIES COMPILE_OPTIONS "-Werror=double-promotion")
+# The lane types every kernel is written on (Highway vectors, or plain float/double for the scalar path).
+bulbfarm_layer(bulbfarm_lanes DIR renderer/lanes LAYERS bulbfarm_base PUBLIC_LIBS hwy::hwy)
+# Spheres, boxes and the formula library: parameters, bounds, and one iteration each on the lane type.
+bulbfarm_layer(bulbfarm_shapes DIR renderer/shapes LAYERS bulbfarm_base bulbfarm_lanes)
+# One frame's scene as plain values, parsed and validated from JSON.
+bulbfarm_layer(bulbfarm_scene DIR renderer/scene LAYERS bulbfarm_shapes)
+# Embree's BVHs over the roots' proxy spheres and over shells' cells.
+bulbfarm_layer(bulbfarm_proxies DIR renderer/proxies LAYERS bulbfarm_base PRIVATE_LIBS embree)
+# The templated kernels: the scene DE and CSG, the marcher, shading (headers, instantiated by render).
+bulbfarm_layer(bulbfarm_kernel DIR renderer/kernel LAYERS bulbfarm_scene bulbfarm_proxies bulbfarm_lanes)
+# A frame: the kernels per SIMD target and their dispatch, camera, tiles, the film; shells of cells.
+bulbfarm_layer(bulbfarm_render DIR renderer/render LAYERS bulbfarm_kernel
+  PRIVATE_LIBS embree TBB::tbb Threads::Threads)
+# The kernels of each SIMD target in units of their own (per_target/: the tracer and the fractal DE, each
+# compiled once per target), so that a build's largest compilations run side by side. The STATIC unit is
+# Highway's static target (HWY_SCALAR with GCC here, HWY_EMU128 with Clang), which also holds the scalar
+# reference; targets a build does not compile (BULBFARM_SIMD) get no unit.
+set(BULBFARM_KERNEL_TARGETS STATIC SSE4)
+if(BULBFARM_SIMD STREQUAL "all")
+  list(APPEND BULBFARM_KERNEL_TARGETS AVX2 AVX3 AVX3_DL)
+endif()
+foreach(simd IN LISTS BULBFARM_KERNEL_TARGETS)
+  string(TOLOWER ${simd} name)
+  add_library(bulbfarm_render_${name} OBJECT render/per_target/trace.cpp render/per_target/fractal.cpp)
+  if(simd STREQUAL "STATIC")
+    target_compile_definitions(bulbfarm_render_${name} PRIVATE BULBFARM_ONE_TARGET=HWY_STATIC_TARGET
+                                                               BULBFARM_STATIC_UNIT)
+  else()
+    target_compile_definitions(bulbfarm_render_${name} PRIVATE BULBFARM_ONE_TARGET=HWY_${simd})
+  endif()
+  target_link_libraries(bulbfarm_render_${name} PRIVATE bulbfarm_kernel)
+  # The kernels must never compute a float expression in double behind our back (scalar vs SIMD identity).
+  target_compile_options(bulbfarm_render_${name} PRIVATE -Werror=double-promotion)
+  target_sources(bulbfarm_render PRIVATE $<TARGET_OBJECTS:bulbfarm_render_${name}>)
+endforeach()
+# A rendered film as EXR and PNG through OpenColorIO, pixel hashes, and the look measures of a frame.
+bulbfarm_layer(bulbfarm_image DIR renderer/image LAYERS bulbfarm_render
+  PRIVATE_LIBS PkgConfig::OCIO PkgConfig::OPENEXR PkgConfig::PNG)
+# Timelines: keyframes, interpolation, the zoom and orbit rigs, and Mandelbulber2 .fract import.
+bulbfarm_layer(bulbfarm_timeline DIR renderer/timeline LAYERS bulbfarm_render)
+# The zoom finder: renders probe frames of a timeline and measures them.
+bulbfarm_layer(bulbfarm_zoom DIR renderer/zoom LAYERS bulbfarm_timeline bulbfarm_image)

@@ -8,8 +8,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "app/run_cli.h"
-#include "renderer/core/build_info.h"
+#include "base/build_info.h"
+#include "base/run_cli.h"
 #include "report/job_report.h"
 
 int main(int argc, char** argv) {

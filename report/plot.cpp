@@ -3,9 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
-#include "report/html.h"
+#include "base/format.h"
+#include "base/markup.h"
 
 namespace bulbfarm::report {
+
+using markup::escape;
+using markup::number;
+using markup::url_path;
 
 namespace {
 
@@ -35,12 +40,6 @@ double nice_step(double top) {
   return 10 * power;
 }
 
-std::string fmt(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.1f", v);
-  return text;
-}
-
 }  // namespace
 
 std::string svg_plot(const std::string& id, const std::string& title, const std::string& unit,
@@ -63,15 +62,15 @@ std::string svg_plot(const std::string& id, const std::string& title, const std:
   };
   const auto y_of = [&](double v) { return top + plot_h * (1 - v / y_top); };
 
-  std::string s = "<svg class=\"plot\" id=\"" + escape(id) + "\" viewBox=\"0 0 " + fmt(width) + " " +
-                  fmt(height) + "\" role=\"img\" aria-label=\"" + escape(title) + "\">";
+  std::string s = "<svg class=\"plot\" id=\"" + escape(id) + "\" viewBox=\"0 0 " + fixed(width, 1) + " " +
+                  fixed(height, 1) + "\" role=\"img\" aria-label=\"" + escape(title) + "\">";
   s += "<title>" + escape(title) + "</title>";
   // Grid and y labels.
   for (double v = 0; v <= y_top + step / 2; v += step) {
-    const std::string y = fmt(y_of(v));
-    s += "<line class=\"grid\" x1=\"" + fmt(left) + "\" x2=\"" + fmt(width - right) + "\" y1=\"" + y +
-         "\" y2=\"" + y + "\"/>";
-    s += "<text class=\"tick\" x=\"" + fmt(left - 6) + "\" y=\"" + y +
+    const std::string y = fixed(y_of(v), 1);
+    s += "<line class=\"grid\" x1=\"" + fixed(left, 1) + "\" x2=\"" + fixed(width - right, 1) + "\" y1=\"" +
+         y + "\" y2=\"" + y + "\"/>";
+    s += "<text class=\"tick\" x=\"" + fixed(left - 6, 1) + "\" y=\"" + y +
          "\" dy=\"0.32em\" text-anchor=\"end\">" + escape(number(v, 4)) + "</text>";
   }
   // X labels at round frame numbers (about six), or the one frame.
@@ -79,10 +78,10 @@ std::string svg_plot(const std::string& id, const std::string& title, const std:
   if (!points.empty()) {
     const int x_step = span == 0 ? 1 : std::max(1, static_cast<int>(nice_step(span * 4.0 / 6)));
     for (int frame = (first + x_step - 1) / x_step * x_step; frame <= last; frame += x_step)
-      s += "<text class=\"tick\" x=\"" + fmt(x_of(frame)) + "\" y=\"" + fmt(height - bottom + 16) +
+      s += "<text class=\"tick\" x=\"" + fixed(x_of(frame), 1) + "\" y=\"" + fixed(height - bottom + 16, 1) +
            "\" text-anchor=\"middle\">" + std::to_string(frame) + "</text>";
   }
-  s += "<text class=\"unit\" x=\"" + fmt(width - right) + "\" y=\"" + fmt(height - 4) +
+  s += "<text class=\"unit\" x=\"" + fixed(width - right, 1) + "\" y=\"" + fixed(height - 4, 1) +
        "\" text-anchor=\"end\">frame</text>";
   // The line through the frames that have values, in frame order.
   std::vector<PlotPoint> sorted = points;
@@ -90,7 +89,7 @@ std::string svg_plot(const std::string& id, const std::string& title, const std:
             [](const PlotPoint& a, const PlotPoint& b) { return a.frame < b.frame; });
   std::string line;
   for (const PlotPoint& p : sorted)
-    if (p.has_value) line += fmt(x_of(p.frame)) + "," + fmt(y_of(p.value)) + " ";
+    if (p.has_value) line += fixed(x_of(p.frame), 1) + "," + fixed(y_of(p.value), 1) + " ";
   if (!line.empty()) s += "<polyline class=\"series\" points=\"" + line + "\"/>";
   // One mark per frame.
   const double r = sorted.size() > 150 ? 1.8 : sorted.size() > 60 ? 2.4 : 3.2;
@@ -100,17 +99,17 @@ std::string svg_plot(const std::string& id, const std::string& title, const std:
                             (p.has_value ? number(p.value, 4) + " " + unit : std::string("no value")) + " (" +
                             mark_label(p.mark) + ")";
     const std::string data = " data-frame=\"" + std::to_string(p.frame) + "\"";
-    const std::string x = fmt(x_of(p.frame));
+    const std::string x = fixed(x_of(p.frame), 1);
     if (p.has_value) {
       const double rr = p.mark == FrameMark::kDone ? r : r + 1.6;
-      s += "<circle class=\"" + cls + "\"" + data + " cx=\"" + x + "\" cy=\"" + fmt(y_of(p.value)) +
-           "\" r=\"" + fmt(rr) + "\"><title>" + escape(tip) + "</title></circle>";
+      s += "<circle class=\"" + cls + "\"" + data + " cx=\"" + x + "\" cy=\"" + fixed(y_of(p.value), 1) +
+           "\" r=\"" + fixed(rr, 1) + "\"><title>" + escape(tip) + "</title></circle>";
     } else {
       // No value (failed, or not rendered yet): a cross on the axis, so the frame still has its mark.
       const double y = top + plot_h, d = r + 1.5;
-      s += "<path class=\"" + cls + "\"" + data + " d=\"M" + fmt(x_of(p.frame) - d) + "," + fmt(y - d) + "l" +
-           fmt(2 * d) + "," + fmt(2 * d) + "m0," + fmt(-2 * d) + "l" + fmt(-2 * d) + "," + fmt(2 * d) +
-           "\"><title>" + escape(tip) + "</title></path>";
+      s += "<path class=\"" + cls + "\"" + data + " d=\"M" + fixed(x_of(p.frame) - d, 1) + "," +
+           fixed(y - d, 1) + "l" + fixed(2 * d, 1) + "," + fixed(2 * d, 1) + "m0," + fixed(-2 * d, 1) + "l" +
+           fixed(-2 * d, 1) + "," + fixed(2 * d, 1) + "\"><title>" + escape(tip) + "</title></path>";
     }
   }
   s += "</svg>";

@@ -8,7 +8,8 @@
 #include <cstdio>
 #include <cstring>
 
-#include "renderer/core/temp_path.h"
+#include "base/error.h"
+#include "base/publish.h"
 
 namespace bulbfarm::report {
 
@@ -29,15 +30,16 @@ std::string make_thumbnail(const std::string& png_path, const std::string& jpg_p
   if (small.has_error()) return "cannot resize " + png_path + ": " + small.geterror();
   OIIO::ImageBuf out = small;
   out.specmod().attribute("Compression", "jpeg:88");
-  const std::string tmp = temp_path_for(jpg_path);
-  if (!out.write(tmp, OIIO::TypeDesc::UINT8, "jpeg")) {
-    std::remove(tmp.c_str());
-    return "cannot write " + jpg_path + ": " + out.geterror();
-  }
-  if (std::rename(tmp.c_str(), jpg_path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    return "cannot rename " + tmp + " to " + jpg_path + ": " + why;
+  try {
+    publish_with(
+        jpg_path,
+        [&](const std::string& temp) {
+          if (!out.write(temp, OIIO::TypeDesc::UINT8, "jpeg"))
+            throw failure("cannot write " + jpg_path + ": " + out.geterror());
+        },
+        Durability::kRenamed);
+  } catch (const Error& e) {
+    return e.what();
   }
   return {};
 }

@@ -5,13 +5,13 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 
 packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake ninja-build pkg-config git
   libopenimageio-dev openimageio-tools  # bulbfarm-compare and bulbfarm-report, and the tests' independent reader (bulbfarm does not link it)
   libopencolorio-dev opencolorio-tools
   libopenexr-dev openexr libpng-dev libssl-dev
   libembree-dev libhwy-dev libtbb-dev
   nlohmann-json3-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev
   ffmpeg python3 python3-jsonschema
   clang
   chromium chromium-driver  # the job report's browser tests: headless Chromium driven over WebDriver
@@ -33,6 +33,10 @@ if ((${#missing[@]})); then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release
+# Ninja overlaps the layers' compiles (Make builds one library at a time); a build directory configured
+# before keeps its generator.
+generator=(-G Ninja)
+[ -f "$here/build/CMakeCache.txt" ] && generator=()
+cmake -S "$here" -B "$here/build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$here/build" -j "$jobs"
 echo "setup: built $here/build/app/bulbfarm"

@@ -19,7 +19,9 @@ shift
 # pixels too, and every test runs under ASan + UBSan.
 build="$here/build-sanitize"
 # The SSE4 baseline only (see CMakeLists.txt: BULBFARM_SIMD): the release build checks the other targets.
-cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+generator=(-G Ninja)
+[ -f "$build/CMakeCache.txt" ] && generator=()
+cmake -S "$here" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DBULBFARM_SANITIZE=address,undefined -DBULBFARM_BENCH=OFF -DBULBFARM_SIMD=baseline
 cmake --build "$build" -j "$jobs"
 

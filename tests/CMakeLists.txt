@@ -2,13 +2,17 @@
 # the real bulbfarm binary (its path comes in as BULBFARM_EXE).
 include(GoogleTest)
 file(GLOB BULBFARM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# The helpers every test shares (support/test_support.h), compiled once.
+add_library(bulbfarm_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+target_link_libraries(bulbfarm_test_support PUBLIC bulbfarm_base)
+target_compile_definitions(bulbfarm_test_support PUBLIC
+  BULBFARM_EXE="$<TARGET_FILE:bulbfarm>"
+  BULBFARM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 foreach(src ${BULBFARM_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
-  target_link_libraries(${name} PRIVATE bulbfarm_renderer bulbfarm_farm GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE
-    BULBFARM_EXE="$<TARGET_FILE:bulbfarm>"
-    BULBFARM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE bulbfarm_farm bulbfarm_zoom bulbfarm_benchmarks bulbfarm_test_support
+                                        GTest::gtest_main)
   add_dependencies(${name} bulbfarm)
   # Labelled by executable, so that a run can leave one out (the sanitizer run skips test_slurm).
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 LABELS ${name})
@@ -44,3 +48,14 @@ add_test(NAME test_scene_reference
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gen-scene-reference.py --check
                  --bulbfarm $<TARGET_FILE:bulbfarm>)
 set_tests_properties(test_scene_reference PROPERTIES TIMEOUT 120 LABELS test_scene_reference)
+# The layers (cmake/Layers.cmake): no include of the tree runs up a layer, and the check does catch one.
+add_test(NAME test_layers
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layers.py
+                 --layers ${PROJECT_BINARY_DIR}/layers.json --root ${PROJECT_SOURCE_DIR})
+add_test(NAME test_layers_refuse_an_upward_include
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layers.py
+                 --layers ${PROJECT_BINARY_DIR}/layers.json --root ${PROJECT_SOURCE_DIR}
+                 --also renderer/shapes/fractal.cpp:renderer/render/renderer.h)
+set_tests_properties(test_layers_refuse_an_upward_include PROPERTIES WILL_FAIL TRUE
+  FAIL_REGULAR_EXPRESSION "none up a layer")
+set_tests_properties(test_layers test_layers_refuse_an_upward_include PROPERTIES LABELS test_layers)

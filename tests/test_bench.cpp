@@ -12,12 +12,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/runner/benchmark.h"
 #include "renderer/image/image_io.h"
 #include "renderer/kernel/march_record.h"
-#include "renderer/render/benchmark.h"
 #include "renderer/render/kernels.h"
 #include "renderer/render/renderer.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 #include "support/test_support.h"
 
 namespace bulbfarm {

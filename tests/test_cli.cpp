@@ -9,9 +9,9 @@
 #include <utility>
 #include <vector>
 
-#include "renderer/scene/json_doc.h"
+#include "base/json_doc.h"
 #include "renderer/scene/scene_json.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm::test {
@@ -152,10 +152,11 @@ TEST(Cli, BadOptionValuesExitTwoNamingTheOption) {
       {render + "--frame 10000000" + tiny, "--frame within 0-0"},
       {render + "--width 0 --height 8", "--width"},
       {render + "--samples 0" + tiny, "--samples"},
-      {run + "--workers 0", "--workers"},
-      {run + "--threads-per-worker 0", "--threads-per-worker"},
-      {run + "--retries -1", "--retries"},
-      {run + "--frame-timeout -5", "--frame-timeout"},
+      {run + "--workers 0", "--workers: must be greater than 0, got 0"},
+      {run + "--threads-per-worker 0", "--threads-per-worker: must be greater than 0"},
+      {run + "--retries -1", "--retries: must be 0 or more, got -1"},
+      {run + "--frame-timeout -5", "--frame-timeout: must be 0 or more"},
+      {run + "--workers two", "--workers: 'two' is not a number"},
       {run + "--stall-timeout -1", "--stall-timeout"},
       {run + "--frames 0-1x0", "--frames"},
       {"bench --quick --width 16 --height 8 --repetitions 0", "--repetitions"},
@@ -165,6 +166,8 @@ TEST(Cli, BadOptionValuesExitTwoNamingTheOption) {
     const CommandResult r = bulbfarm(args);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find(option), std::string::npos) << r.err;
+    // CLI11's own range checks printed the largest double in 309 digits.
+    EXPECT_EQ(r.err.find("179769313"), std::string::npos) << r.err;
   }
   // Issue 27: a bad --view was ignored where the output is an EXR.
   const CommandResult view =

@@ -10,9 +10,9 @@
 #include <filesystem>
 #include <functional>
 
+#include "base/error.h"
+#include "base/json_doc.h"
 #include "compare/compare.h"
-#include "renderer/core/error.h"
-#include "renderer/scene/json_doc.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "renderer/render/renderer.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 
 namespace bulbfarm {
 namespace {

@@ -15,7 +15,7 @@
 
 #include "renderer/image/image_io.h"
 #include "renderer/render/renderer.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {

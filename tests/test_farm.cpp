@@ -12,8 +12,8 @@
 #include <functional>
 #include <thread>
 
+#include "base/json_doc.h"
 #include "farm/journal.h"
-#include "renderer/scene/json_doc.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {

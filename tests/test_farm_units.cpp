@@ -171,8 +171,8 @@ TEST(Files, UnwritableDirectoryIsAnOutputError) {
 TEST(Journal, AppendsOneParsableLinePerEventAndSkipsATornLine) {
   test::TempDir dir;
   const Journal journal(dir.file("journal.jsonl"));
-  journal.append("job_started", {{"to_render", {1, 2}}});
-  journal.append("frame_done", {{"frame", 1}});
+  journal.append(JournalEvent::kJobStarted, {{"to_render", {1, 2}}});
+  journal.append(JournalEvent::kFrameDone, {{"frame", 1}});
   {
     std::FILE* f = std::fopen(journal.path().c_str(), "a");
     std::fputs("{\"event\": \"frame_do", f);  // a crash in the middle of a line
@@ -191,8 +191,8 @@ TEST(Journal, AppendsOneParsableLinePerEventAndSkipsATornLine) {
 TEST(Journal, NonUtf8TextIsWrittenWithReplacementCharacters) {
   test::TempDir dir;
   const Journal journal(dir.file("journal.jsonl"));
-  EXPECT_NO_THROW(
-      journal.append("attempt_failed", {{"frame", 3}, {"log", "logs/caf\xe9.log"}, {"reason", "x\xc3"}}));
+  EXPECT_NO_THROW(journal.append(JournalEvent::kAttemptFailed,
+                                 {{"frame", 3}, {"log", "logs/caf\xe9.log"}, {"reason", "x\xc3"}}));
   const auto events = read_journal(journal.path());
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0]["log"], "logs/caf\xef\xbf\xbd.log");

@@ -12,12 +12,12 @@
 #include <set>
 #include <string>
 
-#include "renderer/core/error.h"
+#include "base/error.h"
 #include "renderer/image/image_io.h"
 #include "renderer/render/kernels.h"
 #include "renderer/render/renderer.h"
 #include "renderer/scene/scene_json.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {

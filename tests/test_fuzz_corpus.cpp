@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "fuzz/fuzz_timeline_entry.h"
-#include "renderer/core/error.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {

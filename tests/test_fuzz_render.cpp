@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "base/json_doc.h"
 #include "fuzz/random_scene.h"
 #include "fuzz/render_input.h"
-#include "renderer/scene/json_doc.h"
 #include "renderer/shapes/fractal.h"
 #include "tests/support/test_support.h"
 

@@ -18,8 +18,8 @@
 #include <map>
 #include <optional>
 
-#include "renderer/core/error.h"
-#include "renderer/core/sha1.h"
+#include "base/error.h"
+#include "base/sha1.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {

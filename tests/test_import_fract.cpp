@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "renderer/core/error.h"
-#include "renderer/scene/import_fract.h"
-#include "renderer/scene/timeline.h"
+#include "base/error.h"
+#include "renderer/timeline/import_fract.h"
+#include "renderer/timeline/timeline.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {

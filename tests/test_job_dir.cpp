@@ -9,8 +9,8 @@
 #include <functional>
 #include <string>
 
+#include "base/json_doc.h"
 #include "farm/journal.h"
-#include "renderer/scene/json_doc.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {

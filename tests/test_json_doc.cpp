@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "renderer/scene/json_doc.h"
+#include "base/json_doc.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {

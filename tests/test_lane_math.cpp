@@ -1,4 +1,4 @@
-// The kernels' own transcendental functions (kernel/lane_math.h) against libm, on the scalar lane types:
+// The kernels' own transcendental functions (lanes/lane_math.h) against libm, on the scalar lane types:
 // every SIMD width runs the same code (test_kernel checks the bitwise identity), so this bounds them all.
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include <hwy/highway.h>
 
-#include "renderer/kernel/lane_math.h"
+#include "renderer/lanes/lane_math.h"
 
 namespace bulbfarm {
 namespace {

@@ -18,12 +18,12 @@
 #include <string>
 #include <vector>
 
-#include "renderer/core/error.h"
+#include "base/error.h"
+#include "base/json_doc.h"
 #include "renderer/image/image_io.h"
 #include "renderer/render/renderer.h"
-#include "renderer/scene/json_doc.h"
 #include "renderer/scene/scene_json.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {

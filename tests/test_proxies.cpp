@@ -15,10 +15,10 @@
 
 #include "fuzz/random_scene.h"
 #include "renderer/image/image_io.h"
-#include "renderer/proxies/cell_shell.h"
+#include "renderer/render/cell_shell.h"
 #include "renderer/render/kernels.h"
 #include "renderer/render/renderer.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {

@@ -10,7 +10,7 @@
 #include "renderer/image/image_io.h"
 #include "renderer/render/kernels.h"
 #include "renderer/render/renderer.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 
 namespace bulbfarm {
 namespace {

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <map>
 
-#include "report/html.h"
+#include "base/markup.h"
 #include "report/plot.h"
 #include "tests/support/test_support.h"
 
@@ -40,22 +40,22 @@ test::CommandResult run_small(const std::string& job, const std::string& extra =
 }
 
 TEST(ReportMarkup, EscapesEveryCharacterThatCouldBecomeMarkup) {
-  EXPECT_EQ(report::escape("<script>alert(\"x\" & 'y')</script>"),
+  EXPECT_EQ(markup::escape("<script>alert(\"x\" & 'y')</script>"),
             "&lt;script&gt;alert(&quot;x&quot; &amp; &#39;y&#39;)&lt;/script&gt;");
-  EXPECT_EQ(report::escape(std::string("a\x01"
+  EXPECT_EQ(markup::escape(std::string("a\x01"
                                        "b\x7f"
                                        "c\td\n",
                                        8)),
             "a\xEF\xBF\xBD"
             "b\xEF\xBF\xBD"
             "c\td\n");
-  EXPECT_EQ(report::escape("caf\xC3\xA9"), "caf\xC3\xA9");  // UTF-8 is kept
+  EXPECT_EQ(markup::escape("caf\xC3\xA9"), "caf\xC3\xA9");  // UTF-8 is kept
 }
 
 TEST(ReportMarkup, FilePathsBecomeUrlPathsThatCannotEndAnAttribute) {
-  EXPECT_EQ(report::url_path("../job #1/a b?c%d\"e'f<g>&.png"),
+  EXPECT_EQ(markup::url_path("../job #1/a b?c%d\"e'f<g>&.png"),
             "../job%20%231/a%20b%3Fc%25d%22e%27f%3Cg%3E%26.png");
-  EXPECT_EQ(report::url_path("frames/small.0001.png"), "frames/small.0001.png");
+  EXPECT_EQ(markup::url_path("frames/small.0001.png"), "frames/small.0001.png");
 }
 
 TEST(ReportPlot, EveryFrameHasOneMarkWithOrWithoutAValue) {

@@ -13,8 +13,8 @@
 #include <string>
 #include <thread>
 
+#include "base/json_doc.h"
 #include "farm/journal.h"
-#include "renderer/scene/json_doc.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {

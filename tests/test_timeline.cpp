@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "renderer/core/error.h"
-#include "renderer/scene/interpolate.h"
+#include "base/error.h"
 #include "renderer/scene/scene_json.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/interpolate.h"
+#include "renderer/timeline/timeline.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {
@@ -40,17 +40,11 @@ Timeline make(const std::string& animation, int last = 100) {
   return Timeline::from_text(timeline_text(animation, last), "test.json");
 }
 
-Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-double dot(const Vec3d& a, const Vec3d& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
-Vec3d cross(const Vec3d& a, const Vec3d& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
 Vec3d unit(const Vec3d& a) {
   const double l = length(a);
   return {a.x / l, a.y / l, a.z / l};
 }
-Vec3d right_vector(const Camera& c) { return unit(cross(sub(c.target, c.position), c.up)); }
+Vec3d right_vector(const Camera& c) { return unit(cross(c.target - c.position, c.up)); }
 
 // ---- interpolation ----------------------------------------------------------------------------------------
 
@@ -220,28 +214,28 @@ TEST(Timeline, ZoomIsLogLinearAlongAFixedDirection) {
       make(R"("zoom": {"target": [0.1, 0.2, -1.0], "start_distance": 4, "end_distance": 4e-6})", 299);
   const Vec3d target{0.1, 0.2, -1.0};
   const double expected = std::pow(1e-6, 1.0 / 299);
-  const Vec3d direction0 = unit(sub(t.evaluate(0).camera.position, target));
+  const Vec3d direction0 = unit(t.evaluate(0).camera.position - target);
   double previous = 0;
   for (int f = 0; f <= 299; ++f) {
     const Camera c = t.evaluate(f).camera;
     EXPECT_EQ(c.target, target);
-    const double d = length(sub(c.position, target));
+    const double d = length(c.position - target);
     if (f > 0) {
       EXPECT_NEAR(d / previous, expected, 1e-9) << f;
     }
-    EXPECT_GT(dot(unit(sub(c.position, target)), direction0), 1 - 1e-9) << f;
+    EXPECT_GT(dot(unit(c.position - target), direction0), 1 - 1e-9) << f;
     previous = d;
   }
-  EXPECT_NEAR(length(sub(t.evaluate(0).camera.position, target)), 4, 1e-12);
-  EXPECT_NEAR(length(sub(t.evaluate(299).camera.position, target)), 4e-6, 1e-15);
+  EXPECT_NEAR(length(t.evaluate(0).camera.position - target), 4, 1e-12);
+  EXPECT_NEAR(length(t.evaluate(299).camera.position - target), 4e-6, 1e-15);
   // The default direction comes from the scene's camera.
-  EXPECT_GT(dot(direction0, unit(sub(Vec3d{0, 0, -4}, target))), 1 - 1e-12);
+  EXPECT_GT(dot(direction0, unit(Vec3d{0, 0, -4} - target)), 1 - 1e-12);
 }
 
 TEST(Timeline, ZoomEaseKeepsTheEnds) {
   const Timeline t = make(R"("zoom": {"target": [0, 0, -1], "start_distance": 2, "end_distance": 0.002,
       "start_frame": 10, "end_frame": 90, "ease": "ease-in-out"})");
-  auto distance = [&](int f) { return length(sub(t.evaluate(f).camera.position, Vec3d{0, 0, -1})); };
+  auto distance = [&](int f) { return length(t.evaluate(f).camera.position - Vec3d{0, 0, -1}); };
   EXPECT_NEAR(distance(0), 2, 1e-12);
   EXPECT_NEAR(distance(10), 2, 1e-12);
   EXPECT_NEAR(distance(90), 0.002, 1e-15);
@@ -333,7 +327,7 @@ TEST(Timeline, OrbitHelperOverThePolesNeverFlips) {
   const Timeline t = make(R"("orbit": {"center": [0, 0, 0], "axis": [1, 0, 0], "end_angle": 360})", 240);
   expect_no_flip(t, std::cos(5 * M_PI / 180));
   const Camera c0 = t.evaluate(0).camera, c60 = t.evaluate(60).camera, c240 = t.evaluate(240).camera;
-  EXPECT_NEAR(length(sub(c60.position, c0.target)), 4, 1e-12);
+  EXPECT_NEAR(length(c60.position - c0.target), 4, 1e-12);
   EXPECT_NEAR(c60.position.y, 4, 1e-9);  // a quarter turn about +x takes -z to +y
   EXPECT_NEAR(c240.position.z, -4, 1e-9);
 }
@@ -544,8 +538,8 @@ TEST(TimelineExamples, ZoomInIsTheMainJob) {
   EXPECT_GE(seconds, 9);
   EXPECT_LE(seconds, 11);
   const Scene last = t.evaluate(t.last_frame());
-  const double start = length(sub(first.camera.position, first.camera.target));
-  const double end = length(sub(last.camera.position, last.camera.target));
+  const double start = length(first.camera.position - first.camera.target);
+  const double end = length(last.camera.position - last.camera.target);
   EXPECT_LE(end / start, 1.001e-4);  // a deep zoom: at least four orders of magnitude
 }
 

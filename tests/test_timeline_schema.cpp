@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "renderer/core/error.h"
-#include "renderer/scene/timeline.h"
+#include "base/error.h"
 #include "renderer/shapes/fractal.h"
+#include "renderer/timeline/timeline.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm {

@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "renderer/core/error.h"
+#include "base/error.h"
 #include "renderer/image/look.h"
 #include "renderer/render/renderer.h"
 #include "renderer/scene/scene_json.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 #include "renderer/zoom/find_zoom.h"
 #include "tests/support/test_support.h"
 

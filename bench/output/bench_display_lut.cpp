@@ -14,12 +14,13 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
+#include "bench/output/bench_args.h"
 #include "bench/output/output_floor.h"
-#include "renderer/core/error.h"
 #include "renderer/image/display_lut.h"
 #include "renderer/image/image_io.h"
 #include "renderer/render/renderer.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 
 namespace {
 
@@ -29,19 +30,16 @@ namespace OCIO = OCIO_NAMESPACE;
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    std::string scene_path = BULBFARM_SOURCE_DIR "/timelines/zoom-in.json";
-    std::string dir = std::filesystem::temp_directory_path().string();
-    int every = 10, threads = 2, repetitions = 3;
-    bench::parse_flags(
-        argc, argv,
-        {{"--scene", [&](const std::string& v) { scene_path = v; }},
-         {"--every", [&](const std::string& v) { every = bench::at_least_one(v); }},
-         {"--threads", [&](const std::string& v) { threads = bench::at_least_one(v); }},
-         {"--repetitions", [&](const std::string& v) { repetitions = bench::at_least_one(v); }},
-         {"--dir", [&](const std::string& v) { dir = v; }}},
-        "bulbfarm_bench_display_lut [--scene FILE] [--every N] [--threads N] "
-        "[--repetitions N] [--dir DIR]");
+  int every = 10;
+  CLI::App app{"The PNG's display tables against the exact OCIO processor (docs/performance.md)",
+               "bulbfarm_bench_display_lut"};
+  bench::OutputBenchArgs args;
+  bench::add_output_bench_options(app, args);
+  app.add_option("--every", every, "Every Nth frame")->capture_default_str()->check(cli::kPositive);
+  return cli::run_cli(app, argc, argv, "bulbfarm_bench_display_lut --help", [&] {
+    const std::string& scene_path = args.scene_path;
+    const std::string& dir = args.dir;
+    const int threads = args.threads, repetitions = args.repetitions;
     set_image_threads(threads);
 
     // Baking and loading the tables (what a process pays once, without and with the cache file).
@@ -97,9 +95,5 @@ int main(int argc, char** argv) {
         "with the tables %.2f of exact\n",
         values, worst, 100.0 * over_one / values, 100.0 * any / values, tabled_sum / exact_sum);
     std::filesystem::remove(png);
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bulbfarm_bench_display_lut: %s\n", e.what());
-    return 2;
-  }
+  });
 }

@@ -16,12 +16,14 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
+#include "base/measure.h"
+#include "bench/output/bench_args.h"
 #include "bench/output/output_floor.h"
-#include "renderer/core/error.h"
 #include "renderer/image/image_io.h"
 #include "renderer/render/renderer.h"
 #include "renderer/scene/scene_json.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 
 namespace {
 
@@ -29,45 +31,27 @@ using namespace bulbfarm;
 using Clock = std::chrono::steady_clock;
 using bench::best_of;
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
 struct Selection {
   const char* label;
   PassStorage storage[kPassCount];
 };
 
-std::vector<int> parse_frames(const std::string& list) {
-  std::vector<int> frames;
-  size_t at = 0;
-  while (at <= list.size()) {
-    const size_t comma = std::min(list.find(',', at), list.size());
-    frames.push_back(std::atoi(list.substr(at, comma - at).c_str()));
-    at = comma + 1;
-  }
-  return frames;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    std::string scene_path = BULBFARM_SOURCE_DIR "/timelines/zoom-in.json";
-    std::string dir = std::filesystem::temp_directory_path().string();
-    int frame = 150, threads = 2, repetitions = 3;
-    std::vector<int> floor_frames;
-    for (int f = 0; f < 300; f += 30) floor_frames.push_back(f);
-    bench::parse_flags(
-        argc, argv,
-        {{"--scene", [&](const std::string& v) { scene_path = v; }},
-         {"--frame", [&](const std::string& v) { frame = std::atoi(v.c_str()); }},
-         {"--threads", [&](const std::string& v) { threads = bench::at_least_one(v); }},
-         {"--repetitions", [&](const std::string& v) { repetitions = bench::at_least_one(v); }},
-         {"--dir", [&](const std::string& v) { dir = v; }},
-         {"--floor-frames", [&](const std::string& v) { floor_frames = parse_frames(v); }}},
-        "bulbfarm_bench_output [--scene FILE] [--frame N] [--threads N] [--repetitions N] "
-        "[--dir DIR] [--floor-frames A,B,...]");
+  int frame = 150;
+  std::vector<int> floor_frames;
+  for (int f = 0; f < 300; f += 30) floor_frames.push_back(f);
+  CLI::App app{"What each EXR compression and pass selection costs on one frame (docs/farm.md)",
+               "bulbfarm_bench_output"};
+  bench::OutputBenchArgs args;
+  bench::add_output_bench_options(app, args);
+  app.add_option("--frame", frame, "Its frame to measure")->capture_default_str()->check(cli::kNonNegative);
+  app.add_option("--floor-frames", floor_frames, "Frames of the floor measurement")->delimiter(',');
+  return cli::run_cli(app, argc, argv, "bulbfarm_bench_output --help", [&] {
+    const std::string& scene_path = args.scene_path;
+    const std::string& dir = args.dir;
+    const int threads = args.threads, repetitions = args.repetitions;
     set_image_threads(threads);
     const Timeline timeline = Timeline::load(scene_path);
     const auto render_start = Clock::now();
@@ -143,9 +127,5 @@ int main(int argc, char** argv) {
                 output_sum / floor_sum);
     std::filesystem::remove(exr);
     std::filesystem::remove(png);
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bulbfarm_bench_output: %s\n", e.what());
-    return 2;
-  }
+  });
 }

@@ -12,8 +12,8 @@
 #include <cstdlib>
 #include <vector>
 
-#include "renderer/core/error.h"
-#include "renderer/core/sha1.h"
+#include "base/error.h"
+#include "base/sha1.h"
 #include "renderer/image/display_lut.h"
 #include "renderer/image/exr_memory.h"
 #include "renderer/image/image_io.h"

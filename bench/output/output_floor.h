@@ -9,7 +9,7 @@
 #include <chrono>
 #include <string>
 
-#include "bench/support/flags.h"  // the output benchmarks' command lines
+#include "base/measure.h"
 #include "renderer/render/film.h"
 
 namespace bulbfarm::bench {
@@ -22,7 +22,7 @@ double best_of(int repetitions, F&& f) {
   for (int r = 0; r < repetitions; ++r) {
     const auto start = std::chrono::steady_clock::now();
     f();
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    best = std::min(best, seconds_since(start));
   }
   return best;
 }

@@ -12,12 +12,13 @@
 #include <cstring>
 #include <string>
 
-#include "bench/support/flags.h"
+#include "base/error.h"
+#include "base/measure.h"
+#include "base/run_cli.h"
 #include "fuzz/random_scene.h"
-#include "renderer/core/error.h"
 #include "renderer/image/look.h"
 #include "renderer/render/renderer.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 #include "renderer/zoom/find_zoom.h"
 
 using namespace bulbfarm;
@@ -32,21 +33,17 @@ struct Args {
   long long print = -1;
 };
 
-Args parse(int argc, char** argv) {
-  Args a;
-  bench::parse_flags(
-      argc, argv,
-      {{"--scenes", [&](const std::string& v) { a.scenes = std::atoi(v.c_str()); }},
-       {"--frames", [&](const std::string& v) { a.frames = std::atoi(v.c_str()); }},
-       {"--depth", [&](const std::string& v) { a.depth = std::atof(v.c_str()); }},
-       {"--threads", [&](const std::string& v) { a.threads = std::atoi(v.c_str()); }},
-       {"--print", [&](const std::string& v) { a.print = std::atoll(v.c_str()); }}},
-      "bulbfarm_bench_find_zoom [--scenes N] [--frames N] [--depth D] [--threads N] [--print SEED]");
-  return a;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+void add_options(CLI::App& app, Args& a) {
+  app.add_option("--scenes", a.scenes, "Scenes with a fractal in view to try")
+      ->capture_default_str()
+      ->check(cli::kPositive);
+  app.add_option("--frames", a.frames, "Frames of each zoom")->capture_default_str()->check(cli::kPositive);
+  app.add_option("--depth", a.depth, "How deep each zoom goes (find-zoom --depth)")->capture_default_str();
+  app.add_option("--threads", a.threads, "Render threads (0: all cores)")
+      ->capture_default_str()
+      ->check(cli::kNonNegative);
+  app.add_option("--print", a.print, "Print the scene of this seed instead, to look at")
+      ->check(cli::kNonNegative);
 }
 
 bool not_in_view(const std::string& message) {
@@ -55,14 +52,11 @@ bool not_in_view(const std::string& message) {
   return false;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) try {
-  const Args a = parse(argc, argv);
+void measure(const Args& a) {
   if (a.print >= 0) {
     fuzz::Choices choices(static_cast<uint64_t>(a.print));
     std::printf("%s\n", fuzz::random_timeline(choices).text.c_str());
-    return 0;
+    return;
   }
   std::printf("find-zoom on the render fuzzer's scenes: %d with a fractal in view, %d frames, depth %g\n",
               a.scenes, a.frames, a.depth);
@@ -142,7 +136,13 @@ int main(int argc, char** argv) try {
       "planned, %d pass check, %d keep coverage in 0.2-0.9 and coherence below 0.65 on every 10th frame; "
       "coverage %.2f-%.2f, coherence at most %.2f\n",
       counted, skipped, invalid, planned, checked, within, cov_lo, cov_hi, coh_hi);
-} catch (const std::exception& e) {
-  std::fprintf(stderr, "bulbfarm_bench_find_zoom: %s\n", e.what());
-  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"find-zoom on the render fuzzer's random scenes (docs/zooms.md)", "bulbfarm_bench_find_zoom"};
+  Args a;
+  add_options(app, a);
+  return cli::run_cli(app, argc, argv, "bulbfarm_bench_find_zoom --help", [&] { measure(a); });
 }

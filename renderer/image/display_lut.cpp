@@ -17,7 +17,7 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "renderer/core/sha1.h"
+#include "base/sha1.h"
 
 namespace bulbfarm {
 

@@ -59,9 +59,10 @@
 #include <type_traits>
 #include <utility>
 
-#include "renderer/core/error.h"
-#include "renderer/core/sha1.h"
-#include "renderer/core/temp_path.h"
+#include "base/error.h"
+#include "base/publish.h"
+#include "base/sha1.h"
+#include "base/temp_path.h"
 #include "renderer/image/display_lut.h"
 #include "renderer/image/exr_memory.h"
 
@@ -98,41 +99,6 @@ constexpr int kStripRows = 32;
 // decompressed once, and enough blocks per writePixels()/readPixels() call (four) to keep OpenEXR's
 // threads busy on this project's two cores.
 constexpr int kExrStripRows = 64;
-
-// ---------------------------------------------------------------------------------------------------------
-// Atomic publication.
-
-// Runs write(temp) and renames the temp file onto `path`; on any failure the temp file is removed.
-// Where writing `path` must land: through symbolic links to the file they name (renaming onto a link would
-// replace the link itself with a regular file; issue 27), at most 40 links deep, as the kernel allows.
-std::string through_links(std::string path) {
-  for (int depth = 0; depth < 40; ++depth) {
-    std::error_code ec;
-    if (!fs::is_symlink(path, ec)) return path;
-    const fs::path target = fs::read_symlink(path, ec);
-    if (ec) return path;
-    path = (target.is_absolute() ? target : fs::path(path).parent_path() / target).string();
-  }
-  throw bad_input("cannot write " + path + ": too many levels of symbolic links");
-}
-
-void publish_atomically(const std::string& requested, const std::function<void(const std::string&)>& write) {
-  if (fs::path(requested).filename().empty())
-    throw bad_input("output path '" + requested + "' has no file name");
-  const std::string path = through_links(requested);
-  const std::string temp = temp_path_for(path);
-  try {
-    write(temp);
-    std::error_code ec;
-    fs::rename(temp, path, ec);
-    if (ec)
-      throw failure("cannot write " + path + ": " + ec.message(), "check that the path is not a directory");
-  } catch (...) {
-    std::error_code ignored;
-    fs::remove(temp, ignored);
-    throw;
-  }
-}
 
 // ---------------------------------------------------------------------------------------------------------
 // Canonical pixels and the hash.
@@ -432,14 +398,7 @@ void set_image_threads(int threads) { image_threads.store(std::max(0, threads));
 
 std::string ocio_config_path() {
   if (const char* env = std::getenv("OCIO"); env && *env) return env;
-  // An installed bulbfarm (<prefix>/bin/bulbfarm) finds its config in <prefix>/share/bulbfarm/ocio.
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed =
-        exe.parent_path().parent_path() / "share" / "bulbfarm" / "ocio" / "config.ocio";
-    if (fs::is_regular_file(installed, ec)) return installed.string();
-  }
+  // bulbfarm runs from its build tree (there is no install step): the config is the source tree's.
   return BULBFARM_SOURCE_DIR "/config/ocio/config.ocio";
 }
 
@@ -649,9 +608,12 @@ WrittenExr write_exr(const Film& film, const FrameMetadata& meta, const std::str
   seal.update(encoded.bytes().data(), encoded.bytes().size());
   seal.update(written.pixel_sha1);
   written.seal = seal.finish(HexCase::kLower);
-  publish_atomically(path, [&](const std::string& temp) {
-    write_bytes(temp, path, {encoded.bytes().data(), encoded.bytes().size()});
-  });
+  publish_with(
+      path,
+      [&](const std::string& temp) {
+        write_bytes(temp, path, {encoded.bytes().data(), encoded.bytes().size()});
+      },
+      Durability::kRenamed);
   return written;
 }
 
@@ -728,7 +690,7 @@ std::shared_ptr<const DisplayLut> display_lut(const DisplayProcessor& p, const s
         std::error_code ec;
         fs::create_directories(cache_dir, ec);
         const std::string bytes = lut->serialize();
-        publish_atomically(file, [&](const std::string& temp) { write_bytes(temp, file, bytes); });
+        publish_bytes(file, bytes, Durability::kRenamed);
       } catch (const Error&) {
       }
     }
@@ -874,31 +836,34 @@ void write_png(const Film& film, const DisplayOptions& display, const std::strin
     return st;
   };
 
-  publish_atomically(path, [&](const std::string& temp) {
-    PngWriter png(temp, path);
-    png.begin(settings);
-    int next = 0;
-    const auto take_strip = [&](tbb::flow_control& control) -> Strip* {
-      if (next == strips) {
-        control.stop();
-        return nullptr;
-      }
-      Strip* st = &ring[next % tokens];
-      st->y0 = next * strip;
-      st->count = std::min(strip, film.height - st->y0);
-      ++next;
-      return st;
-    };
-    const auto compress = [&](Strip* st) { png.rows(st->rows.data(), st->count); };
-    tbb::task_arena arena(threads_for_images());
-    arena.execute([&] {
-      tbb::parallel_pipeline(tokens,
-                             tbb::make_filter<void, Strip*>(tbb::filter_mode::serial_in_order, take_strip) &
-                                 tbb::make_filter<Strip*, Strip*>(tbb::filter_mode::parallel, convert) &
-                                 tbb::make_filter<Strip*, void>(tbb::filter_mode::serial_in_order, compress));
-    });
-    png.end();
-  });
+  publish_with(
+      path,
+      [&](const std::string& temp) {
+        PngWriter png(temp, path);
+        png.begin(settings);
+        int next = 0;
+        const auto take_strip = [&](tbb::flow_control& control) -> Strip* {
+          if (next == strips) {
+            control.stop();
+            return nullptr;
+          }
+          Strip* st = &ring[next % tokens];
+          st->y0 = next * strip;
+          st->count = std::min(strip, film.height - st->y0);
+          ++next;
+          return st;
+        };
+        const auto compress = [&](Strip* st) { png.rows(st->rows.data(), st->count); };
+        tbb::task_arena arena(threads_for_images());
+        arena.execute([&] {
+          tbb::parallel_pipeline(
+              tokens, tbb::make_filter<void, Strip*>(tbb::filter_mode::serial_in_order, take_strip) &
+                          tbb::make_filter<Strip*, Strip*>(tbb::filter_mode::parallel, convert) &
+                          tbb::make_filter<Strip*, void>(tbb::filter_mode::serial_in_order, compress));
+        });
+        png.end();
+      },
+      Durability::kRenamed);
 }
 
 std::string image_extension(const std::string& path) {

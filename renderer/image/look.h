@@ -1,7 +1,7 @@
 // What a frame looks like, in numbers: how much of it is surface, how much is crushed to black on the
 // display, and whether its detail runs every way or all one way (the stretched "whipped cream" regions of
 // the bulb, which read as parallel streaks). The zoom finder scores candidate regions with these, and
-// `bulbfarm bench --look` reports them for a timeline's frames.
+// `bulbfarm look` reports them for a timeline's frames.
 #pragma once
 
 #include <vector>

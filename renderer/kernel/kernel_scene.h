@@ -8,6 +8,8 @@
 #include <memory>
 #include <vector>
 
+#include "renderer/proxies/cells.h"
+#include "renderer/proxies/proxy_bvh.h"
 #include "renderer/scene/limits.h"
 #include "renderer/shapes/registry.h"
 
@@ -46,13 +48,6 @@ struct KernelNode {
     else
       return xf_d;
   }
-};
-
-struct CellShell;  // renderer/proxies/cells.h
-
-struct BoundSphere {
-  double center[3];
-  double radius;
 };
 
 // One operand of the scene's top-level union: a top-level object, or a child of a top-level union (unions
@@ -99,7 +94,6 @@ struct KernelLight {
 };
 
 struct MarchRecord;  // renderer/kernel/march_record.h
-class ProxyBvh;      // renderer/proxies/proxy_bvh.h
 
 struct KernelSettings {
   double eps_per_t = 1e-3;  // epsilon = max(eps_per_t * t, eps_floor): detail x pixel angle
@@ -179,5 +173,13 @@ struct KernelCounters {
     primary_march_ns += o.primary_march_ns;
   }
 };
+
+// The roots' proxy spheres, in root order: what ProxyBvh is built over.
+inline std::vector<BoundSphere> root_proxies(const KernelScene& scene) {
+  std::vector<BoundSphere> out;
+  out.reserve(scene.roots.size());
+  for (const KernelRoot& root : scene.roots) out.push_back(root.proxy);
+  return out;
+}
 
 }  // namespace bulbfarm

@@ -1,5 +1,5 @@
 // The points the primary march evaluated, for the benchmark's replay of them through the DE alone (see
-// renderer/render/benchmark.cpp). Filled by Tracer::march_together on one thread; no effect on pixels.
+// bench/runner/benchmark.cpp). Filled by Tracer::march_together on one thread; no effect on pixels.
 #pragma once
 
 #include <cstddef>

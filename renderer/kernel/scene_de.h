@@ -12,7 +12,7 @@
 #include <variant>
 
 #include "renderer/kernel/kernel_scene.h"
-#include "renderer/kernel/types.h"
+#include "renderer/lanes/types.h"
 // Every shape's kernel section (registry.h includes them all; re-included here per SIMD target).
 #include "renderer/shapes/box.h"
 #include "renderer/shapes/fractal.h"

@@ -1,6 +1,6 @@
 // The shell of cells of a fractal root in its own frame (render.proxies "cells", issue 13): the boxes that
 // may hold surface, which the kernel (kernel/trace.h) marches inside. How they are built and cached:
-// proxies/cell_shell.h.
+// renderer/render/cell_shell.h.
 #pragma once
 
 #include <cstddef>

@@ -7,7 +7,8 @@
 #include <cmath>
 #include <mutex>
 
-#include "renderer/core/error.h"
+#include "base/error.h"
+#include "renderer/proxies/cells.h"
 
 namespace bulbfarm {
 namespace {
@@ -60,11 +61,10 @@ void check(Device& d, const char* what) {
 // Embree's float traversal visits every root the kernel would find the ray meets: a relative 1e-4 of the
 // radius, and 2^-18 of the scene's extent (the kernel's float test and the float rays given to Embree are
 // off by a few float ulps of the coordinates and distances, which that covers many times over).
-std::vector<float> boxes_of(const std::vector<KernelRoot>& roots, double extent) {
+std::vector<float> boxes_of(const std::vector<BoundSphere>& proxies, double extent) {
   std::vector<float> out;
-  out.reserve(roots.size() * 6);
-  for (const KernelRoot& root : roots) {
-    const BoundSphere& b = root.proxy;
+  out.reserve(proxies.size() * 6);
+  for (const BoundSphere& b : proxies) {
     const double r = b.radius * (1 + 1e-4) + std::ldexp(extent, -18);
     for (int i = 0; i < 3; ++i) out.push_back(static_cast<float>(b.center[i] - r));
     for (int i = 0; i < 3; ++i) out.push_back(static_cast<float>(b.center[i] + r));
@@ -128,6 +128,8 @@ BoxBvh::BoxBvh(std::vector<float> boxes) : impl_(std::make_unique<Impl>()) {
 
 BoxBvh::~BoxBvh() = default;
 
+CellShell::~CellShell() = default;  // here, where BoxBvh is complete
+
 void BoxBvh::query(const float origin[3], const float dir[3], float t_max, std::vector<uint32_t>* out) const {
   Collect c;
   rtcInitIntersectContext(&c.context);
@@ -151,12 +153,12 @@ struct ProxyBvh::Impl {
   BoxBvh boxes;
 };
 
-ProxyBvh::ProxyBvh(const std::vector<KernelRoot>& roots, double extent) {
+ProxyBvh::ProxyBvh(const std::vector<BoundSphere>& proxies, double extent) {
   double largest = extent;
-  for (const KernelRoot& r : roots)
-    largest = std::max(largest, std::abs(r.proxy.center[0]) + std::abs(r.proxy.center[1]) +
-                                    std::abs(r.proxy.center[2]) + r.proxy.radius);
-  impl_ = std::make_unique<Impl>(boxes_of(roots, largest + extent));
+  for (const BoundSphere& b : proxies)
+    largest =
+        std::max(largest, std::abs(b.center[0]) + std::abs(b.center[1]) + std::abs(b.center[2]) + b.radius);
+  impl_ = std::make_unique<Impl>(boxes_of(proxies, largest + extent));
 }
 
 ProxyBvh::~ProxyBvh() = default;

@@ -1,7 +1,8 @@
-// Embree's BVH over the roots' proxies (kernel_scene.h: KernelRoot): which roots a ray can meet, so that
-// in a scene of many roots a packet tests only those, not all of them. A query returns a superset of the
-// roots whose proxy sphere the ray meets (each root's box, a little enlarged, holds its sphere); the kernel
-// then tests each exactly. So pixels do not depend on the BVH, on its build, or on whether it is used.
+// Embree's BVH over the roots' proxies (KernelRoot::proxy in renderer/kernel/kernel_scene.h): which roots a
+// ray can meet, so that in a scene of many roots a packet tests only those, not all of them. A query returns
+// a superset of the roots whose proxy sphere the ray meets (each root's box, a little enlarged, holds its
+// sphere); the kernel then tests each exactly. So pixels do not depend on the BVH, on its build, or on
+// whether it is used.
 #pragma once
 
 #include <cstdint>
@@ -9,15 +10,18 @@
 #include <string>
 #include <vector>
 
-#include "renderer/kernel/kernel_scene.h"
-
 namespace bulbfarm {
+
+struct BoundSphere {
+  double center[3];
+  double radius;
+};
 
 class ProxyBvh {
  public:
   // Builds the BVH (Embree's threads are the caller's TBB arena's). `extent`: the camera's distance from
   // the origin plus max_distance, how far a ray's coordinates reach. Throws Error on an Embree error.
-  ProxyBvh(const std::vector<KernelRoot>& roots, double extent);
+  ProxyBvh(const std::vector<BoundSphere>& proxies, double extent);
   ~ProxyBvh();
   ProxyBvh(const ProxyBvh&) = delete;
   ProxyBvh& operator=(const ProxyBvh&) = delete;

@@ -1,5 +1,5 @@
 // The compiled kernels: one entry per SIMD target this CPU can run (best first), then "scalar".
-// kernel_dispatch.cpp instantiates the one templated kernel (kernel/trace.h) for each of them.
+// per_target/trace.cpp instantiates the one templated kernel (kernel/trace.h) for each of them.
 #pragma once
 
 #include <cstddef>
@@ -17,7 +17,7 @@ struct KernelEntry {
   size_t lanes_f32 = 1, lanes_f64 = 1;
   void (*trace_f32)(const KernelScene&, const RayBatch<float>&, GBuffer<float>&, KernelCounters&) = nullptr;
   void (*trace_f64)(const KernelScene&, const RayBatch<double>&, GBuffer<double>&, KernelCounters&) = nullptr;
-  // The scene DE at n points (SoA x, y, z); for tests and the benchmark.
+  // The scene DE at n points (SoA x, y, z): for the shells of cells, the tests and the benchmark.
   void (*de_f32)(const KernelScene&, const float* x, const float* y, const float* z, size_t n,
                  float* d) = nullptr;
   void (*de_f64)(const KernelScene&, const double* x, const double* y, const double* z, size_t n,

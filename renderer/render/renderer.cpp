@@ -14,9 +14,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "renderer/core/error.h"
-#include "renderer/proxies/cell_shell.h"
+#include "base/error.h"
+#include "base/measure.h"
 #include "renderer/proxies/proxy_bvh.h"
+#include "renderer/render/cell_shell.h"
 #include "renderer/render/kernels.h"
 
 namespace bulbfarm {
@@ -25,18 +26,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kTile = 16;  // tile edge in pixels; rays are batched per tile
 constexpr int kBlock = 4;  // 4x4 pixel blocks: one AVX-512 float vector, two AVX2, four SSE4
-
-// ---- small double vector helpers (scene side, not the kernel) ----
-Vec3d add(Vec3d a, Vec3d b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-Vec3d sub(Vec3d a, Vec3d b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-Vec3d mul(Vec3d a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-Vec3d hadamard(Vec3d a, Vec3d b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
-double dot(Vec3d a, Vec3d b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-Vec3d cross(Vec3d a, Vec3d b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-double norm(Vec3d a) { return std::sqrt(dot(a, a)); }
-Vec3d normalize(Vec3d a) { return mul(a, 1.0 / norm(a)); }
 
 // Rigid transform with uniform scale: x_world = t + s * R x_local.
 struct Similarity {
@@ -54,7 +43,7 @@ struct Similarity {
       for (int j = 0; j < 3; ++j)
         c.r[i * 3 + j] =
             r[i * 3] * child.r[j] + r[i * 3 + 1] * child.r[3 + j] + r[i * 3 + 2] * child.r[6 + j];
-    c.t = add(t, mul(apply_rotation(child.t), s));
+    c.t = t + apply_rotation(child.t) * s;
     c.s = s * child.s;
     return c;
   }
@@ -231,8 +220,8 @@ struct CameraBasis {
 };
 CameraBasis camera_basis(const Camera& cam) {
   CameraBasis b;
-  b.forward = normalize(sub(cam.target, cam.position));
-  b.right = normalize(cross(b.forward, cam.up));
+  b.forward = normalized(cam.target - cam.position);
+  b.right = normalized(cross(b.forward, cam.up));
   b.up = cross(b.right, b.forward);
   return b;
 }
@@ -296,7 +285,7 @@ KernelProxies resolve_proxies(const RenderSettings& rs, const std::vector<Kernel
 // little, so that shells keyed by it are found in the cache.
 double quantized_up(double v) { return std::exp2(std::ceil(4 * std::log2(v)) / 4); }
 
-// render.proxies "cells": each root that is a fractal leaf gets its shell of cells (proxies/cell_shell.h),
+// render.proxies "cells": each root that is a fractal leaf gets its shell of cells (cell_shell.h),
 // in the leaf's frame, within its bounds' cube. The shell's halo is one epsilon at max_distance, the largest
 // any ray of the frame has: a cell is empty when DE(centre) / kCellSafety exceeds its half-diagonal plus
 // the halo, and the factor covers how far the DE overestimates (cell_shell.h), so every point of an
@@ -375,7 +364,7 @@ KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>*
       BoundSphere& b = root.proxy;
       const Vec3d centre{b.center[0], b.center[1], b.center[2]};
       const double at_the_end = b.radius + e * ks.max_distance + floor;
-      const double distance = norm(sub(centre, scene.camera.position));
+      const double distance = length(centre - scene.camera.position);
       const double grown =
           e < 1 ? std::min(at_the_end, (b.radius + e * distance + floor) / (1 - e)) : at_the_end;
       if (root.box) {  // the box grows by as much, in its leaf's units
@@ -394,11 +383,11 @@ KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>*
   for (const Light& l : scene.lights) {
     KernelLight kl;
     kl.directional = l.type == LightType::kDirectional;
-    const Vec3d travel = l.space == LightSpace::kCamera
-                             ? add(add(mul(camera.right, l.direction.x), mul(camera.up, l.direction.y)),
-                                   mul(camera.forward, l.direction.z))
-                             : l.direction;
-    const Vec3d to = normalize(mul(travel, -1));
+    const Vec3d travel =
+        l.space == LightSpace::kCamera
+            ? camera.right * l.direction.x + camera.up * l.direction.y + camera.forward * l.direction.z
+            : l.direction;
+    const Vec3d to = normalized(travel * -1);
     kl.to_light[0] = to.x;
     kl.to_light[1] = to.y;
     kl.to_light[2] = to.z;
@@ -456,8 +445,8 @@ Frame build_frame(const Scene& scene) {
   const RenderSettings& rs = scene.render;
   // Float carries ~7 digits of a coordinate: once epsilon near the camera's focus drops below ~64 float
   // ulps of the coordinates, switch to double (deep zooms).
-  const double focus = norm(sub(cam.target, cam.position));
-  const double coord = std::max({1.0, norm(cam.position), norm(cam.target)});
+  const double focus = length(cam.target - cam.position);
+  const double coord = std::max({1.0, length(cam.position), length(cam.target)});
   const double eps_at_focus = std::max(ks.eps_per_t * focus, ks.eps_floor);
   const bool float_ok = eps_at_focus > 64 * std::numeric_limits<float>::epsilon() * coord;
   f.use_double = rs.precision == Precision::kDouble || (rs.precision == Precision::kAuto && !float_ok);
@@ -468,7 +457,7 @@ Frame build_frame(const Scene& scene) {
 Vec3d ray_direction(const Frame& f, double u, double v) {
   const double x = (2 * u - 1) * f.tan_half_fov * f.aspect;
   const double y = (1 - 2 * v) * f.tan_half_fov;
-  return normalize(add(f.forward, add(mul(f.right, x), mul(f.up, y))));
+  return normalized(f.forward + (f.right * x + f.up * y));
 }
 
 // Deterministic per-sample random numbers: a hash of (frame, pixel, sample), never global state.
@@ -498,7 +487,7 @@ Vec3d palette_color(const Material& m, double trap) {
   const double pos = x * (m.palette.size() - 1);
   const size_t i = std::min(static_cast<size_t>(pos), m.palette.size() - 2);
   const double f = pos - i;
-  return add(mul(m.palette[i], 1 - f), mul(m.palette[i + 1], f));
+  return m.palette[i] * (1 - f) + m.palette[i + 1] * f;
 }
 
 struct Sample {
@@ -509,24 +498,24 @@ struct Sample {
 // The background gradient seen in direction dir (bottom to top along world y).
 Vec3d background(const Scene& scene, Vec3d dir) {
   const double v = 0.5 * (dir.y + 1);
-  return add(mul(scene.background.bottom, 1 - v), mul(scene.background.top, v));
+  return scene.background.bottom * (1 - v) + scene.background.top * v;
 }
 
 template <class T>
 Sample compose_linear(const Scene& scene, const Frame& f, const GBuffer<T>& g, size_t i, Vec3d dir) {
   if (g.hit[i] == T(0)) return {background(scene, dir), 0};
   const double t = g.t[i];
-  const Vec3d p = add(f.eye, mul(dir, t));
+  const Vec3d p = f.eye + dir * t;
   const Vec3d n{g.nx[i], g.ny[i], g.nz[i]};
   const size_t obj = std::min(static_cast<size_t>(g.object[i]), f.materials.size() - 1);
   const Material& m = *f.materials[obj];
   const Vec3d albedo = palette_color(m, g.trap[i]);
-  Vec3d c = mul(hadamard(scene.render.ambient, albedo), g.ao[i]);
+  Vec3d c = hadamard(scene.render.ambient, albedo) * g.ao[i];
   for (size_t li = 0; li < scene.lights.size(); ++li) {
     const Light& light = scene.lights[li];
     if (light.type == LightType::kSky) {  // diffuse only, from the background the normal faces
-      const Vec3d sky = hadamard(mul(light.color, light.intensity * g.ao[i]), background(scene, n));
-      c = add(c, hadamard(sky, mul(albedo, m.diffuse)));
+      const Vec3d sky = hadamard(light.color * (light.intensity * g.ao[i]), background(scene, n));
+      c = c + hadamard(sky, albedo * m.diffuse);
       continue;
     }
     Vec3d l;
@@ -534,22 +523,22 @@ Sample compose_linear(const Scene& scene, const Frame& f, const GBuffer<T>& g, s
     if (light.type == LightType::kDirectional) {
       l = f.to_light[li];
     } else {
-      const Vec3d delta = sub(light.position, p);
+      const Vec3d delta = light.position - p;
       const double dist2 = std::max(dot(delta, delta), 1e-30);
-      l = mul(delta, 1 / std::sqrt(dist2));
+      l = delta * (1 / std::sqrt(dist2));
       falloff = f.falloff_r2[li] / dist2;
     }
     const double ndotl = dot(n, l);
     if (ndotl <= 0) continue;
-    const Vec3d radiance = mul(light.color, light.intensity * falloff * g.visibility[li][i]);
+    const Vec3d radiance = light.color * (light.intensity * falloff * g.visibility[li][i]);
     // Blinn-Phong (paper 3.4 uses the reflected vector; the half vector is the standard variant).
-    const Vec3d h = normalize(sub(l, dir));
+    const Vec3d h = normalized(l - dir);
     const double spec = m.ks * std::pow(std::max(dot(n, h), 0.0), m.shininess);
-    c = add(c, hadamard(radiance, add(mul(albedo, m.diffuse * ndotl), Vec3d{spec, spec, spec})));
+    c = c + hadamard(radiance, albedo * (m.diffuse * ndotl) + Vec3d{spec, spec, spec});
   }
   if (f.fog_density > 0) {
     const double keep = std::exp(-f.fog_density * t);
-    c = add(mul(c, keep), mul(scene.fog.color, 1 - keep));
+    c = c * keep + scene.fog.color * (1 - keep);
   }
   return {c, 1};
 }
@@ -557,7 +546,7 @@ Sample compose_linear(const Scene& scene, const Frame& f, const GBuffer<T>& g, s
 template <class T>
 Sample compose(const Scene& scene, const Frame& f, const GBuffer<T>& g, size_t i, Vec3d dir) {
   const Sample s = compose_linear(scene, f, g, i, dir);
-  return {mul(s.rgb, f.gain), s.alpha};
+  return {s.rgb * f.gain, s.alpha};
 }
 
 // Per-thread buffers, reused from tile to tile (a tile's contents never depend on what was there before).
@@ -692,7 +681,7 @@ std::optional<double> cast_ray(const Scene& scene, const Vec3d& origin, const Ve
   ray.ox[0] = origin.x;
   ray.oy[0] = origin.y;
   ray.oz[0] = origin.z;
-  const Vec3d d = normalize(dir);
+  const Vec3d d = normalized(dir);
   ray.dx[0] = d.x;
   ray.dy[0] = d.y;
   ray.dz[0] = d.z;
@@ -710,7 +699,7 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   Frame f;
-  // In the arena: shells of cells are built with the render's threads (proxies/cell_shell.h).
+  // In the arena: shells of cells are built with the render's threads (cell_shell.h).
   arena.execute([&] { f = build_frame(scene); });
   f.kernel.settings.time_primary_march = options.time_primary_march;
   f.kernel.settings.record_primary_march = options.record_primary_march;
@@ -732,10 +721,9 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
     // Built in the arena, so that Embree's (TBB) threads are the render's.
     if (f.kernel.proxies != KernelProxies::kOff && f.kernel.roots.size() >= options.proxy_bvh_min_roots) {
       const auto build_start = std::chrono::steady_clock::now();
-      f.kernel.bvh =
-          std::make_shared<const ProxyBvh>(f.kernel.roots, norm(f.eye) + f.kernel.settings.max_distance);
-      proxy_build_seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start).count();
+      f.kernel.bvh = std::make_shared<const ProxyBvh>(root_proxies(f.kernel),
+                                                      length(f.eye) + f.kernel.settings.max_distance);
+      proxy_build_seconds = seconds_since(build_start);
     }
     tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const tbb::blocked_range<int>& range) {
       KernelCounters local;
@@ -778,7 +766,7 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
     stats->proxy_roots = f.kernel.proxies == KernelProxies::kOff ? 0 : f.kernel.roots.size();
     stats->proxy_bvh = f.kernel.bvh != nullptr;
     stats->proxy_build_seconds = proxy_build_seconds;
-    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    stats->seconds = seconds_since(start);
   }
   return film;
 }

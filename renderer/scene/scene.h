@@ -9,7 +9,7 @@
 #include <variant>
 #include <vector>
 
-#include "renderer/core/vec3d.h"
+#include "base/vec3d.h"
 #include "renderer/shapes/registry.h"
 
 namespace bulbfarm {
@@ -91,7 +91,6 @@ struct Length {
   static Length world(double v) { return {Unit::kWorld, v}; }
   static Length relative(double v) { return {Unit::kRelative, v}; }
   static Length hit(double v) { return {Unit::kHit, v}; }
-  bool per_hit() const { return unit == Unit::kPixels || unit == Unit::kHit; }
   friend bool operator==(const Length&, const Length&) = default;
 };
 

@@ -8,7 +8,8 @@
 #include <sstream>
 #include <utility>
 
-#include "renderer/core/sha1.h"
+#include "base/format.h"
+#include "base/sha1.h"
 #include "renderer/scene/limits.h"
 
 namespace bulbfarm {
@@ -17,35 +18,17 @@ const char* const kTimelineKeys[] = {"version", "tracks", "zoom", "orbit", nullp
 
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  const auto result = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, result.ptr);
-}
-
-std::string seconds(double s) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", s);
-  return buf;
-}
-
 // Appended piecewise: `"(" + std::string&&` trips GCC 12's false -Wrestrict (PR 105329).
 std::string vec(const Vec3d& v) {
   std::string out("(");
-  out += num(v.x);
+  out += shortest(v.x);
   out += ", ";
-  out += num(v.y);
+  out += shortest(v.y);
   out += ", ";
-  out += num(v.z);
+  out += shortest(v.z);
   out += ")";
   return out;
 }
-
-Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-Vec3d cross(const Vec3d& a, const Vec3d& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-double length(const Vec3d& v) { return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z); }
 
 // ---- shapes: the analytic shapes by their kType, the fractals by the formula library (fractal.h).
 
@@ -237,9 +220,9 @@ ExrSettings parse_exr(JsonReader& output, ExrSettings exr) {
     } else if (dwa) {
       exr.level = r->positive("level", 0);
       if (exr.level > kMaxDwaLevel)
-        throw r->error("level",
-                       "a DWA level must be at most " + num(kMaxDwaLevel) + ", got " + num(exr.level),
-                       "OpenEXR's default is 45; larger levels are smaller files and coarser pixels");
+        throw r->error(
+            "level", "a DWA level must be at most " + shortest(kMaxDwaLevel) + ", got " + shortest(exr.level),
+            "OpenEXR's default is 45; larger levels are smaller files and coarser pixels");
     } else {
       throw r->error("level", "compression '" + name + "' has no level",
                      "zip and zips take a zlib level 1-9, dwaa and dwab a DWA level > 0; remove \"level\"");
@@ -344,8 +327,8 @@ Camera parse_camera(JsonReader& top) {
   // blame what the default implies (issue 27: "the up vector is parallel to the view direction").
   r->finish();
   if (c.fov >= 179)
-    throw r->error("fov", "fov must be below 179 degrees, got " + num(c.fov), "fov is vertical");
-  const Vec3d view = sub(c.target, c.position);
+    throw r->error("fov", "fov must be below 179 degrees, got " + shortest(c.fov), "fov is vertical");
+  const Vec3d view = c.target - c.position;
   if (length(view) == 0)
     throw r->error(r->has("target") ? "target" : "position",
                    "the camera target is the same point as its position");
@@ -429,7 +412,7 @@ RenderSettings parse_render(JsonReader& top) {
   // over-relaxes with fallback.
   s.relaxation = r->number("relaxation", s.relaxation, 0.05, 2);
   if (s.relaxation >= 2)
-    throw r->error("relaxation", "relaxation must be below 2, got " + num(s.relaxation),
+    throw r->error("relaxation", "relaxation must be below 2, got " + shortest(s.relaxation),
                    "over-relaxation of 2 or more skips surfaces; 1.2 to 1.6 is typical");
   s.normal_offset = r->positive("normal_offset", s.normal_offset);
   s.ao_samples = r->integer("ao_samples", s.ao_samples, 0, 64);
@@ -453,7 +436,7 @@ RenderSettings parse_render(JsonReader& top) {
   if ((s.proxies == Proxies::kBounds || s.proxies == Proxies::kCells) && s.relaxation > 1)
     throw r->error("proxies",
                    "proxies \"" + proxies + "\" cannot be used with over-relaxation (relaxation " +
-                       num(s.relaxation) + ")",
+                       shortest(s.relaxation) + ")",
                    "set render.relaxation to 1, or render.proxies to \"auto\" or \"off\"");
   r->finish();
   return s;
@@ -461,22 +444,22 @@ RenderSettings parse_render(JsonReader& top) {
 
 // ---- describe
 
-std::string shape_summary(const Sphere& s) { return "radius " + num(s.radius); }
+std::string shape_summary(const Sphere& s) { return "radius " + shortest(s.radius); }
 std::string shape_summary(const Box& b) { return "half_size " + vec(b.half_size); }
 std::string shape_summary(const Fractal& f) { return f.summary(); }
 
 std::string length_text(const Length& l) {
   switch (l.unit) {
     case Length::Unit::kWorld:
-      return num(l.value);
+      return shortest(l.value);
     case Length::Unit::kRelative:
-      return num(l.value) + " x view distance";
+      return shortest(l.value) + " x view distance";
     case Length::Unit::kPixels:
-      return num(l.value) + " pixel footprints";
+      return shortest(l.value) + " pixel footprints";
     case Length::Unit::kHit:
-      return num(l.value) + " x hit distance";
+      return shortest(l.value) + " x hit distance";
   }
-  return num(l.value);
+  return shortest(l.value);
 }
 
 void describe_object(std::ostringstream& out, const Object& o, int depth) {
@@ -488,12 +471,12 @@ void describe_object(std::ostringstream& out, const Object& o, int depth) {
   } else {
     const Csg& csg = std::get<Csg>(o.node);
     out << " of " << csg.children.size();
-    if (csg.op == CsgOp::kSmoothUnion) out << ", smoothness " << num(csg.smoothness);
+    if (csg.op == CsgOp::kSmoothUnion) out << ", smoothness " << shortest(csg.smoothness);
   }
   const Transform identity;
   const Transform& t = o.transform;
   if (!(t.position == identity.position) || !(t.rotation == identity.rotation) || t.scale != identity.scale)
-    out << "; at " << vec(t.position) << ", rotation " << vec(t.rotation) << ", scale " << num(t.scale);
+    out << "; at " << vec(t.position) << ", rotation " << vec(t.rotation) << ", scale " << shortest(t.scale);
   out << "\n";
   if (const auto* csg = std::get_if<Csg>(&o.node)) {
     for (const Object& child : csg->children) describe_object(out, child, depth + 1);
@@ -503,9 +486,9 @@ void describe_object(std::ostringstream& out, const Object& o, int depth) {
     if (m.palette.empty())
       out << "color " << vec(m.color);
     else
-      out << "palette of " << m.palette.size() << ", trap_scale " << num(m.trap_scale);
-    out << ", diffuse " << num(m.diffuse) << ", ks " << num(m.ks) << ", shininess " << num(m.shininess)
-        << "\n";
+      out << "palette of " << m.palette.size() << ", trap_scale " << shortest(m.trap_scale);
+    out << ", diffuse " << shortest(m.diffuse) << ", ks " << shortest(m.ks) << ", shininess "
+        << shortest(m.shininess) << "\n";
   }
 }
 
@@ -584,7 +567,7 @@ const char* pass_storage_name(PassStorage storage) {
 
 std::string describe_output_files(const OutputSettings& o) {
   std::string text = "EXR " + std::string(compression_name(o.exr.compression));
-  if (o.exr.level > 0) text += " level " + num(o.exr.level);
+  if (o.exr.level > 0) text += " level " + shortest(o.exr.level);
   text += ", RGBA half";
   for (int p = 0; p < kPassCount; ++p)
     if (o.exr.passes[p] != PassStorage::kOff)
@@ -604,13 +587,13 @@ std::string describe_scene(const Scene& scene) {
   out << "resolution: " << o.width << "x" << o.height << ", " << o.samples << " sample"
       << (o.samples == 1 ? "" : "s") << " per pixel\n";
   out << "frames: " << o.first_frame << ".." << o.last_frame << " (" << frames << " frame"
-      << (frames == 1 ? "" : "s") << ", " << seconds(frames / o.fps) << " s at " << num(o.fps)
+      << (frames == 1 ? "" : "s") << ", " << significant(frames / o.fps, 4) << " s at " << shortest(o.fps)
       << " fps), name \"" << o.name << "\"\n";
   out << "files: " << describe_output_files(o) << "\n";
   const Camera& c = scene.camera;
   out << "camera: position " << vec(c.position) << ", target " << vec(c.target) << ", up " << vec(c.up)
-      << ", fov " << num(c.fov);
-  if (c.exposure != 0) out << ", exposure " << num(c.exposure) << " stops";
+      << ", fov " << shortest(c.fov);
+  if (c.exposure != 0) out << ", exposure " << shortest(c.exposure) << " stops";
   out << "\n";
   out << "objects (" << scene.objects.size() << "):\n";
   for (const Object& object : scene.objects) describe_object(out, object, 0);
@@ -619,7 +602,7 @@ std::string describe_scene(const Scene& scene) {
   for (const Light& l : scene.lights) {
     out << "  ";
     if (l.type == LightType::kSky) {
-      out << "sky, color " << vec(l.color) << ", intensity " << num(l.intensity) << "\n";
+      out << "sky, color " << vec(l.color) << ", intensity " << shortest(l.intensity) << "\n";
       continue;
     }
     if (l.type == LightType::kDirectional)
@@ -628,11 +611,11 @@ std::string describe_scene(const Scene& scene) {
     else
       out << "point, position " << vec(l.position) << ", falloff distance "
           << length_text(l.falloff_distance);
-    out << ", color " << vec(l.color) << ", intensity " << num(l.intensity) << ", shadows ";
+    out << ", color " << vec(l.color) << ", intensity " << shortest(l.intensity) << ", shadows ";
     if (!l.shadows)
       out << "off";
     else if (l.softness > 0)
-      out << "soft (" << num(l.softness) << ")";
+      out << "soft (" << shortest(l.softness) << ")";
     else
       out << "hard";
     out << "\n";
@@ -642,16 +625,16 @@ std::string describe_scene(const Scene& scene) {
   if (scene.fog.distance)
     out << "fog: distance " << length_text(*scene.fog.distance) << ", color " << vec(scene.fog.color) << "\n";
   else if (scene.fog.density > 0)
-    out << "fog: density " << num(scene.fog.density) << ", color " << vec(scene.fog.color) << "\n";
+    out << "fog: density " << shortest(scene.fog.density) << ", color " << vec(scene.fog.color) << "\n";
   else
     out << "fog: off\n";
   const RenderSettings& r = scene.render;
   const char* precision = r.precision == Precision::kFloat    ? "float"
                           : r.precision == Precision::kDouble ? "double"
                                                               : "auto";
-  out << "render: detail " << num(r.detail) << ", max_steps " << r.max_steps << ", max_distance "
+  out << "render: detail " << shortest(r.detail) << ", max_steps " << r.max_steps << ", max_distance "
       << length_text(r.max_distance) << ", refine_steps " << r.refine_steps << ", relaxation "
-      << num(r.relaxation) << ", shadow_steps " << r.shadow_steps << ", shadow_reach "
+      << shortest(r.relaxation) << ", shadow_steps " << r.shadow_steps << ", shadow_reach "
       << (r.shadow_reach ? length_text(*r.shadow_reach) : "the scene's bounds") << ", precision " << precision
       << ", proxies "
       << (r.proxies == Proxies::kOff      ? "off"
@@ -664,7 +647,7 @@ std::string describe_scene(const Scene& scene) {
     out << "off";
   else
     out << r.ao_samples << " samples, radius " << length_text(r.ao_radius) << ", strength "
-        << num(r.ao_strength);
+        << shortest(r.ao_strength);
   out << "; ambient " << vec(r.ambient) << "\n";
   return out.str();
 }

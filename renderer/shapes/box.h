@@ -5,8 +5,8 @@
 #include <cmath>
 #include <optional>
 
-#include "renderer/core/vec3d.h"
-#include "renderer/scene/json_doc.h"
+#include "base/json_doc.h"
+#include "base/vec3d.h"
 
 namespace bulbfarm {
 
@@ -36,7 +36,7 @@ struct Box {
 #else
 #define BULBFARM_SHAPES_BOX_KERNEL_
 #endif
-#include "renderer/kernel/types.h"
+#include "renderer/lanes/types.h"
 HWY_BEFORE_NAMESPACE();
 namespace bulbfarm::HWY_NAMESPACE {
 

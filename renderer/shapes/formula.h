@@ -15,7 +15,7 @@
 #include <cstdint>
 #include <variant>
 
-#include "renderer/core/vec3d.h"
+#include "base/vec3d.h"
 
 namespace bulbfarm {
 
@@ -111,8 +111,8 @@ struct Rotation3 {
 #include <limits>
 #include <type_traits>
 
-#include "renderer/kernel/lane_math.h"
-#include "renderer/kernel/types.h"
+#include "renderer/lanes/lane_math.h"
+#include "renderer/lanes/types.h"
 HWY_BEFORE_NAMESPACE();
 namespace bulbfarm::HWY_NAMESPACE {
 

@@ -6,7 +6,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "renderer/scene/json_doc.h"
+#include "base/format.h"
+#include "base/json_doc.h"
 
 namespace bulbfarm {
 namespace {
@@ -29,12 +30,6 @@ template <class V, class S, class Fn>
 void with_member(const Param<S>& p, Fn&& f) {
   if constexpr (has_param_of<S, V>())
     if (const auto* m = std::get_if<V S::*>(&p.member)) f(*m);
-}
-
-std::string number_text(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
 }
 
 template <class S>
@@ -66,7 +61,7 @@ S parse_formula(JsonReader& r) {
       for (double c : {v.x, v.y, v.z})
         if (c < p.min || c > p.max)
           throw r.error(p.name, "every component of " + std::string(p.name) + " must lie in [" +
-                                    number_text(p.min) + ", " + number_text(p.max) + "]");
+                                    significant(p.min) + ", " + significant(p.max) + "]");
       s.*m = v;
     });
   }
@@ -193,12 +188,12 @@ std::string params_summary(const S& s) {
   std::string out;
   for (const Param<S>& p : S::params()) {
     std::string v;
-    with_member<double>(p, [&](double S::*m) { v = number_text(s.*m); });
+    with_member<double>(p, [&](double S::*m) { v = significant(s.*m); });
     with_member<int>(p, [&](int S::*m) { v = p.choices[0] ? choice_name(p, s.*m) : std::to_string(s.*m); });
     with_member<bool>(p, [&](bool S::*m) { v = s.*m ? "true" : "false"; });
     with_member<Vec3d>(p, [&](Vec3d S::*m) {
       const Vec3d x = s.*m;
-      v = "(" + number_text(x.x) + ", " + number_text(x.y) + ", " + number_text(x.z) + ")";
+      v = "(" + significant(x.x) + ", " + significant(x.y) + ", " + significant(x.z) + ")";
     });
     out += (out.empty() ? "" : ", ") + std::string(p.name) + " " + v;
   }
@@ -359,10 +354,10 @@ std::string Fractal::summary() const {
       out += params;
   }
   out += (out.empty() ? "" : ", ") + std::string("iterations ") + std::to_string(iterations) + ", bailout " +
-         number_text(bailout);
+         significant(bailout);
   if (hybrid) out += ", repeat_from " + std::to_string(repeat_from);
   if (julia)
-    out += ", julia c (" + number_text(c.x) + ", " + number_text(c.y) + ", " + number_text(c.z) + ")";
+    out += ", julia c (" + significant(c.x) + ", " + significant(c.y) + ", " + significant(c.z) + ")";
   out += "; DE: " + de_reason;
   return out;
 }

@@ -17,7 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "renderer/core/vec3d.h"
+#include "base/vec3d.h"
 #include "renderer/shapes/formulas.h"
 
 namespace bulbfarm {
@@ -106,15 +106,15 @@ const char* derivative_name(Derivative d);
 #else
 #define BULBFARM_SHAPES_FRACTAL_KERNEL_
 #endif
-#include "renderer/kernel/types.h"
+#include "renderer/lanes/types.h"
 #include "renderer/shapes/formulas/mandelbox.h"
 #include "renderer/shapes/formulas/mandelbulb.h"
 HWY_BEFORE_NAMESPACE();
 namespace bulbfarm::HWY_NAMESPACE {
 
 // The distance estimate of any fractal object: defined in fractal_orbit.h and compiled for every lane
-// type in its own unit (renderer/render/fractal_dispatch.cpp), beside the tracer's, so that a build's two
-// largest compilations run side by side; out of line, so one copy serves every call site.
+// type in units of its own (renderer/render/per_target/fractal.cpp), beside the tracer's, so that a
+// build's largest compilations run side by side; out of line, so one copy serves every call site.
 template <class F>
 HWY_NOINLINE DeSample<F> fractal_de(const Fractal& f, const Vec3<F>& p);
 

@@ -1,6 +1,6 @@
 // The orbit loop of every formula and hybrid (fractal.h explains the rules), written once on the lane
 // type: the definition of fractal_de, instantiated for every lane type by
-// renderer/render/fractal_dispatch.cpp.
+// renderer/render/per_target/fractal.cpp.
 #if defined(BULBFARM_SHAPES_FRACTAL_ORBIT_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef BULBFARM_SHAPES_FRACTAL_ORBIT_H_
 #undef BULBFARM_SHAPES_FRACTAL_ORBIT_H_
@@ -10,8 +10,8 @@
 #include <limits>
 #include <utility>
 
-#include "renderer/kernel/lane_math.h"
-#include "renderer/kernel/types.h"
+#include "renderer/lanes/lane_math.h"
+#include "renderer/lanes/types.h"
 #include "renderer/shapes/formula.h"
 #include "renderer/shapes/formulas.h"  // every formula's kernel section, for this target
 #include "renderer/shapes/fractal.h"

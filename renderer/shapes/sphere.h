@@ -3,7 +3,7 @@
 #ifndef BULBFARM_SHAPES_SPHERE_H_
 #define BULBFARM_SHAPES_SPHERE_H_
 
-#include "renderer/scene/json_doc.h"
+#include "base/json_doc.h"
 
 namespace bulbfarm {
 
@@ -28,7 +28,7 @@ struct Sphere {
 #else
 #define BULBFARM_SHAPES_SPHERE_KERNEL_
 #endif
-#include "renderer/kernel/types.h"
+#include "renderer/lanes/types.h"
 HWY_BEFORE_NAMESPACE();
 namespace bulbfarm::HWY_NAMESPACE {
 

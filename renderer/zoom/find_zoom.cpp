@@ -7,20 +7,15 @@
 #include <optional>
 #include <vector>
 
-#include "renderer/core/error.h"
+#include "base/error.h"
+#include "base/format.h"
 #include "renderer/image/look.h"
 #include "renderer/render/renderer.h"
 #include "renderer/scene/scene_json.h"
-#include "renderer/scene/timeline.h"
+#include "renderer/timeline/timeline.h"
 
 namespace bulbfarm {
 namespace {
-
-Vec3d operator+(const Vec3d& a, const Vec3d& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-Vec3d operator-(const Vec3d& a, const Vec3d& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-Vec3d operator*(const Vec3d& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-double dot(const Vec3d& a, const Vec3d& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-Vec3d normalized(const Vec3d& a) { return a * (1 / std::sqrt(dot(a, a))); }
 
 Json vec_json(const Vec3d& v) { return Json::array({v.x, v.y, v.z}); }
 
@@ -259,20 +254,15 @@ V catmull_rom(const std::vector<V>& p, int k, double u) {
          0.5;
 }
 
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
-
 }  // namespace
 
 Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
   if (!(o.depth >= kMinZoomDepth && o.depth < 1))
-    throw bad_input("--depth must be in [" + number(kMinZoomDepth) + ", 1), got " + number(o.depth),
-                    "depth is the end distance over the start distance: 1e-5 zooms in 100,000 times");
+    throw bad_input(
+        "--depth must be in [" + significant(kMinZoomDepth, 3) + ", 1), got " + significant(o.depth, 3),
+        "depth is the end distance over the start distance: 1e-5 zooms in 100,000 times");
   if (o.frames < 2) throw bad_input("--frames must be at least 2, got " + std::to_string(o.frames));
-  if (!(o.step > 1)) throw bad_input("the zoom step must be > 1, got " + number(o.step));
+  if (!(o.step > 1)) throw bad_input("the zoom step must be > 1, got " + significant(o.step, 3));
 
   // The scene as at the source's first frame, with a zoom's default shadow reach made explicit.
   Json base = source.evaluate_json(source.first_frame());
@@ -335,15 +325,15 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
       throw bad_input(
           k == 0 ? "no surface in view: no probe ray of the scene's camera meets the fractal"
                  : "the zoom lost the surface at level " + std::to_string(k) + " (distance " +
-                       number(level.distance) + ")",
+                       significant(level.distance, 3) + ")",
           k == 0 ? "point the camera at the fractal (bulbfarm render FILE and look)" : "try another --seed");
     path.push_back(next_level(level, *c));
     if (o.progress)
       o.progress(k + 1, levels,
-                 "distance " + number(path.back().distance) + ", region (" + number(c->u) + ", " +
-                     number(c->v) + "), coverage " + number(c->coverage) + ", coherence " +
-                     number(c->coherence) + ", depth breaks " + number(c->breaks) + ", score " +
-                     number(c->score));
+                 "distance " + significant(path.back().distance, 3) + ", region (" + significant(c->u, 3) +
+                     ", " + significant(c->v, 3) + "), coverage " + significant(c->coverage, 3) +
+                     ", coherence " + significant(c->coherence, 3) + ", depth breaks " +
+                     significant(c->breaks, 3) + ", score " + significant(c->score, 3));
   }
 
   // The path between levels: the target's offset from the final target in units of the level's distance,

@@ -15,7 +15,7 @@
 #include <functional>
 #include <string>
 
-#include "renderer/scene/json_doc.h"  // Json
+#include "base/json_doc.h"  // Json
 
 namespace bulbfarm {
 

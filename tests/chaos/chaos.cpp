@@ -35,7 +35,7 @@
 #include <thread>
 #include <vector>
 
-#include "renderer/scene/json_doc.h"
+#include "base/json_doc.h"
 #include "tests/support/test_support.h"
 
 namespace bulbfarm::chaos {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "renderer/scene/json_doc.h"  // Json
+#include "base/json_doc.h"  // Json
 
 namespace bulbfarm::test {
 

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <optional>
 
-#include "renderer/scene/json_doc.h"
+#include "base/json_doc.h"
 #include "renderer/shapes/formula.h"
 
 namespace bulbfarm {
@@ -96,7 +96,7 @@ struct Mandelbox {
 #else
 #define BULBFARM_SHAPES_MANDELBOX_KERNEL_
 #endif
-#include "renderer/kernel/types.h"
+#include "renderer/lanes/types.h"
 #include "renderer/shapes/formula.h"
 HWY_BEFORE_NAMESPACE();
 namespace bulbfarm::HWY_NAMESPACE {

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <string>
 
-#include "renderer/scene/json_doc.h"
+#include "base/json_doc.h"
 #include "renderer/shapes/formula.h"
 
 namespace bulbfarm {
@@ -79,8 +79,8 @@ struct Mandelbulb {
 #endif
 #include <limits>
 
-#include "renderer/kernel/lane_math.h"
-#include "renderer/kernel/types.h"
+#include "renderer/lanes/lane_math.h"
+#include "renderer/lanes/types.h"
 #include "renderer/shapes/formula.h"
 HWY_BEFORE_NAMESPACE();
 namespace bulbfarm::HWY_NAMESPACE {
