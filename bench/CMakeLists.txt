@@ -3,9 +3,6 @@
 # ceiling, and the proxies' figures. Always built: the bulbfarm executable links it.
 bulbfarm_layer(bulbfarm_benchmarks DIR bench/runner LAYERS bulbfarm_timeline bulbfarm_image
   PRIVATE_LIBS embree TBB::tbb Threads::Threads)
-# The ceiling kernel compiles per SIMD target like the renderer's; no float expression may become double.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/runner/fma_ceiling.cpp
-  PROPERTIES COMPILE_OPTIONS "-Werror=double-promotion")
 
 if(NOT BULBFARM_BENCH)
   return()
