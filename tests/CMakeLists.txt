@@ -15,7 +15,15 @@ foreach(src ${BULBFARM_TEST_SOURCES})
                                         GTest::gtest_main)
   add_dependencies(${name} bulbfarm)
   # Labelled by executable, so that a run can leave one out (the sanitizer run skips test_slurm).
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 LABELS ${name})
+  # COST (seconds, measured): ctest -j starts the long tests first, so that on a clean clone, which has
+  # no timings of its own yet, a minute-long test does not start last and run on alone.
+  set(cost 1)
+  if(name STREQUAL "test_slurm")
+    set(cost 60)
+  elseif(name MATCHES "^test_(proxies|output_options)$")
+    set(cost 20)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 LABELS ${name} COST ${cost})
 endforeach()
 # OpenImageIO is an independent reader for checking our files (the product does not link it); OCIO and
 # OpenEXR are called directly by the image tests too.
@@ -34,20 +42,20 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME test_report_browser
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_report_browser.py
                  $<TARGET_FILE:bulbfarm> ${CMAKE_CURRENT_SOURCE_DIR}/data)
-set_tests_properties(test_report_browser PROPERTIES TIMEOUT 300 LABELS test_report_browser)
+set_tests_properties(test_report_browser PROPERTIES TIMEOUT 300 LABELS test_report_browser COST 25)
 target_link_libraries(test_output_options PRIVATE PkgConfig::OIIO)
 # The formula library against Mandelbulber2 itself (the Debian package, headless): each shared formula and
 # two hybrids, imported from one .fract and drawn by both; silhouettes' intersection over union >= 0.97.
 add_test(NAME test_mandelbulber2_match
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/mandelbulber2-match.py --check
                  --bulbfarm $<TARGET_FILE:bulbfarm>)
-set_tests_properties(test_mandelbulber2_match PROPERTIES TIMEOUT 600 LABELS test_mandelbulber2_match)
+set_tests_properties(test_mandelbulber2_match PROPERTIES TIMEOUT 600 LABELS test_mandelbulber2_match COST 65)
 # docs/scene-reference.md is generated from the schema and the formula library: it fails when the file is stale
 # (or edited by hand), when a schema field is missing from it, or when the schema's defaults are not the parser's.
 add_test(NAME test_scene_reference
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gen-scene-reference.py --check
                  --bulbfarm $<TARGET_FILE:bulbfarm>)
-set_tests_properties(test_scene_reference PROPERTIES TIMEOUT 120 LABELS test_scene_reference)
+set_tests_properties(test_scene_reference PROPERTIES TIMEOUT 120 LABELS test_scene_reference COST 16)
 # The layers (cmake/Layers.cmake): no include of the tree runs up a layer, and the check does catch one.
 add_test(NAME test_layers
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layers.py
