@@ -19,7 +19,7 @@ struct ChildSpec {
   std::vector<std::string> argv;  // argv[0] is the program's path (no PATH search, no shell)
   int in = kDevNull, out = kDevNull, err = kInherit;
   bool own_process_group = false;  // a Ctrl-C meant for the farm does not reach it
-  int nice = 0;                    // added to its scheduling priority
+  int nice = 0;                    // its nice value (setpriority); 0 leaves the parent's
 };
 
 // Starts `spec` as a child that is killed when this process dies (PR_SET_PDEATHSIG), with default signal
