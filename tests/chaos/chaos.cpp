@@ -419,12 +419,14 @@ class Chaos {
       if (child > 0) {
         ++figures_.outlived_farm;
         // Excused from dying by the signal: a child born after the snapshot (a worker replacing one); one
-        // that was a zombie when its farm died, so it had ended before (an ffmpeg that the farm had not yet
-        // waited for); and those that run bulbfarm's own code, which checks for its parent: a worker, and a
-        // fork not yet exec'd (the farm's own arguments).
+        // that had ended before its farm: a zombie when the farm was gone (an ffmpeg that the farm had not
+        // yet waited for), or already exiting at the snapshot, when /proc shows no arguments for a process
+        // that has let go of its memory (a report refresh in its last instant as the farm is killed); and
+        // those that run bulbfarm's own code, which checks for its parent: a worker, and a fork not yet
+        // exec'd (the farm's own arguments).
         const auto known = children_.find(child);
         const bool excused = known == children_.end() || ended_before_farm_.count(child) ||
-                             is_worker(known->second) || known->second == farm_args_;
+                             known->second.empty() || is_worker(known->second) || known->second == farm_args_;
         if (!WIFSIGNALED(status) && !excused)
           throw Failure("pid " + std::to_string(child) + " (" + joined(known->second) +
                         ") outlived its farm and ended by itself (" + describe(status) + ")");
