@@ -22,3 +22,6 @@ target_link_libraries(bulbfarm_bench_display_lut PRIVATE bulbfarm_timeline bulbf
 # find-zoom on random scenes of the render fuzzer's generator (docs/zooms.md).
 add_executable(bulbfarm_bench_find_zoom ${CMAKE_CURRENT_SOURCE_DIR}/zoom/bench_find_zoom.cpp)
 target_link_libraries(bulbfarm_bench_find_zoom PRIVATE bulbfarm_zoom bulbfarm_fuzz_inputs)
+# A frame inside the bulb ("interior": true) against the main job's float frames (docs/interior.md).
+add_executable(bulbfarm_bench_interior ${CMAKE_CURRENT_SOURCE_DIR}/interior/bench_interior.cpp)
+target_link_libraries(bulbfarm_bench_interior PRIVATE bulbfarm_timeline)

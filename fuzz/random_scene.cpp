@@ -165,7 +165,7 @@ class Generator {
     static const Json catalog = formula_catalog();
     Json o = Json::object();
     const int n = iterations(16);
-    bool delta = false, julia_ok = false;
+    bool delta = false, julia_ok = false, interior_ok = false;
     if (c_.percent(30)) {  // a hybrid of two or three formulas
       o["type"] = "hybrid";
       const uint32_t slots = 2 + c_.below(2);
@@ -187,11 +187,26 @@ class Generator {
       formula_parameters(f, o);
       delta = f["derivative"] == "none";
       julia_ok = f["julia"].get<bool>();
+      interior_ok = f["interior"].get<bool>();
     }
     o["iterations"] = n;
     if (julia_ok && c_.percent(30)) {
       o["julia"] = true;
       o["c"] = vec(-1, 1);
+      interior_ok = false;
+    }
+    if (interior_ok && c_.percent(25)) {  // drawn from inside, or cut open with its cycles coloured
+      if (c_.percent(50)) {
+        o["interior"] = true;
+        const int search = 16 + static_cast<int>(c_.below(48));
+        o["interior_iterations"] = search;
+        if (c_.percent(50)) o["interior_wall"] = c_.uniform(0.05, 0.99);
+        de_cost_ += search;
+      } else {
+        o["clip"] = {{"normal", vec(-1, 1)}, {"offset", c_.uniform(-0.5, 0.5)}};
+        o["material"] = {{"interior_palette", Json::array({color(1), color(1)})}};
+        o["interior_iterations"] = 16 + static_cast<int>(c_.below(48));
+      }
     }
     if (c_.percent(20)) o["bailout"] = c_.log_uniform(1.5, 1e4);
     de_cost_ += n * (delta ? 4 : 1);

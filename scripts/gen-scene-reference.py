@@ -48,6 +48,24 @@ FRACTAL_COMMON = {
               "description": "Julia mode: each iteration adds the constant c instead of the point itself "
                              "(formulas that add c; type julia is always in Julia mode)."},
     "c": {"default": [-0.2, 0.6, 0.2], "description": "The Julia constant, used in Julia mode."},
+    "interior": {"default": False,
+                 "description": "Draw the set from inside: the solid is the set's complement, so a camera inside "
+                                "sees the wall of its component (a cave). Formulas that have an interior only "
+                                "(see formulas.md), not in Julia mode or a hybrid; docs/interior.md."},
+    "interior_iterations": {"default": 256,
+                            "description": "How long an interior point's orbit is searched for its cycle; a "
+                                           "point with none found by then reads as on the wall."},
+    "clip": {"x-default": "none", "x-unit": "local units",
+             "description": "A plane that cuts the object: it keeps dot(normal, p) <= offset of its own frame "
+                            "(normal [0, 0, 1] and offset 0 by default, the normal need not be unit length). "
+                            "With the material's interior_palette the cut face shows the cycles inside."},
+    "clip.normal": {"default": [0, 0, 1], "description": "The direction the cut face looks: the object keeps the "
+                                                         "side it points away from."},
+    "clip.offset": {"default": 0, "x-unit": "local units",
+                    "description": "The plane's distance from the object's origin along the normal."},
+    "interior_wall": {"default": 0.7,
+                      "description": "The attraction rate of the cycle at which the interior wall is drawn: "
+                                     "0 is a component's centre, 1 the set's boundary (nearer 1 is slower)."},
 }
 # A hybrid's own fields and those of each slot of its sequence (fractal.cpp: parse_fractal).
 HYBRID = {
@@ -309,9 +327,10 @@ def generate(schema, formulas, order):
     defs = schema["$defs"]
     fractal = defs["fractal"]["allOf"]
     common = fractal[0]["properties"]
-    if set(common) != set(FRACTAL_COMMON):
+    if set(common) != {k for k in FRACTAL_COMMON if "." not in k}:
         raise Fail("the schema's common fractal fields are " + ", ".join(sorted(common)) + " but FRACTAL_COMMON "
-                   "in scripts/gen-scene-reference.py describes " + ", ".join(sorted(FRACTAL_COMMON)))
+                   "in scripts/gen-scene-reference.py describes " +
+                   ", ".join(sorted(k for k in FRACTAL_COMMON if "." not in k)))
     by_type = {}
     hybrid = None
     for part in fractal[1:]:
@@ -411,6 +430,10 @@ def generate(schema, formulas, order):
         d = FRACTAL_COMMON[name]
         lines.append(row([f"/objects/N/{name}"], type_text(schema, sub), range_text(schema, sub),
                          default_text(d, False), d.get("x-unit"), d["description"]))
+        for part, part_sub in sub.get("properties", {}).items():  # an object's fields (clip's)
+            p = FRACTAL_COMMON[f"{name}.{part}"]
+            lines.append(row([f"/objects/N/{name}/{part}"], type_text(schema, part_sub), range_text(schema, part_sub),
+                             default_text(p, False), p.get("x-unit"), p["description"]))
     L += lines
     add("")
     add("### `hybrid`")
@@ -446,6 +469,7 @@ def generate(schema, formulas, order):
         add("")
         facts = [f"DE: {DERIVATIVES.get(f['derivative'], f['derivative'])}",
                  "Julia mode: " + ("yes" if f["julia"] else "no"),
+                 "interior: " + ("yes" if f["interior"] else "no"),
                  f"iterations {f['iterations']}, bailout {num(f['bailout'])}, "
                  f"bound radius {f['bound_radius']:.6g} by default"]
         if f.get("mandelbulber2"):
@@ -659,7 +683,7 @@ def fill(schema, formulas, obj, node, disc_key=None, log=None, where=""):
             if "default" in sub:
                 obj[name] = copy.deepcopy(sub["default"])
                 log.append((f"{where}/{name}", sub["default"]))
-            elif r.get("type") == "object" and "properties" in r and name != "zoom" and name != "orbit":
+            elif r.get("type") == "object" and "properties" in r and name not in ("zoom", "orbit", "clip"):
                 obj[name] = {}
         if name in obj and isinstance(obj[name], dict) and r.get("type") == "object" and "properties" in r:
             fill(schema, formulas, obj[name], sub, None, log, f"{where}/{name}")

@@ -74,6 +74,8 @@ TEST(RenderFuzz, TheGeneratorReachesEveryPartOfTheGrammar) {
     seen["type " + object["type"].get<std::string>()] += 1;
     if (depth + 1 >= 16) seen["nesting at the limit"] += 1;
     if (object.contains("transform")) seen["transform"] += 1;
+    if (object.value("interior", false)) seen["interior"] += 1;
+    if (object.contains("clip")) seen["clip"] += 1;
     if (object.contains("objects"))
       for (const Json& child : object["objects"]) walk(child, depth + 1);
   };
@@ -116,6 +118,8 @@ TEST(RenderFuzz, TheGeneratorReachesEveryPartOfTheGrammar) {
                            "type smooth_union",
                            "nesting at the limit",
                            "transform",
+                           "interior",
+                           "clip",
                            "refused on purpose",
                            "over 100 objects",
                            "light directional",

@@ -127,6 +127,7 @@ struct KernelScene {
   double cell_build_seconds = 0;
   std::vector<KernelLight> lights;
   KernelSettings settings;
+  bool colours_cut_faces = false;  // a leaf's Fractal::colour_cut is set
 };
 
 // Structure-of-arrays batch of rays in one precision. Rays in a batch are ordered so that consecutive

@@ -31,6 +31,17 @@ HWY_INLINE DeSample<F> de_any_shape(const ShapeParams& s, const Vec3<F>& p) {
   return de_shape(*std::get_if<I>(&s), p);
 }
 
+// p in the leaf's own frame.
+template <class F>
+HWY_INLINE Vec3<F> to_leaf(const KernelNode& node, const Vec3<F>& p) {
+  using T = Elem<F>;
+  const Affine<T>& a = node.xf<T>();
+  if (a.identity) return p;
+  const F x = p.x - F(a.t[0]), y = p.y - F(a.t[1]), z = p.z - F(a.t[2]);
+  return {F(a.m[0]) * x + F(a.m[1]) * y + F(a.m[2]) * z, F(a.m[3]) * x + F(a.m[4]) * y + F(a.m[5]) * z,
+          F(a.m[6]) * x + F(a.m[7]) * y + F(a.m[8]) * z};
+}
+
 template <class F>
 HWY_INLINE DeSample<F> de_leaf(const KernelNode& node, const Vec3<F>& p) {
   using T = Elem<F>;
@@ -39,11 +50,7 @@ HWY_INLINE DeSample<F> de_leaf(const KernelNode& node, const Vec3<F>& p) {
   if (a.identity) {
     s = de_any_shape(node.shape, p);
   } else {
-    const F x = p.x - F(a.t[0]), y = p.y - F(a.t[1]), z = p.z - F(a.t[2]);
-    const Vec3<F> q(F(a.m[0]) * x + F(a.m[1]) * y + F(a.m[2]) * z,
-                    F(a.m[3]) * x + F(a.m[4]) * y + F(a.m[5]) * z,
-                    F(a.m[6]) * x + F(a.m[7]) * y + F(a.m[8]) * z);
-    s = de_any_shape(node.shape, q);
+    s = de_any_shape(node.shape, to_leaf(node, p));
     s.d = s.d * F(a.scale);
   }
   s.object = F(sizeof(T) == 4 ? static_cast<T>(node.object_f) : static_cast<T>(node.object_d));

@@ -683,9 +683,11 @@ struct Tracer {
     F ao = k(1);
     F vis[kMaxLights];
     for (auto& v : vis) v = k(1);
+    F colour = m.last.trap;
     if (any(hit)) {
       const Vec3<F> p = along(o, d, m.t);
       const F eps_hit = epsilon(m.t);
+      if (scene.colours_cut_faces) colour = cut_face_code(p, hit, m.last);
       // Normal = gradient of the DE by central differences, offset tied to epsilon (paper 3.3).
       const F h = eps_hit * k(set.normal_offset);
       const F gx = de(Vec3<F>(p.x + h, p.y, p.z), hit).d - de(Vec3<F>(p.x - h, p.y, p.z), hit).d;
@@ -766,7 +768,7 @@ struct Tracer {
     LaneTraits<F>::store(n.x, out[2]);
     LaneTraits<F>::store(n.y, out[3]);
     LaneTraits<F>::store(n.z, out[4]);
-    LaneTraits<F>::store(m.last.trap, out[5]);
+    LaneTraits<F>::store(colour, out[5]);
     LaneTraits<F>::store(m.last.object, out[6]);
     LaneTraits<F>::store(ao, out[7]);
     LaneTraits<F>::store(m.steps, out[8]);
@@ -790,6 +792,25 @@ struct Tracer {
       LaneTraits<F>::store(vis[li], v);
       for (size_t i = 0; i < n_out; ++i) g.visibility[li][first + i] = v[i];
     }
+  }
+
+  // Where a hit lies on a clipped fractal's cut face (its trap is kCutFaceTrap), the code
+  // -(1 + period + rate) of the cycle the point is attracted to, which compose decodes into the
+  // material's interior palette; other lanes keep their trap. One interior estimate per such hit.
+  HWY_NOINLINE F cut_face_code(const Vec3<F>& p, M hit, const DeSample<F>& last) {
+    F code = last.trap;
+    const M cut = hit & (last.trap == k(kCutFaceTrap));
+    if (!any(cut)) return code;
+    for (const KernelNode& node : scene.program) {
+      const auto* f = node.kind == KernelNode::kShape ? std::get_if<Fractal>(&node.shape) : nullptr;
+      if (!f || !f->colour_cut) continue;
+      const M mine = cut & (last.object == F(sizeof(T) == 4 ? static_cast<T>(node.object_f)
+                                                            : static_cast<T>(node.object_d)));
+      if (!any(mine)) continue;
+      const InteriorSample<F> s = fractal_interior(*f, to_leaf(node, p));
+      code = select(mine, k(-1) - s.period - min(s.rate, k(0.999)), code);
+    }
+    return code;
   }
 
   // Soft shadow: min over the shadow ray's steps of d / (softness * s), i.e. how close it passed to the

@@ -168,7 +168,7 @@ bool shape_has_cells(const ShapeParams& shape) {
   // The formulas whose shells were measured (cell_shell.h's safety factor): the plain Mandelbox and the
   // polar bulb, alone or in Julia mode.
   const auto* f = std::get_if<Fractal>(&shape);
-  if (!f || f->fast == Fractal::Fast::kNone) return false;
+  if (!f || f->fast == Fractal::Fast::kNone || f->clip) return false;  // (a cut face lies inside the shell)
   if (f->single<Mandelbox>()) return true;
   return f->single<Mandelbulb>()->power >= kCellMinPower;
 }

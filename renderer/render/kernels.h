@@ -11,6 +11,11 @@
 
 namespace bulbfarm {
 
+// What an interior object's estimate finds at a point (fractal.h's InteriorSample, for tests and tools).
+struct InteriorProbe {
+  double distance = 0, period = 0, rate = 0, iterations = 0;
+};
+
 struct KernelEntry {
   std::string name;  // "AVX3x2", "AVX3", "AVX2x2", "AVX2", "SSE4", ... or "scalar"
   std::string isa;   // the Highway target it runs on ("AVX3" for "AVX3x2"); "scalar" for scalar
@@ -22,6 +27,11 @@ struct KernelEntry {
                  float* d) = nullptr;
   void (*de_f64)(const KernelScene&, const double* x, const double* y, const double* z, size_t n,
                  double* d) = nullptr;
+  // An interior fractal's estimate at n points, in each precision.
+  void (*interior_f32)(const Fractal&, const float* x, const float* y, const float* z, size_t n,
+                       InteriorProbe* out) = nullptr;
+  void (*interior_f64)(const Fractal&, const double* x, const double* y, const double* z, size_t n,
+                       InteriorProbe* out) = nullptr;
 };
 
 // The kernel's view of a scene: the CSG program with world transforms and bounds, lights, settings.

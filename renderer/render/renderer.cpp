@@ -120,6 +120,10 @@ struct SceneBuilder {
       n.smooth_d = parent_smooth;
       n.smooth_f = static_cast<float>(parent_smooth);
       n.shape = *shape;
+      if (auto* f = std::get_if<Fractal>(&n.shape); f && f->clip && !obj.material.interior_palette.empty()) {
+        f->colour_cut = true;
+        ks.colours_cut_faces = true;
+      }
       n.xf_f = inverse_affine<float>(world);
       n.xf_d = inverse_affine<double>(world);
       n.object_d = static_cast<double>(materials.size());
@@ -490,6 +494,17 @@ Vec3d palette_color(const Material& m, double trap) {
   return m.palette[i] * (1 - f) + m.palette[i + 1] * f;
 }
 
+// A cut face's colour from the code the tracer leaves in its trap (kernel/trace.h: cut_face_code):
+// the period's colour, from full at the component's centre to a quarter at its wall; no cycle found
+// (the set's boundary region, where orbits have not settled) is near black.
+Vec3d cut_face_color(const Material& m, double code) {
+  const double v = -code - 1;  // period + rate
+  const double period = std::floor(v), rate = v - period;
+  if (period < 1) return {0.03, 0.03, 0.03};
+  const size_t k = static_cast<size_t>(period - 1) % m.interior_palette.size();
+  return m.interior_palette[k] * (1 - 0.75 * rate);
+}
+
 struct Sample {
   Vec3d rgb;
   double alpha;
@@ -509,7 +524,9 @@ Sample compose_linear(const Scene& scene, const Frame& f, const GBuffer<T>& g, s
   const Vec3d n{g.nx[i], g.ny[i], g.nz[i]};
   const size_t obj = std::min(static_cast<size_t>(g.object[i]), f.materials.size() - 1);
   const Material& m = *f.materials[obj];
-  const Vec3d albedo = palette_color(m, g.trap[i]);
+  const Vec3d albedo = g.trap[i] < T(kCutFaceTrap) + T(0.5) && !m.interior_palette.empty()
+                           ? cut_face_color(m, g.trap[i])
+                           : palette_color(m, g.trap[i]);
   Vec3d c = hadamard(scene.render.ambient, albedo) * g.ao[i];
   for (size_t li = 0; li < scene.lights.size(); ++li) {
     const Light& light = scene.lights[li];

@@ -128,6 +128,9 @@ struct Material {
   double diffuse = 0.8;          // kd
   double ks = 0.4;               // specular coefficient
   double shininess = 32;
+  // A clipped fractal's cut face (Fractal::clip): the colour of period k is interior_palette[(k - 1) mod
+  // size], darkened toward the component's wall by the attraction rate; empty: the face takes the palette.
+  std::vector<Vec3d> interior_palette;
 };
 
 enum class CsgOp { kUnion, kIntersection, kDifference, kSmoothUnion };

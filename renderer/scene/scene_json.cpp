@@ -138,6 +138,12 @@ Material parse_material(JsonReader& parent, const Material& inherited) {
     m.diffuse = r->number("diffuse", m.diffuse, 0);
     m.ks = r->number("ks", m.ks, 0);
     m.shininess = r->positive("shininess", m.shininess);
+    if (r->has("interior_palette")) {
+      m.interior_palette = r->colors("interior_palette");
+      if (m.interior_palette.empty())
+        throw r->error("interior_palette", "interior_palette must not be empty",
+                       "give one colour per period, e.g. [[0.9, 0.5, 0.2], [0.2, 0.5, 0.9]]");
+    }
     r->finish();
   }
   return m;
@@ -181,10 +187,23 @@ Object parse_node(const JsonDoc& doc, const std::string& pointer, const Material
     return object;
   }
 
+  if (!is_fractal_type(object.type) && r.has("interior"))
+    throw r.error("interior", "a " + object.type + " has no inside to draw: interior applies to fractals",
+                  "the formulas that have an interior: " + interior_formula_list());
   ShapeParams shape;
   if (!parse_shape(object.type, r, shape)) {
     throw r.error("type", "unknown object type '" + object.type + "'",
                   suggestion_hint(object.type, types, "the object types are"));
+  }
+  // An interior palette colours a clipped fractal's cut face by its cycles: it needs a formula that
+  // has them (one named on this object; one inherited from a CSG node is for the fractals below it).
+  if (auto material = r.is_object("material") ? r.object("material") : std::nullopt;
+      material && material->has("interior_palette")) {
+    const auto* f = std::get_if<Fractal>(&shape);
+    if (!f || f->interior_power <= 0)
+      throw material->error("interior_palette",
+                            "a " + object.type + " has no cycles to colour its cut face by",
+                            "the formulas that have them: " + interior_formula_list());
   }
   r.finish();
   object.node = std::move(shape);

@@ -4,6 +4,9 @@
 //    auto params()`, the table that the parser, `check`, `bulbfarm formulas`, the scene reference, the
 //    fuzzer and `import-fract` all read (nothing else names a formula's fields);
 //  - optionally `void validate(JsonReader&) const` for rules across fields, and `double bound_radius()`;
+//  - optionally `double interior_power() const`: the n of a power map z -> z^n + c, whose iterate's
+//    derivative is n |z|^(n-1) in the conformal approximation the log DE makes. A formula with one can be
+//    drawn from inside ("interior": true; fractal_orbit.h's interior estimate);
 //  - in its kernel section (re-included per SIMD target), `iterate(const S&, Orbit<F>&)`: one iteration
 //    written once on the lane type F, which updates z and the running derivative dr. The orbit loop, the
 //    addition of c, bailout, orbit trap and the distance estimate are the Fractal's (fractal.h).
@@ -131,6 +134,20 @@ struct Orbit {
 template <class F, class S>
 HWY_INLINE void add_c(const S&, Orbit<F>& o) {
   o.z = o.z + o.c;
+}
+
+// How much more than the conformal n |z|^(n-1) an interior formula's iterate stretches its most
+// stretched direction at z (|z| = r); 1 for a conformal map. A formula with interior_power() may overload it.
+template <class F, class S>
+HWY_INLINE F interior_stretch(const S&, const Vec3<F>&, F) {
+  return F(static_cast<Elem<F>>(1));
+}
+
+// One iteration of the interior estimate's orbit (fractal_orbit.h): the formula's own, unless it has a
+// faster form of the same map.
+template <class F, class S>
+HWY_INLINE void interior_iterate(const S& s, Orbit<F>& o) {
+  iterate(s, o);
 }
 
 // A formula's scalar parameter as the lane type.

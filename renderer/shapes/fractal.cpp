@@ -110,6 +110,60 @@ void parse_common(JsonReader& r, Fractal& f, int default_iterations, double defa
   f.julia = r.boolean("julia", f.julia);
   f.c = r.vec3("c", f.c);
   if (r.has("bound_radius")) f.bound = r.positive("bound_radius", 1);
+  f.interior = r.boolean("interior", false);
+  f.interior_iterations = r.integer("interior_iterations", f.interior_iterations, 16, 100000);
+  f.interior_wall = r.number("interior_wall", f.interior_wall, 0.05, 0.99);
+  if (auto clip = r.object("clip", "a clip plane")) {
+    Fractal::Clip c;
+    const Vec3d n = clip->vec3("normal", c.normal);
+    if (!(length(n) > 1e-12))
+      throw clip->error("normal", "the clip plane's normal must not be zero",
+                        "give the direction the cut faces, e.g. [0, 0, 1]");
+    c.normal = normalized(n);
+    c.offset = clip->number("offset", c.offset);
+    clip->finish();
+    f.clip = c;
+  }
+}
+
+// The formula's power map exponent if it can be drawn from inside, else 0.
+double interior_power_of(const FormulaParams& formula) {
+  return std::visit(
+      [](const auto& s) -> double {
+        if constexpr (requires { s.interior_power(); })
+          return s.interior_power();
+        else
+          return 0;
+      },
+      formula);
+}
+
+template <size_t... I>
+std::string interior_formula_names(std::index_sequence<I...>) {
+  std::string names;
+  auto one = [&]<size_t K>(std::integral_constant<size_t, K>) {
+    if (interior_power_of(FormulaParams{std::in_place_index<K>}) > 0)
+      names +=
+          (names.empty() ? "" : ", ") + std::string(std::variant_alternative_t<K, FormulaParams>::kInfo.name);
+  };
+  (one(std::integral_constant<size_t, I>{}), ...);
+  return names;
+}
+
+// "interior" needs one power-map formula in Mandelbrot form (the estimate is built on c's derivatives).
+void check_interior(const Fractal& f, const JsonReader& r) {
+  if (!f.interior) return;
+  const std::string with = interior_formula_names(kFormulaIndices);
+  if (f.hybrid)
+    throw r.error("interior", "a hybrid has no interior estimate", "use one formula of these: " + with);
+  if (interior_power_of(f.sequence[0].formula) <= 0)
+    throw r.error("interior",
+                  std::string(info_of(f.sequence[0].formula).name) +
+                      " is not a power map z^n + c, which the interior estimate needs",
+                  "the formulas that have an interior: " + with);
+  if (f.julia)
+    throw r.error("interior", "the interior estimate is for the Mandelbrot form, not a Julia set",
+                  "leave julia (and c) out of an interior object");
 }
 
 template <class S>
@@ -167,6 +221,7 @@ Json catalog(std::index_sequence<I...>) {
     f["doc"] = i.doc;
     f["derivative"] = derivative_name(i.derivative);
     f["julia"] = i.adds_c;
+    f["interior"] = interior_power_of(FormulaParams{S{}}) > 0;
     f["iterations"] = i.iterations;
     f["bailout"] = i.bailout;
     f["bound_radius"] = make_fractal(S{}).bound_radius();  // with its defaults: where rays start
@@ -298,8 +353,10 @@ void Fractal::finish() {
                 " estimate that most iterations carry";
   }
 
+  interior_power = hybrid ? 0 : interior_power_of(sequence[0].formula);
+  interior_reach = 2 * bound_radius();
   fast = Fast::kNone;
-  if (!hybrid) {
+  if (!hybrid && !interior) {
     if (std::holds_alternative<Mandelbulb>(sequence[0].formula)) fast = Fast::kMandelbulb;
     if (const auto* box = std::get_if<Mandelbox>(&sequence[0].formula); box && box->plain())
       fast = Fast::kMandelbox;
@@ -309,6 +366,9 @@ void Fractal::finish() {
 double Fractal::step_factor() const {
   double f = 1;
   for (const FormulaSlot& slot : sequence) f = std::min(f, info_of(slot.formula).step_factor);
+  // The interior estimate overestimates by up to 1.45x in the bulb's main component (p99 1.44,
+  // tests/test_interior.cpp): its steps are 0.6 of it.
+  if (interior) f = std::min(f, 0.6);
   return f;
 }
 
@@ -358,7 +418,13 @@ std::string Fractal::summary() const {
   if (hybrid) out += ", repeat_from " + std::to_string(repeat_from);
   if (julia)
     out += ", julia c (" + significant(c.x) + ", " + significant(c.y) + ", " + significant(c.z) + ")";
-  out += "; DE: " + de_reason;
+  if (clip)
+    out += ", clipped to dot((" + significant(clip->normal.x) + ", " + significant(clip->normal.y) + ", " +
+           significant(clip->normal.z) + "), p) <= " + significant(clip->offset);
+  if (interior)
+    out += ", interior (wall at attraction " + significant(interior_wall) + ", cycles searched for " +
+           std::to_string(interior_iterations) + " iterations)";
+  out += "; DE: " + (interior ? std::string("the interior estimate from the attracting cycle") : de_reason);
   return out;
 }
 
@@ -401,6 +467,7 @@ Fractal parse_fractal(const std::string& type, JsonReader& r) {
       throw r.error("julia", std::string(i.name) + " adds no c, so it has no Julia mode",
                     "leave julia out for this formula");
     f.sequence.push_back(std::move(slot));
+    check_interior(f, r);
     f.finish();
     return f;
   }
@@ -441,11 +508,14 @@ Fractal parse_fractal(const std::string& type, JsonReader& r) {
   parse_common(r, f, iterations, bailout);
   if (f.julia && !any_c)
     throw r.error("julia", "no formula of this hybrid adds c, so it has no Julia mode", "leave julia out");
+  check_interior(f, r);
   f.finish();
   return f;
 }
 
 nlohmann::ordered_json formula_catalog() { return catalog(kFormulaIndices); }
+
+std::string interior_formula_list() { return interior_formula_names(kFormulaIndices); }
 
 namespace {
 
@@ -492,7 +562,14 @@ nlohmann::ordered_json fractal_schema() {
                        {"bailout", {{"type", "number"}, {"exclusiveMinimum", 1}}},
                        {"bound_radius", {{"type", "number"}, {"exclusiveMinimum", 0}}},
                        {"julia", {{"type", "boolean"}}},
-                       {"c", vec3}};
+                       {"c", vec3},
+                       {"interior", {{"type", "boolean"}}},
+                       {"interior_iterations", {{"type", "integer"}, {"minimum", 16}, {"maximum", 100000}}},
+                       {"interior_wall", {{"type", "number"}, {"minimum", 0.05}, {"maximum", 0.99}}},
+                       {"clip",
+                        {{"type", "object"},
+                         {"properties", {{"normal", vec3}, {"offset", {{"type", "number"}}}}},
+                         {"additionalProperties", false}}}};
   Json all_of = Json::array();
   all_of.push_back({{"properties", common}});
   // A one-formula object: its formula's parameters (and "julia" takes the polar bulb's).

@@ -45,6 +45,22 @@ struct Fractal {
   bool julia = false;
   Vec3d c{-0.2, 0.6, 0.2};      // the Julia constant
   std::optional<double> bound;  // "bound_radius": overrides the formulas' own bound
+  // "interior": the solid is the set's complement, seen from inside the set (a cave). Its surface is the
+  // wall where an interior point's attracting cycle weakens to `interior_wall` (fractal_orbit.h's
+  // interior estimate); an orbit runs up to `interior_iterations` to find its cycle.
+  bool interior = false;
+  int interior_iterations = 256;
+  double interior_wall = 0.7;
+  // "clip": the object keeps the half space dot(normal, p) <= offset of its own frame; the face the plane
+  // cuts through the set shows the inside. normal is a unit vector.
+  struct Clip {
+    Vec3d normal{0, 0, 1};
+    double offset = 0;
+  };
+  std::optional<Clip> clip;
+  // Set by build_kernel_scene where the object's material has an interior_palette: the cut face is
+  // coloured by the period and attraction rate of the cycle its points are attracted to.
+  bool colour_cut = false;
 
   // Derived by finish():
   std::vector<uint8_t> order;  // the slot of every iteration, [0, iterations)
@@ -58,6 +74,8 @@ struct Fractal {
   enum class Fast : uint8_t { kNone, kMandelbulb, kMandelbox };
   Fast fast = Fast::kNone;
   std::vector<uint8_t> adds_c;  // per slot: whether c is added after its iterations
+  double interior_power = 0;    // the formula's interior_power() (formula.h); 0 if it has none
+  double interior_reach = 0;    // the longest interior step: the bound's diameter
 
   // Builds the derived fields; the parser calls it, and so must code that edits a Fractal's fields.
   void finish();
@@ -80,6 +98,10 @@ struct Fractal {
   std::string summary() const;  // for `check`
 };
 
+// A trap of this value marks a point of a clipped object's cut face, for the tracer to colour (trace.h's
+// cut_face_code replaces it by -(1 + period + rate)); every other trap is >= 0.
+constexpr double kCutFaceTrap = -1;
+
 // A one-formula object, the polar Mandelbulb by default (what tests and benchmarks build by hand).
 Fractal make_fractal(FormulaParams formula, int iterations = -1, double bailout = -1);
 
@@ -88,6 +110,8 @@ bool is_fractal_type(const std::string& type);
 std::vector<std::string> fractal_types();
 // Parses the object at r (its "type" already read) into a Fractal; throws Error(kBadInput) naming the field.
 Fractal parse_fractal(const std::string& type, JsonReader& r);
+// The formulas that can be drawn from inside (interior_power()), for messages: "mandelbulb, ...".
+std::string interior_formula_list();
 
 // The formula library for people and tools: name, title, doc, Mandelbulber2 counterpart, derivative, and
 // every parameter with its type, default, range and doc (`bulbfarm formulas --json`, the scene reference).
@@ -118,9 +142,19 @@ namespace bulbfarm::HWY_NAMESPACE {
 template <class F>
 HWY_NOINLINE DeSample<F> fractal_de(const Fractal& f, const Vec3<F>& p);
 
+// An "interior" object's estimate at p, with what it found of p's orbit (fractal_orbit.h).
+template <class F>
+struct InteriorSample {
+  DeSample<F> de;  // the distance as the scene sees it: > 0 inside the wall, <= 0 in the solid
+  F period;        // the attracting cycle's period; 0 if none was found (escaped, or not settled)
+  F rate;          // its attraction rate: |multiplier| of the period-fold map, in [0, 1) inside
+};
+template <class F>
+HWY_NOINLINE InteriorSample<F> fractal_interior(const Fractal& f, const Vec3<F>& p);
+
 // The dedicated bulb and box loops are inlined (the main job's march); everything else calls fractal_de.
 template <class F>
-HWY_INLINE DeSample<F> de_shape(const Fractal& f, const Vec3<F>& p) {
+HWY_INLINE DeSample<F> de_unclipped(const Fractal& f, const Vec3<F>& p) {
   const Vec3<F> c = f.julia ? lane<F>(f.c) : p;
   switch (f.fast) {
     case Fractal::Fast::kMandelbulb:
@@ -130,6 +164,19 @@ HWY_INLINE DeSample<F> de_shape(const Fractal& f, const Vec3<F>& p) {
     default:
       return fractal_de(f, p);
   }
+}
+
+template <class F>
+HWY_INLINE DeSample<F> de_shape(const Fractal& f, const Vec3<F>& p) {
+  DeSample<F> s = de_unclipped(f, p);
+  if (f.clip) {  // the intersection with the half space: the plane's side wins on the cut face
+    const Fractal::Clip& c = *f.clip;
+    const F plane =
+        lane<F>(c.normal.x) * p.x + lane<F>(c.normal.y) * p.y + lane<F>(c.normal.z) * p.z - lane<F>(c.offset);
+    if (f.colour_cut) s.trap = select(plane > s.d, lane<F>(kCutFaceTrap), s.trap);
+    s.d = max(s.d, plane);
+  }
+  return s;
 }
 
 }  // namespace bulbfarm::HWY_NAMESPACE

@@ -17,18 +17,28 @@ namespace bulbfarm::HWY_NAMESPACE {
 #if HWY_TARGET != HWY_SCALAR && HWY_TARGET != HWY_EMU128
 template DeSample<Simd<hn::ScalableTag<float>>> fractal_de(const Fractal&,
                                                            const Vec3<Simd<hn::ScalableTag<float>>>&);
+template InteriorSample<Simd<hn::ScalableTag<float>>> fractal_interior(
+    const Fractal&, const Vec3<Simd<hn::ScalableTag<float>>>&);
 template DeSample<Simd<hn::ScalableTag<double>>> fractal_de(const Fractal&,
                                                             const Vec3<Simd<hn::ScalableTag<double>>>&);
+template InteriorSample<Simd<hn::ScalableTag<double>>> fractal_interior(
+    const Fractal&, const Vec3<Simd<hn::ScalableTag<double>>>&);
 #if HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
 template DeSample<Simd2<hn::ScalableTag<float>>> fractal_de(const Fractal&,
                                                             const Vec3<Simd2<hn::ScalableTag<float>>>&);
+template InteriorSample<Simd2<hn::ScalableTag<float>>> fractal_interior(
+    const Fractal&, const Vec3<Simd2<hn::ScalableTag<float>>>&);
 template DeSample<Simd2<hn::ScalableTag<double>>> fractal_de(const Fractal&,
                                                              const Vec3<Simd2<hn::ScalableTag<double>>>&);
+template InteriorSample<Simd2<hn::ScalableTag<double>>> fractal_interior(
+    const Fractal&, const Vec3<Simd2<hn::ScalableTag<double>>>&);
 #endif
 #endif
 #if HWY_TARGET == HWY_STATIC_TARGET
 template DeSample<float> fractal_de(const Fractal&, const Vec3<float>&);
+template InteriorSample<float> fractal_interior(const Fractal&, const Vec3<float>&);
 template DeSample<double> fractal_de(const Fractal&, const Vec3<double>&);
+template InteriorSample<double> fractal_interior(const Fractal&, const Vec3<double>&);
 #endif
 
 }  // namespace bulbfarm::HWY_NAMESPACE

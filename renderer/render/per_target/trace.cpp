@@ -30,6 +30,20 @@ void trace_with(const KernelScene& s, const RayBatch<T>& r, GBuffer<T>& g, Kerne
   clean_upper_state();
 }
 
+// The vector of points i.. of the SoA arrays, padded past n with the last point.
+template <class F, class T>
+Vec3<F> padded_points(const T* x, const T* y, const T* z, size_t i, size_t n) {
+  constexpr size_t kLanes = LaneTraits<F>::kLanes;
+  T px[kLanes], py[kLanes], pz[kLanes];
+  for (size_t j = 0; j < kLanes; ++j) {
+    const size_t k = i + j < n ? i + j : n - 1;
+    px[j] = x[k];
+    py[j] = y[k];
+    pz[j] = z[k];
+  }
+  return {LaneTraits<F>::load(px), LaneTraits<F>::load(py), LaneTraits<F>::load(pz)};
+}
+
 template <class F, class T>
 void de_with(const KernelScene& s, const T* x, const T* y, const T* z, size_t n, T* d) {
   constexpr size_t kLanes = LaneTraits<F>::kLanes;
@@ -38,17 +52,25 @@ void de_with(const KernelScene& s, const T* x, const T* y, const T* z, size_t n,
     const Vec3<F> p(LaneTraits<F>::load(x + i), LaneTraits<F>::load(y + i), LaneTraits<F>::load(z + i));
     LaneTraits<F>::store(scene_de(s, p).d, d + i);
   }
-  for (; i < n; i += kLanes) {  // the rest, padded with the last point
-    T px[kLanes], py[kLanes], pz[kLanes], out[kLanes];
-    for (size_t j = 0; j < kLanes; ++j) {
-      const size_t k = i + j < n ? i + j : n - 1;
-      px[j] = x[k];
-      py[j] = y[k];
-      pz[j] = z[k];
-    }
-    const Vec3<F> p(LaneTraits<F>::load(px), LaneTraits<F>::load(py), LaneTraits<F>::load(pz));
-    LaneTraits<F>::store(scene_de(s, p).d, out);
+  for (; i < n; i += kLanes) {  // the rest
+    T out[kLanes];
+    LaneTraits<F>::store(scene_de(s, padded_points<F>(x, y, z, i, n)).d, out);
     for (size_t j = 0; j < kLanes && i + j < n; ++j) d[i + j] = out[j];
+  }
+  clean_upper_state();
+}
+
+template <class F, class T>
+void interior_with(const Fractal& f, const T* x, const T* y, const T* z, size_t n, InteriorProbe* out) {
+  constexpr size_t kLanes = LaneTraits<F>::kLanes;
+  for (size_t i = 0; i < n; i += kLanes) {
+    T d[kLanes], period[kLanes], rate[kLanes], iterations[kLanes];
+    const InteriorSample<F> s = fractal_interior(f, padded_points<F>(x, y, z, i, n));
+    LaneTraits<F>::store(s.de.d, d);
+    LaneTraits<F>::store(s.period, period);
+    LaneTraits<F>::store(s.rate, rate);
+    LaneTraits<F>::store(s.de.iterations, iterations);
+    for (size_t j = 0; j < kLanes && i + j < n; ++j) out[i + j] = {d[j], period[j], rate[j], iterations[j]};
   }
   clean_upper_state();
 }
@@ -70,6 +92,8 @@ KernelEntry entry_for(const std::string& name) {
   e.trace_f64 = &trace_with<W<double>, double>;
   e.de_f32 = &de_with<W<float>, float>;
   e.de_f64 = &de_with<W<double>, double>;
+  e.interior_f32 = &interior_with<W<float>, float>;
+  e.interior_f64 = &interior_with<W<double>, double>;
   return e;
 }
 
@@ -97,6 +121,8 @@ KernelEntry scalar_entry() {
   e.trace_f64 = &trace_with<double, double>;
   e.de_f32 = &de_with<float, float>;
   e.de_f64 = &de_with<double, double>;
+  e.interior_f32 = &interior_with<float, float>;
+  e.interior_f64 = &interior_with<double, double>;
   return e;
 }
 #endif

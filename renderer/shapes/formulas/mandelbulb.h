@@ -54,6 +54,7 @@ struct Mandelbulb {
   }
 
   bool integer_power() const { return power == std::floor(power) && power <= 64; }
+  double interior_power() const { return power; }
   bool polynomial() const {
     return form == BulbForm::kPolynomial || (form == BulbForm::kAuto && integer_power());
   }
@@ -151,11 +152,37 @@ HWY_INLINE Vec3<F> bulb_power(const Mandelbulb& b, const Vec3<F>& z, F r, F* r_p
 // ones). On the axis (B not a normal number) the azimuthal term is taken as 0, which is its limit.
 // Bounds and semantics are those of bulb_de below; the flop count is in benchmark.h.
 template <class F>
+HWY_INLINE Vec3<F> bulb8_power(const Vec3<F>& z, F x2, F y2, F z2) {
+  using T = Elem<F>;
+  const F min_normal(std::numeric_limits<T>::min());
+  const F k6(T(6)), k8(T(8)), k28(T(28)), k68(T(68));
+  const F A = z2, B = x2 + y2;
+  const F rho = sqrt(B);
+  // Polar part.
+  const F A2 = A * A, B2 = B * B, P = A * B;
+  const F S = A2 + B2;
+  const F re = S * (S - k28 * P) + k68 * (P * P);
+  const F q = (k8 * z.z) * ((A - B) * (S - k6 * P));
+  // Azimuthal part: (x + iy)^8 on the scaled (xs, ys), by three squarings.
+  const F s = inverse_pow2_floor(max(abs(z.x), abs(z.y)));
+  const F xs = z.x * s, ys = z.y * s;
+  const F xs2 = xs * xs, ys2 = ys * ys, xys = xs * ys;
+  const F u1 = xs2 - ys2, v1 = xys + xys;
+  const F u1v1 = u1 * v1;
+  const F u2 = u1 * u1 - v1 * v1, v2 = u1v1 + u1v1;
+  const F u2v2 = u2 * v2;
+  const F u4 = u2 * u2 - v2 * v2, v4 = u2v2 + u2v2;
+  const F bs = xs2 + ys2, bs2 = bs * bs;
+  const F scale = select(B >= min_normal, rho * (q / (bs2 * bs2)), F(T(0)));
+  return {scale * u4, scale * v4, re};
+}
+
+template <class F>
 HWY_INLINE DeSample<F> bulb8_de(int max_iterations, double bailout, const Vec3<F>& p, const Vec3<F>& c) {
   using T = Elem<F>;
   const F bail2(static_cast<T>(bailout * bailout));
-  const F tiny(T(1e-30)), min_normal(std::numeric_limits<T>::min());
-  const F k6(T(6)), k8(T(8)), k28(T(28)), k68(T(68)), one(T(1));
+  const F tiny(T(1e-30));
+  const F k8(T(8)), one(T(1));
   Vec3<F> z = p;
   F dr(T(1));
   F x2 = z.x * z.x, y2 = z.y * z.y, z2 = z.z * z.z;
@@ -164,26 +191,9 @@ HWY_INLINE DeSample<F> bulb8_de(int max_iterations, double bailout, const Vec3<F
   F iterations(T(0));
   auto alive = r2 <= bail2;
   for (int i = 0; i < max_iterations && any(alive); ++i) {
-    const F A = z2, B = x2 + y2;
     const F r = max(sqrt(r2), tiny);
-    const F rho = sqrt(B);
-    // Polar part.
-    const F A2 = A * A, B2 = B * B, P = A * B;
-    const F S = A2 + B2;
-    const F re = S * (S - k28 * P) + k68 * (P * P);
-    const F q = (k8 * z.z) * ((A - B) * (S - k6 * P));
-    // Azimuthal part: (x + iy)^8 on the scaled (xs, ys), by three squarings.
-    const F s = inverse_pow2_floor(max(abs(z.x), abs(z.y)));
-    const F xs = z.x * s, ys = z.y * s;
-    const F xs2 = xs * xs, ys2 = ys * ys, xys = xs * ys;
-    const F u1 = xs2 - ys2, v1 = xys + xys;
-    const F u1v1 = u1 * v1;
-    const F u2 = u1 * u1 - v1 * v1, v2 = u1v1 + u1v1;
-    const F u2v2 = u2 * v2;
-    const F u4 = u2 * u2 - v2 * v2, v4 = u2v2 + u2v2;
-    const F bs = xs2 + ys2, bs2 = bs * bs;
-    const F scale = select(B >= min_normal, rho * (q / (bs2 * bs2)), F(T(0)));
-    const Vec3<F> zn(scale * u4 + c.x, scale * v4 + c.y, re + c.z);
+    const Vec3<F> zp = bulb8_power(z, x2, y2, z2);
+    const Vec3<F> zn(zp.x + c.x, zp.y + c.y, zp.z + c.z);
     const F r6 = (r2 * r2) * r2;
     z = select(alive, zn, z);
     dr = select(alive, k8 * (r6 * r) * dr + one, dr);
@@ -232,6 +242,26 @@ template <class F>
 HWY_INLINE DeSample<F> de_single(const Mandelbulb& b, int max_iterations, double bailout, const Vec3<F>& p,
                                  const Vec3<F>& c) {
   return bulb_detail::bulb_de(b, max_iterations, bailout, p, c);
+}
+
+// In the orthonormal spherical frames at z and z^n, the iterate's Jacobian is n r^(n-1) diag(1, 1,
+// sin(n theta) / sin(theta)): the azimuth stretches up to n times more near the poles.
+template <class F>
+HWY_INLINE F interior_stretch(const Mandelbulb& b, const Vec3<F>& z, F r) {
+  const F one = lane<F>(1);
+  F s, c;
+  sincos(acos(clamp(z.z / r, lane<F>(-1), one)) * lane<F>(b.power), &s, &c);
+  const F sin_theta = sqrt(z.x * z.x + z.y * z.y) / r;
+  return max(one, abs(s) / max(sin_theta, lane<F>(1e-30)));
+}
+
+// One iteration of the interior estimate's orbit: power 8 in the closed form of the main job's loop.
+template <class F>
+HWY_INLINE void interior_iterate(const Mandelbulb& b, Orbit<F>& o) {
+  if (b.power != 8 || !b.polynomial()) return iterate(b, o);
+  const F r2 = o.r * o.r, r6 = r2 * r2 * r2;
+  o.dr = lane<F>(8) * (r6 * o.r) * o.dr + lane<F>(1);
+  o.z = bulb_detail::bulb8_power(o.z, o.z.x * o.z.x, o.z.y * o.z.y, o.z.z * o.z.z);
 }
 
 // One iteration of a hybrid: z -> z^n, dr -> n r^(n-1) dr + 1.

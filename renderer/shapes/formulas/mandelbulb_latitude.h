@@ -48,6 +48,7 @@ struct MandelbulbLatitude {
   }
   bool polynomial() const { return alpha == 0 && beta == 0 && power == std::floor(power) && power <= 64; }
   double bound_radius(const Vec3d*) const { return std::pow(2.0, 1.0 / (power - 1)) + 0.25; }
+  double interior_power() const { return power; }
 };
 
 }  // namespace bulbfarm
@@ -62,6 +63,17 @@ struct MandelbulbLatitude {
 #include "renderer/shapes/formula.h"
 HWY_BEFORE_NAMESPACE();
 namespace bulbfarm::HWY_NAMESPACE {
+
+// As the polar bulb's (mandelbulb.h), with the angle from the equator: the azimuth's stretch is
+// cos(n theta + beta) / cos(theta) at most n.
+template <class F>
+HWY_INLINE F interior_stretch(const MandelbulbLatitude& b, const Vec3<F>& z, F r) {
+  const F one = lane<F>(1);
+  F s, c;
+  sincos((asin(clamp(z.z / r, lane<F>(-1), one)) + lane<F>(b.beta * kDegree)) * lane<F>(b.power), &s, &c);
+  const F cos_theta = sqrt(z.x * z.x + z.y * z.y) / r;
+  return max(one, abs(c) / max(cos_theta, lane<F>(1e-30)));
+}
 
 template <class F>
 HWY_INLINE void iterate(const MandelbulbLatitude& b, Orbit<F>& o) {

@@ -20,6 +20,7 @@ struct Quaternion {
       10};
   static constexpr auto params() { return std::array<Param<Quaternion>, 0>{}; }
   double bound_radius(const Vec3d* c) const { return quadratic_bound(c); }
+  double interior_power() const { return 2; }  // |d(z^2)| <= 2 |z| |dz|
 };
 
 }  // namespace bulbfarm
