@@ -286,6 +286,38 @@ TEST(Interior, ExamplesRenderTheSameOnEveryPathAndShowTheirStructure) {
   EXPECT_GT(by_period[2], 10);
 }
 
+// The face a difference cuts into a bulb that has an interior palette shows its cycles as a clip's does,
+// on every path; with a palette only on the cutter, the face takes the bulb's palette.
+TEST(Interior, ADifferencesCutFaceShowsTheCycles) {
+  auto scene = [](bool palette) {
+    const std::string material =
+        palette ? R"(, "material": {"interior_palette": [[1, 0, 0], [0, 1, 0]]})" : "";
+    return small(
+        parse_scene(JsonDoc::parse_text(R"({"camera": {"position": [0, -3.2, 0.6], "target": [0, 0, 0]},
+      "lights": [{"type": "directional", "direction": [0, 1, 0]}],
+      "objects": [{"type": "difference", "objects": [{"type": "mandelbulb", "iterations": 10)" +
+                                            material + R"(},
+        {"type": "box", "half_size": [2, 1, 2], "transform": {"position": [0, -1, 0]}}]}]})",
+                                        "cut.json")),
+        120, 68);
+  };
+  int red[2] = {0, 0};
+  for (bool palette : {false, true}) {
+    const Scene s = scene(palette);
+    const Film film = render_frame(s, 0, RenderOptions{2, "scalar"});
+    const std::string ref = film_pixel_hash(film);
+    for (const std::string& target : available_simd_targets())
+      EXPECT_EQ(film_pixel_hash(render_frame(s, 0, RenderOptions{2, target})), ref) << target;
+    for (size_t i = 0; i < film.planes[Film::kR].size(); ++i)
+      red[palette] += film.planes[Film::kR][i] > 2 * film.planes[Film::kG][i] &&
+                      film.planes[Film::kR][i] > 2 * film.planes[Film::kB][i];
+  }
+  std::printf("difference's cut face at 120x68: %d period-1 (red) pixels with the palette, %d without\n",
+              red[1], red[0]);
+  EXPECT_GT(red[1], 800);
+  EXPECT_EQ(red[0], 0);
+}
+
 // What has no interior is refused, naming the field.
 TEST(Interior, RefusesWhatHasNoInterior) {
   const std::pair<const char*, const char*> cases[] = {

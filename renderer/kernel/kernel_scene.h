@@ -40,6 +40,9 @@ struct KernelNode {
   double smooth_d = 0;
   float object_f = 0;  // kShape: index of the leaf (material lookup), as the float the kernel carries
   double object_d = 0;
+  // fold kDifference: the running value is a fractal that colours its cut faces (Fractal::colour_cut), so
+  // where this operand cuts it, the face is marked for the tracer (kCutFaceTrap).
+  bool marks_cut = false;
 
   template <class T>
   const Affine<T>& xf() const {

@@ -78,6 +78,7 @@ HWY_INLINE void csg_fold(DeSample<F>& acc, const DeSample<F>& b, const KernelNod
       break;
     case KernelNode::kDifference: {
       const F cut = -b.d;
+      if (node.marks_cut) acc.trap = select(cut > acc.d, F(T(kCutFaceTrap)), acc.trap);
       acc.d = max(acc.d, cut);
       break;
     }

@@ -120,7 +120,7 @@ struct SceneBuilder {
       n.smooth_d = parent_smooth;
       n.smooth_f = static_cast<float>(parent_smooth);
       n.shape = *shape;
-      if (auto* f = std::get_if<Fractal>(&n.shape); f && f->clip && !obj.material.interior_palette.empty()) {
+      if (auto* f = std::get_if<Fractal>(&n.shape); f && !obj.material.interior_palette.empty()) {
         f->colour_cut = true;
         ks.colours_cut_faces = true;
       }
@@ -154,9 +154,15 @@ struct SceneBuilder {
     }
     const double smooth = csg.smoothness * world.s;
     std::vector<BoundSphere> child_bounds;
-    for (size_t i = 0; i < csg.children.size(); ++i)
+    bool first_colours_cuts = false;  // a difference's first operand is a fractal with an interior palette
+    for (size_t i = 0; i < csg.children.size(); ++i) {
       child_bounds.push_back(
           emit(csg.children[i], world, depth + 1, i == 0 ? KernelNode::kFirst : child_fold, smooth));
+      const KernelNode& last = ks.program.back();  // the operand's leaf, or its closing node
+      if (i == 0 && csg.op == CsgOp::kDifference && last.kind == KernelNode::kShape)
+        if (const auto* f = std::get_if<Fractal>(&last.shape)) first_colours_cuts = f->colour_cut;
+      if (i > 0 && first_colours_cuts) ks.program.back().marks_cut = true;
+    }
     KernelNode close;
     close.kind = KernelNode::kClose;
     close.fold = fold;

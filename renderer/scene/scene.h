@@ -128,8 +128,9 @@ struct Material {
   double diffuse = 0.8;          // kd
   double ks = 0.4;               // specular coefficient
   double shininess = 32;
-  // A clipped fractal's cut face (Fractal::clip): the colour of period k is interior_palette[(k - 1) mod
-  // size], darkened toward the component's wall by the attraction rate; empty: the face takes the palette.
+  // A fractal's cut faces (its clip plane, or the operands a difference takes from it when it comes
+  // first): the colour of period k is interior_palette[(k - 1) mod size], darkened toward the component's
+  // wall by the attraction rate; empty: the faces take the palette.
   std::vector<Vec3d> interior_palette;
 };
 

@@ -58,8 +58,9 @@ struct Fractal {
     double offset = 0;
   };
   std::optional<Clip> clip;
-  // Set by build_kernel_scene where the object's material has an interior_palette: the cut face is
-  // coloured by the period and attraction rate of the cycle its points are attracted to.
+  // Set by build_kernel_scene where the object's material has an interior_palette: its cut faces (the
+  // clip's, and those a difference cuts into it) are coloured by the period and attraction rate of the
+  // cycle their points are attracted to.
   bool colour_cut = false;
 
   // Derived by finish():
