@@ -96,9 +96,9 @@ void run_formulas(bool json) {
     return;
   }
   for (const Json& f : catalog) {
-    std::printf("%s: %s (DE %s%s)\n", f["name"].get<std::string>().c_str(),
+    std::printf("%s: %s (DE %s%s%s)\n", f["name"].get<std::string>().c_str(),
                 f["doc"].get<std::string>().c_str(), f["derivative"].get<std::string>().c_str(),
-                f["julia"].get<bool>() ? ", Julia mode" : "");
+                f["julia"].get<bool>() ? ", Julia mode" : "", f["interior"].get<bool>() ? ", interior" : "");
     if (f.contains("mandelbulber2"))
       std::printf("  Mandelbulber2: %s\n", f["mandelbulber2"].get<std::string>().c_str());
     std::printf("  iterations %d, bailout %g by default\n", f["iterations"].get<int>(),
