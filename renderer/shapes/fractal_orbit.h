@@ -171,11 +171,12 @@ HWY_INLINE DeSample<F> single_de(const Fractal& f, const Vec3<F>& p, std::index_
 // The interior estimate: the distance from a point c inside the set to the wall of its hyperbolic
 // component, the region around c whose orbits are attracted to a cycle of the same period.
 //
-// 1. The cycle. The orbit of c runs until it escapes, returns to a reference iterate within kTolerance,
-//    or reaches interior_iterations. The reference is the iterate at 1, 2, 4, 8, ... (Brent's cycle
-//    finding): once the orbit has settled, the first return comes after exactly one period p, and it is
-//    found by at most twice the iterations the orbit took to settle. Every lane runs the same schedule.
-//    A return must also be far nearer than the iterates between (see closest2).
+// 1. The cycle. The orbit of c runs until it escapes, settles on a fixed point (tested on every step),
+//    returns to a reference iterate within kTolerance, or reaches interior_iterations. The reference is
+//    the iterate at 1, 2, 4, 8, ... (Brent's cycle finding): once the orbit has settled, the first return
+//    comes after exactly one period p, and it is found by at most twice the iterations the orbit took to
+//    settle. A return must also be far nearer than the iterates between (see closest2). Every lane runs
+//    the same schedule.
 // 2. Its multiplier. From the return point z_0, p more iterations walk the cycle and carry, in the
 //    conformal approximation the exterior log DE makes (|f'(z)| = n |z|^(n-1), |f''(z)| = n (n-1)
 //    |z|^(n-2) for z -> z^n + c), the magnitudes of the p-fold map w's derivatives at the cycle:
@@ -229,9 +230,10 @@ HWY_INLINE InteriorSample<F> interior_sample(const Fractal& f, const Vec3<F>& p,
     escaped = escaped | (searching & !bounded);
     searching = searching & bounded;
     // Most points of a bulb are attracted to a fixed point: a period of 1 is tested on every step, so
-    // that it is found as soon as the orbit settles, not at the next reference.
-    // It has settled when the fixed point is within the tolerance: |moved| q / (1 - q) with q the
-    // ratio of the last two moves (a rate near 1 settles slowly, and needs a smaller move).
+    // that it is found as soon as the orbit settles, not at the next reference. It has settled when the
+    // fixed point is within the tolerance, |moved| q / (1 - q) < kTolerance with q the ratio of the
+    // last two moves (a rate near 1 settles slowly, and needs a smaller move; q / (1 - q) is taken as
+    // 1 / (1 - q), the safe side).
     const Vec3<F> moved = o.z - last;
     const F moved2 = dot(moved, moved);
     const F q = sqrt(moved2 / max(moved2_before, lane<F>(std::numeric_limits<T>::min())));
