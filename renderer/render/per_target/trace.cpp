@@ -70,7 +70,9 @@ void interior_with(const Fractal& f, const T* x, const T* y, const T* z, size_t 
     LaneTraits<F>::store(s.period, period);
     LaneTraits<F>::store(s.rate, rate);
     LaneTraits<F>::store(s.de.iterations, iterations);
-    for (size_t j = 0; j < kLanes && i + j < n; ++j) out[i + j] = {d[j], period[j], rate[j], iterations[j]};
+    for (size_t j = 0; j < kLanes && i + j < n; ++j)
+      out[i + j] = {static_cast<double>(d[j]), static_cast<double>(period[j]), static_cast<double>(rate[j]),
+                    static_cast<double>(iterations[j])};
   }
   clean_upper_state();
 }
