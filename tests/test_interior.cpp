@@ -318,6 +318,24 @@ TEST(Interior, ADifferencesCutFaceShowsTheCycles) {
   EXPECT_EQ(red[0], 0);
 }
 
+// A palette a CSG node passes down reaches only the fractals with cycles: a clipped Mandelbox below it
+// keeps its own colours, on every path.
+TEST(Interior, AnInheritedPaletteLeavesFormulasWithoutCyclesAlone) {
+  auto scene = [](const char* material) {
+    return small(parse_scene(JsonDoc::parse_text(
+                     std::string(R"({"camera": {"position": [0, -9, 2], "target": [0, 0, 0]},
+      "objects": [{"type": "union", )") +
+                         material + R"("objects": [
+        {"type": "mandelbox", "iterations": 8, "clip": {"normal": [0, -1, 0]}}]}]})",
+                     "inherit.json")),
+                 96, 54);
+  };
+  const std::string plain = film_pixel_hash(render_frame(scene(""), 0, RenderOptions{2}));
+  const Scene inherited = scene(R"("material": {"interior_palette": [[1, 0, 0]]}, )");
+  EXPECT_EQ(film_pixel_hash(render_frame(inherited, 0, RenderOptions{2})), plain);
+  EXPECT_EQ(film_pixel_hash(render_frame(inherited, 0, RenderOptions{2, "scalar"})), plain);
+}
+
 // What has no interior is refused, naming the field.
 TEST(Interior, RefusesWhatHasNoInterior) {
   const std::pair<const char*, const char*> cases[] = {

@@ -120,7 +120,9 @@ struct SceneBuilder {
       n.smooth_d = parent_smooth;
       n.smooth_f = static_cast<float>(parent_smooth);
       n.shape = *shape;
-      if (auto* f = std::get_if<Fractal>(&n.shape); f && !obj.material.interior_palette.empty()) {
+      // (A palette inherited from a CSG node reaches every leaf; only formulas with cycles use it.)
+      if (auto* f = std::get_if<Fractal>(&n.shape);
+          f && f->interior_power > 0 && !obj.material.interior_palette.empty()) {
         f->colour_cut = true;
         ks.colours_cut_faces = true;
       }

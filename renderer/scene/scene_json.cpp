@@ -195,8 +195,9 @@ Object parse_node(const JsonDoc& doc, const std::string& pointer, const Material
     throw r.error("type", "unknown object type '" + object.type + "'",
                   suggestion_hint(object.type, types, "the object types are"));
   }
-  // An interior palette colours a clipped fractal's cut face by its cycles: it needs a formula that
-  // has them (one named on this object; one inherited from a CSG node is for the fractals below it).
+  // An interior palette colours a fractal's cut faces (its clip's, a difference's) by its cycles: it
+  // needs a formula that has them (one named on this object; one inherited from a CSG node is for the
+  // fractals below it that have cycles).
   if (auto material = r.is_object("material") ? r.object("material") : std::nullopt;
       material && material->has("interior_palette")) {
     const auto* f = std::get_if<Fractal>(&shape);
