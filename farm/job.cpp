@@ -128,10 +128,28 @@ int Job::next_attempt(int frame) const {
 }
 
 uint64_t Job::frame_bytes_estimate() const {
-  // EXR: 4 half + 6 float channels uncompressed; PNG: 4 bytes per pixel; plus headers and the record.
+  // EXR: R, G, B, A half and the passes' channels float, uncompressed; PNG: 4 bytes per pixel; plus headers
+  // and the record.
+  static constexpr uint64_t kPassChannels[kPassCount] = {1, 3, 1, 1, 2};
+  uint64_t bytes_per_pixel = 4 * 2 + (output_.png ? 4 : 0);
+  for (int p = 0; p < kPassCount; ++p)
+    if (output_.exr.passes[p] != PassStorage::kOff) bytes_per_pixel += 4 * kPassChannels[p];
   const uint64_t pixels = static_cast<uint64_t>(width_) * static_cast<uint64_t>(height_);
-  return pixels * (4 * 2 + 6 * 4 + 4) + 64 * 1024;
+  return pixels * bytes_per_pixel + 64 * 1024;
 }
+
+namespace {
+
+// The passes a job writes where its timeline names none: today's defaults for a new job; bulbfarm 0.3's
+// (every pass) for a job it made, whose job.json has no "default_passes", so that its frames stay alike.
+std::vector<std::string> pass_names(const PassStorage (&passes)[kPassCount]) {
+  std::vector<std::string> names;
+  for (int p = 0; p < kPassCount; ++p)
+    if (passes[p] != PassStorage::kOff) names.push_back(kPassNames[p]);
+  return names;
+}
+
+}  // namespace
 
 Json Job::to_json() const {
   Json j;
@@ -149,6 +167,7 @@ Json Job::to_json() const {
   j["width"] = width_;
   j["height"] = height_;
   j["fps"] = timeline_->fps();
+  j["default_passes"] = pass_names(default_passes_);
   j["timeline"] = frozen_timeline_;
   return j;
 }
@@ -216,6 +235,23 @@ Job Job::from_json(const std::string& dir, const Json& j) {
       job.deliverables_.*member = d.at(key).get<bool>();
     }
   }
+  // A job made before "default_passes" was recorded wrote every pass but interior where its timeline named
+  // none.
+  for (int p = 0; p < kPassCount; ++p)
+    job.default_passes_[p] = p == static_cast<int>(Pass::kInterior) ? PassStorage::kOff : kAllPasses[p];
+  if (j.contains("default_passes")) {
+    const Json& d = j.at("default_passes");
+    if (!d.is_array()) throw broken("\"default_passes\" must be an array of pass names");
+    for (PassStorage& storage : job.default_passes_) storage = PassStorage::kOff;
+    for (const Json& name : d) {
+      const auto* known =
+          name.is_string() ? std::find(std::begin(kPassNames), std::end(kPassNames), name.get<std::string>())
+                           : std::end(kPassNames);
+      if (known == std::end(kPassNames))
+        throw broken("\"default_passes\" holds " + name.dump() + ", not a pass");
+      job.default_passes_[known - std::begin(kPassNames)] = PassStorage::kAuto;
+    }
+  }
   auto timeline = std::make_shared<Timeline>(
       Timeline::from_text(job.frozen_timeline_.dump(2), where + " (the job's frozen timeline)"));
   if (timeline->content_hash() != job.timeline_hash_)
@@ -233,6 +269,8 @@ Job Job::from_json(const std::string& dir, const Json& j) {
   job.width_ = first.output.width;
   job.height_ = first.output.height;
   job.output_ = first.output;
+  if (!job.output_.exr.passes_given)
+    std::copy(std::begin(job.default_passes_), std::end(job.default_passes_), job.output_.exr.passes);
   job.timeline_ = std::move(timeline);
   return job;
 }
@@ -308,6 +346,7 @@ Job Job::create_or_open(const std::string& dir, const Timeline& timeline, const 
   job.created_ = utc_timestamp();
   job.created_by_version_ = version();
   job.settings_ = settings;
+  std::copy(std::begin(kDefaultPasses), std::end(kDefaultPasses), job.default_passes_);
   const Scene first = timeline.evaluate(timeline.first_frame());
   job.name_ = first.output.name;
   job.width_ = first.output.width;

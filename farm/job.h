@@ -1,7 +1,8 @@
 // A job directory: the truth about one render of one timeline.
 //
 //   DIR/job.json                 frozen timeline JSON + its content hash + bulbfarm version + settings
-//                                + deliverables (what a run makes besides the frames)
+//                                + deliverables (what a run makes besides the frames) + the passes
+//                                written where the timeline names none (default_passes)
 //   DIR/frames/NAME.####.exr     scene-linear EXR with passes;  NAME.####.png  display-referred (OCIO)
 //   DIR/records/NAME.####.json   the frame record (record.h); a frame is done iff it matches the files
 //   DIR/logs/NAME.####.attempt-K.log   one log per frame attempt
@@ -106,7 +107,8 @@ class Job {
   JobDeliverables deliverables_;
   std::string name_;
   int width_ = 0, height_ = 0;
-  OutputSettings output_;
+  OutputSettings output_;  // the frozen timeline's, with default_passes_ where it names no passes
+  PassStorage default_passes_[kPassCount] = {};
 };
 
 // What differs between two timeline documents, one line per change ("/output/width: 48 -> 64",

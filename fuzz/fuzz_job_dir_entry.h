@@ -52,7 +52,8 @@ inline JobFileKind job_file_kind(uint8_t first) {
   return static_cast<JobFileKind>(first % 6);
 }
 
-// A real job rendered once per process by the bulbfarm binary (frames 0-1 of tests/data/farm/small.json),
+// A real job rendered once per process by the bulbfarm binary (frames 0-1 of tests/data/farm/small.json
+// with every pass),
 // its files kept in memory, and a scratch copy that every input starts from.
 class JobDirTemplate {
  public:
@@ -129,9 +130,14 @@ class JobDirTemplate {
     if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
     root_ = tmpl;
     const std::string job = root_ + "/job";
-    const std::string command =
-        std::string("'") + BULBFARM_EXE + "' run '" + BULBFARM_TEST_DATA + "/farm/small.json' --job '" + job +
-        "' --frames 0-1 --workers 1 --no-video >'" + root_ + "/run.log' 2>&1 </dev/null";
+    // Every pass, so that the seeds' records without a pixel_hash_version (version 1, defined over all ten
+    // channels) can describe these files.
+    Json timeline = Json::parse(farm::read_file(std::string(BULBFARM_TEST_DATA) + "/farm/small.json"));
+    timeline["output"]["passes"] = "all";
+    farm::publish_file(root_ + "/small.json", timeline.dump(2));
+    const std::string command = std::string("'") + BULBFARM_EXE + "' run '" + root_ + "/small.json' --job '" +
+                                job + "' --frames 0-1 --workers 1 --no-video >'" + root_ +
+                                "/run.log' 2>&1 </dev/null";
     if (std::system(command.c_str()) != 0)
       throw std::runtime_error("could not render the template job: " + farm::read_file(root_ + "/run.log"));
     scratch_ = root_ + "/scratch";

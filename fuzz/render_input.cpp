@@ -15,14 +15,14 @@ namespace {
 // The first pixel that is not a picture, or "".
 std::string film_defect(const Film& film) {
   for (int c = 0; c < Film::kChannelCount; ++c)
-    for (int y = 0; y < film.height; ++y)
+    for (int y = 0; y < film.height && film.has(static_cast<Film::Channel>(c)); ++y)
       for (int x = 0; x < film.width; ++x) {
         const float v = film.at(static_cast<Film::Channel>(c), x, y);
         const bool ok = c == Film::kZ   ? (v >= 0)  // +inf is a miss; NaN fails >= 0
                         : c <= Film::kB ? (std::isfinite(v) && v >= 0)
-                        : c == Film::kA ? (v >= 0 && v <= 1)
-                        : c == Film::kSteps || c == Film::kIterations ? (std::isfinite(v) && v >= 0)
-                                                                      : std::isfinite(v);
+                        : c == Film::kA || c == Film::kInteriorAttraction ? (v >= 0 && v <= 1)
+                        : c >= Film::kSteps ? (std::isfinite(v) && v >= 0)  // counts, period
+                                            : std::isfinite(v);
         if (!ok)
           return std::string(Film::kChannels[c]) + " is " + std::to_string(v) + " at pixel (" +
                  std::to_string(x) + ", " + std::to_string(y) + ")";

@@ -258,7 +258,9 @@ def range_text(schema, sub):
     arrays = [b for b in n.get("oneOf", []) if b.get("type") == "array" and "enum" in b.get("items", {})]
     if arrays:  # output.passes: names, or name -> storage
         storages = [b["additionalProperties"]["enum"] for b in n["oneOf"] if "additionalProperties" in b]
-        return ("names " + ", ".join(f"`{v}`" for v in arrays[0]["items"]["enum"]) + "; storage " +
+        presets = [v for b in n["oneOf"] if b.get("type") == "string" for v in b.get("enum", [])]
+        return (("presets " + ", ".join(f"`{v}`" for v in presets) + "; " if presets else "") +
+                "names " + ", ".join(f"`{v}`" for v in arrays[0]["items"]["enum"]) + "; storage " +
                 ", ".join(f"`{v}`" for v in (storages[0] if storages else [])))
     parts = []
     if n.get("type") in ("number", "integer"):

@@ -191,10 +191,13 @@ TEST(Cli, RenderWritesPngAndExrWithPasses) {
   ASSERT_EQ(exr.exit_code, 0) << exr.err;
   const CommandResult header = run("exrheader " + quote(dir.file("b.exr")));
   ASSERT_EQ(header.exit_code, 0) << header.err;
-  for (const char* needle : {"R, 16-bit floating-point", "G, 16-bit", "B, 16-bit", "A, 16-bit",
-                             "Z, 32-bit floating-point", "N.X, 32-bit", "N.Y, 32-bit", "N.Z, 32-bit",
-                             "chromaticities", "framesPerSecond", "bulbfarm:build", "simd="})
+  // The default passes: R, G, B, A and Z (N, steps and iterations on request).
+  for (const char* needle :
+       {"R, 16-bit floating-point", "G, 16-bit", "B, 16-bit", "A, 16-bit", "Z, 32-bit floating-point",
+        "chromaticities", "framesPerSecond", "bulbfarm:build", "simd="})
     EXPECT_NE(header.out.find(needle), std::string::npos) << needle << "\n" << header.out;
+  for (const char* absent : {"N.X", "steps", "iterations", "interior"})
+    EXPECT_EQ(header.out.find(absent), std::string::npos) << absent << "\n" << header.out;
 }
 
 std::string exr_scene_hash(const std::string& exr) {
@@ -240,7 +243,12 @@ TEST(Cli, SceneHashDescribesTheOverriddenScene) {
   const std::string hash_a = exr_scene_hash(dir.file("a.exr")), hash_b = exr_scene_hash(dir.file("b.exr"));
   EXPECT_EQ(hash_b, hash_a);
   EXPECT_NE(hash_b, original_hash);
-  EXPECT_EQ(b.out.substr(b.out.find("pixel sha1")), a.out.substr(a.out.find("pixel sha1")));
+  // The same pixels, in the render and in the file (whose name the line gives).
+  const auto hashes = [](std::string out) {
+    out = out.substr(out.find("pixel sha1"));
+    return out.substr(0, out.find(" ("));
+  };
+  EXPECT_EQ(hashes(b.out), hashes(a.out));
 }
 
 TEST(Cli, OutputExtensionMustBeKnownAndExistingFilesSurviveBadInput) {

@@ -105,17 +105,17 @@ Film tall_film() {
 // The canonical interleaved buffer of the hash definition in image_io.h, built independently.
 std::vector<float> canonical_pixels(const Film& film) {
   const size_t n = static_cast<size_t>(film.width) * film.height;
-  std::vector<float> pixels(n * Film::kChannelCount);
+  std::vector<float> pixels(n * Film::kBaseChannelCount);
   for (size_t i = 0; i < n; ++i)
-    for (int c = 0; c < Film::kChannelCount; ++c) {
+    for (int c = 0; c < Film::kBaseChannelCount; ++c) {
       const float v = film.planes[c][i];
-      pixels[i * Film::kChannelCount + c] = c <= Film::kA ? static_cast<float>(Imath::half(v)) : v;
+      pixels[i * Film::kBaseChannelCount + c] = c <= Film::kA ? static_cast<float>(Imath::half(v)) : v;
     }
   return pixels;
 }
 
 std::string oiio_whole_image_sha1(int width, int height, std::vector<float>& pixels) {
-  OIIO::ImageBuf buf(OIIO::ImageSpec(width, height, Film::kChannelCount, OIIO::TypeDesc::FLOAT),
+  OIIO::ImageBuf buf(OIIO::ImageSpec(width, height, Film::kBaseChannelCount, OIIO::TypeDesc::FLOAT),
                      pixels.data());
   return OIIO::ImageBufAlgo::computePixelHashSHA1(buf, "", OIIO::ROI::All(), /*blocksize=*/0);
 }
@@ -289,11 +289,11 @@ void expect_exr_round_trip(const Film& film) {
   const OIIO::ImageSpec spec = in->spec();
   ASSERT_EQ(spec.width, film.width);
   ASSERT_EQ(spec.height, film.height);
-  ASSERT_EQ(spec.nchannels, Film::kChannelCount);
+  ASSERT_EQ(spec.nchannels, Film::kBaseChannelCount);
   std::vector<float> pixels(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
   ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()));
 
-  for (int c = 0; c < Film::kChannelCount; ++c) {
+  for (int c = 0; c < Film::kBaseChannelCount; ++c) {
     const int index = spec.channelindex(Film::kChannels[c]);
     ASSERT_GE(index, 0) << Film::kChannels[c];
     const bool half = c <= Film::kA;
@@ -449,10 +449,10 @@ TEST(PixelHash, ExrHashEqualsOiiosHashOfTheFileReadByName) {
     const OIIO::ImageSpec spec = in->spec();
     std::vector<float> stored(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
     ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, stored.data()));
-    std::vector<float> ordered(static_cast<size_t>(spec.width) * spec.height * Film::kChannelCount);
+    std::vector<float> ordered(static_cast<size_t>(spec.width) * spec.height * Film::kBaseChannelCount);
     for (size_t i = 0; i < static_cast<size_t>(spec.width) * spec.height; ++i)
-      for (int c = 0; c < Film::kChannelCount; ++c)
-        ordered[i * Film::kChannelCount + c] =
+      for (int c = 0; c < Film::kBaseChannelCount; ++c)
+        ordered[i * Film::kBaseChannelCount + c] =
             stored[i * spec.nchannels + spec.channelindex(Film::kChannels[c])];
     EXPECT_EQ(exr_pixel_hash(dir.file("frame.exr")), oiio_whole_image_sha1(spec.width, spec.height, ordered));
   }
@@ -472,7 +472,7 @@ TEST(PixelHash, ChangesWhenOnePixelOfAnyChannelChanges) {
   const Film base = patterned_film();
   const std::string hash = film_pixel_hash(base);
   EXPECT_EQ(film_pixel_hash(base), hash);  // deterministic
-  for (int c = 0; c < Film::kChannelCount; ++c) {
+  for (int c = 0; c < Film::kBaseChannelCount; ++c) {
     Film changed = base;
     changed.at(Film::Channel(c), 63, 35) += 0.5f;  // the last pixel: the last hash block
     EXPECT_NE(film_pixel_hash(changed), hash) << Film::kChannels[c];

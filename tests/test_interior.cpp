@@ -286,6 +286,61 @@ TEST(Interior, ExamplesRenderTheSameOnEveryPathAndShowTheirStructure) {
   EXPECT_GT(by_period[2], 10);
 }
 
+// The interior pass: where cut faces are coloured by period, the film carries each pixel's period and
+// attraction rate, the same on every path, and the default EXR stores them; the hue a pixel is shaded with
+// is its period's. A frame that colours no cut face has no such planes, and its EXR no such channels.
+TEST(Interior, TheInteriorPassHoldsEachPixelsPeriodAndAttraction) {
+  Timeline cut = Timeline::load(std::string(BULBFARM_SOURCE_DIR) + "/timelines/cutaway.json");
+  Scene cutaway = small(cut.evaluate(0), 160, 90);
+  cutaway.objects[0].material.interior_palette = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const Film film = render_frame(cutaway, 0, RenderOptions{2, "scalar"});
+  ASSERT_TRUE(film.has(Film::kInteriorPeriod));
+  ExrSettings every_pass;
+  std::copy(std::begin(kAllPasses), std::end(kAllPasses), every_pass.passes);
+  const ExrLayout layout = exr_layout(film, every_pass);
+  const std::string ref = film_pixel_hash(film, layout);
+  for (const std::string& target : available_simd_targets())
+    EXPECT_EQ(film_pixel_hash(render_frame(cutaway, 0, RenderOptions{2, target}), layout), ref) << target;
+
+  int by_period[4] = {0, 0, 0, 0}, hue_agrees = 0, hue_judged = 0, outside_face = 0;
+  for (size_t i = 0; i < film.planes[Film::kR].size(); ++i) {
+    const float period = film.planes[Film::kInteriorPeriod][i];
+    const float attraction = film.planes[Film::kInteriorAttraction][i];
+    ASSERT_EQ(period, std::floor(period));
+    ASSERT_GE(attraction, 0.0f);
+    ASSERT_LE(attraction, 1.0f);
+    if (period == 0) {
+      outside_face += attraction == 0;
+      continue;
+    }
+    ++by_period[std::min(3, static_cast<int>(period))];
+    if (period > 3 || film.planes[Film::kA][i] < 1) continue;
+    const float rgb[3] = {film.planes[Film::kR][i], film.planes[Film::kG][i], film.planes[Film::kB][i]};
+    const int k = static_cast<int>(period) - 1;
+    const int strongest = static_cast<int>(std::max_element(rgb, rgb + 3) - rgb);
+    ++hue_judged;
+    hue_agrees += strongest == k;
+  }
+  std::printf(
+      "interior pass at 160x90: %d pixels of period 1, %d of 2, %d of 3 or more, %d off the face; "
+      "hue agrees with the period on %d of %d\n",
+      by_period[1], by_period[2], by_period[3], outside_face, hue_agrees, hue_judged);
+  EXPECT_GT(by_period[1], 1000);
+  EXPECT_GT(by_period[2], 100);
+  EXPECT_GT(outside_face, 1000) << "sky and the bulb's outside are 0, 0";
+  EXPECT_GE(hue_agrees, 0.98 * hue_judged);
+
+  // The default EXR (R, G, B, A, Z and the interior pass where there is one).
+  const ExrLayout defaults = exr_layout(film, ExrSettings{});
+  EXPECT_EQ(defaults[Film::kNX], ChannelType::kOmitted);
+  EXPECT_EQ(defaults[Film::kInteriorPeriod], ChannelType::kFloat);  // the attraction is not exact in half
+  EXPECT_EQ(defaults[Film::kInteriorAttraction], ChannelType::kFloat);
+  cutaway.objects[0].material.interior_palette.clear();
+  const Film plain = render_frame(cutaway, 0, RenderOptions{2});
+  EXPECT_FALSE(plain.has(Film::kInteriorPeriod));
+  EXPECT_EQ(exr_layout(plain, every_pass)[Film::kInteriorPeriod], ChannelType::kOmitted);
+}
+
 // The face a difference cuts into a bulb that has an interior palette shows its cycles as a clip's does,
 // on every path; with a palette only on the cutter, the face takes the bulb's palette.
 TEST(Interior, ADifferencesCutFaceShowsTheCycles) {

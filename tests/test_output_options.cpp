@@ -10,6 +10,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <Imath/half.h>
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -60,9 +61,10 @@ const char* exrheader_name(ExrCompression c) {
   return "?";
 }
 
-// Smooth colour (so the lossy methods have something they can keep), steps exact in half, iterations not.
-Film test_film(int w = 48, int h = 40) {
-  Film film(w, h);
+// Smooth colour (so the lossy methods have something they can keep), steps exact in half, iterations not;
+// the interior pass's period exact in half, its attraction not.
+Film test_film(int w = 48, int h = 40, bool interior = true) {
+  Film film(w, h, interior);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const bool hit = (x - 24) * (x - 24) + (y - 20) * (y - 20) < 300;
@@ -76,6 +78,9 @@ Film test_film(int w = 48, int h = 40) {
       film.at(Film::kNZ, x, y) = hit ? -0.9f : 0.0f;
       film.at(Film::kSteps, x, y) = static_cast<float>(3 + x % 17 + y % 5);
       film.at(Film::kIterations, x, y) = static_cast<float>(40000 + 13 * x * y);  // not exact in half
+      if (!interior) continue;
+      film.at(Film::kInteriorPeriod, x, y) = hit ? static_cast<float>(1 + (x / 8) % 5) : 0.0f;
+      film.at(Film::kInteriorAttraction, x, y) = hit ? 0.001f * (x * y % 997) : 0.0f;
     }
   return film;
 }
@@ -90,15 +95,18 @@ FrameMetadata metadata() {
 
 struct PassSelection {
   const char* label;
-  PassStorage z, n, steps, iterations;
+  PassStorage z, n, steps, iterations, interior;
 };
+constexpr PassStorage kOff = PassStorage::kOff, kAuto = PassStorage::kAuto, kHalf = PassStorage::kHalf,
+                      kFloat = PassStorage::kFloat;
 const PassSelection kSelections[] = {
-    {"RGBA only", PassStorage::kOff, PassStorage::kOff, PassStorage::kOff, PassStorage::kOff},
-    {"Z float", PassStorage::kFloat, PassStorage::kOff, PassStorage::kOff, PassStorage::kOff},
-    {"Z and N half", PassStorage::kHalf, PassStorage::kHalf, PassStorage::kOff, PassStorage::kOff},
-    {"all auto", PassStorage::kAuto, PassStorage::kAuto, PassStorage::kAuto, PassStorage::kAuto},
-    {"all float", PassStorage::kFloat, PassStorage::kFloat, PassStorage::kFloat, PassStorage::kFloat},
-    {"counts half", PassStorage::kOff, PassStorage::kOff, PassStorage::kHalf, PassStorage::kHalf},
+    {"RGBA only", kOff, kOff, kOff, kOff, kOff},
+    {"Z float", kFloat, kOff, kOff, kOff, kOff},
+    {"Z and N half", kHalf, kHalf, kOff, kOff, kOff},
+    {"the default: Z and interior auto", kAuto, kOff, kOff, kOff, kAuto},
+    {"all auto", kAuto, kAuto, kAuto, kAuto, kAuto},
+    {"all float", kFloat, kFloat, kFloat, kFloat, kFloat},
+    {"counts and interior half", kOff, kOff, kHalf, kHalf, kHalf},
 };
 
 ExrSettings settings_for(ExrCompression compression, const PassSelection& passes) {
@@ -108,16 +116,18 @@ ExrSettings settings_for(ExrCompression compression, const PassSelection& passes
   s.passes[static_cast<int>(Pass::kN)] = passes.n;
   s.passes[static_cast<int>(Pass::kSteps)] = passes.steps;
   s.passes[static_cast<int>(Pass::kIterations)] = passes.iterations;
+  s.passes[static_cast<int>(Pass::kInterior)] = passes.interior;
   return s;
 }
 
 // What the file must store of channel c: written by kAuto as half only where every value is exact.
 ChannelType expected_type(const PassSelection& passes, int c) {
   if (c <= Film::kA) return ChannelType::kHalf;
-  const PassStorage storage = c == Film::kZ       ? passes.z
-                              : c <= Film::kNZ    ? passes.n
-                              : c == Film::kSteps ? passes.steps
-                                                  : passes.iterations;
+  const PassStorage storage = c == Film::kZ            ? passes.z
+                              : c <= Film::kNZ         ? passes.n
+                              : c == Film::kSteps      ? passes.steps
+                              : c == Film::kIterations ? passes.iterations
+                                                       : passes.interior;
   switch (storage) {
     case PassStorage::kOff:
       return ChannelType::kOmitted;
@@ -125,7 +135,7 @@ ChannelType expected_type(const PassSelection& passes, int c) {
       return ChannelType::kHalf;
     case PassStorage::kFloat:
       return ChannelType::kFloat;
-    case PassStorage::kAuto:
+    case PassStorage::kAuto:  // the interior pass's two channels share one type, as N's three do
       return c == Film::kSteps ? ChannelType::kHalf : ChannelType::kFloat;
   }
   return ChannelType::kOmitted;
@@ -214,19 +224,24 @@ TEST(OutputOptions, LevelsAreAppliedWhereOpenExrHasThem) {
   EXPECT_LT(size_with(ExrCompression::kDwaa, 2000), size_with(ExrCompression::kDwaa, 5));
   // zlib's level changes the bytes, never the pixels (checked inside), and 9 is no larger than 1.
   EXPECT_LE(size_with(ExrCompression::kZip, 9), size_with(ExrCompression::kZip, 1));
+  // No level is bulbfarm's zlib level 1 (the measured default), not OpenEXR's 4.
+  EXPECT_EQ(size_with(ExrCompression::kZip, 0), size_with(ExrCompression::kZip, 1));
+  EXPECT_NE(size_with(ExrCompression::kZip, 0), size_with(ExrCompression::kZip, 4));
 }
 
 TEST(OutputOptions, PixelHashVersionsAgreeOnFilesWithAllTenChannels) {
   TempDir dir;
-  const Film film = test_film();
-  // The full layout of bulbfarm 0.2 (every pass float) and the default (every pass auto, lossless): both
-  // hash, under either version, to film_pixel_hash(film), the hash golden files and records have always
-  // held: auto only picks half where half is exact, and the hash is over decoded values.
-  for (const ExrSettings& s : {legacy_exr_settings(), ExrSettings{}}) {
+  const Film film = test_film(48, 40, /*interior=*/false);
+  // The full layout of bulbfarm 0.2 (every pass float) and every pass auto (bulbfarm 0.3's default,
+  // lossless): both hash, under every version, to film_pixel_hash(film), the hash golden files and records
+  // have always held: auto only picks half where half is exact, and the hash is over decoded values.
+  ExrSettings all_auto;
+  std::copy(std::begin(kAllPasses), std::end(kAllPasses), all_auto.passes);
+  for (const ExrSettings& s : {legacy_exr_settings(), all_auto}) {
     const WrittenExr w = write_exr(film, metadata(), dir.file("full.exr"), s);
     EXPECT_EQ(w.pixel_sha1, film_pixel_hash(film));
-    EXPECT_EQ(exr_pixel_hash(dir.file("full.exr"), 1), film_pixel_hash(film));
-    EXPECT_EQ(exr_pixel_hash(dir.file("full.exr"), 2), film_pixel_hash(film));
+    for (const int version : {1, 2, 3})
+      EXPECT_EQ(exr_pixel_hash(dir.file("full.exr"), version), film_pixel_hash(film)) << version;
   }
   // Version 1 is defined over all ten channels: a file without a pass cannot have a version-1 hash.
   write_exr(film, metadata(), dir.file("rgba.exr"), settings_for(ExrCompression::kRle, kSelections[0]));
@@ -238,6 +253,16 @@ TEST(OutputOptions, PixelHashVersionsAgreeOnFilesWithAllTenChannels) {
     EXPECT_NE(std::string(e.what()).find("'Z'"), std::string::npos) << e.what();
   }
   EXPECT_NE(exr_pixel_hash(dir.file("rgba.exr"), 2), film_pixel_hash(film));
+  EXPECT_EQ(exr_pixel_hash(dir.file("rgba.exr"), 3), exr_pixel_hash(dir.file("rgba.exr"), 2));
+
+  // Version 3 hashes the interior pass too; version 2 never knew it, and reads such a file as its ten.
+  const Film with_interior = test_film();
+  const WrittenExr w = write_exr(with_interior, metadata(), dir.file("interior.exr"), all_auto);
+  EXPECT_NE(w.layout[Film::kInteriorPeriod], ChannelType::kOmitted);
+  EXPECT_EQ(exr_pixel_hash(dir.file("interior.exr"), 3), w.pixel_sha1);
+  EXPECT_EQ(w.pixel_sha1, film_pixel_hash(with_interior, w.layout));
+  EXPECT_EQ(exr_pixel_hash(dir.file("interior.exr"), 2), film_pixel_hash(with_interior));
+  EXPECT_NE(exr_pixel_hash(dir.file("interior.exr"), 2), w.pixel_sha1);
 }
 
 // ------------------------------------------------------------------------------------------ farm, via CLI
@@ -342,6 +367,46 @@ TEST(OutputOptions, AJobWrittenByBulbfarm02StillVerifies) {
   EXPECT_NE(r.out.find("v1.0001.exr: EXR"), std::string::npos) << r.out;
 }
 
+// The channels of an EXR, in the file's (alphabetical) order, as exrheader lists them.
+std::vector<std::string> exr_channels(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  EXPECT_TRUE(in) << path;
+  if (!in) return {};
+  std::vector<std::string> names = in->spec().channelnames;
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// A new job writes R, G, B, A and Z where its timeline names no passes, records pixel hash version 3, and
+// says so in job.json. A job made before (job.json without default_passes) keeps writing every pass, so
+// that the frames it renders on resume are like the ones it already has, and they verify.
+TEST(OutputOptions, NewJobsWriteRgbaAndZAndOldJobsKeepTheirPasses) {
+  TempDir dir;
+  const std::string job = dir.file("job");
+  auto r = test::bulbfarm("run " + quote(kSmall) + " --job " + quote(job) +
+                          " --frames 0-1 --workers 1 --no-video");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const std::vector<std::string> rgbaz = {"A", "B", "G", "R", "Z"};
+  EXPECT_EQ(exr_channels(job + "/frames/small.0000.exr"), rgbaz);
+  EXPECT_EQ(Json::parse(test::read_file(job + "/records/small.0000.json"))["pixel_hash_version"], 3);
+  Json job_json = Json::parse(test::read_file(job + "/job.json"));
+  EXPECT_EQ(job_json["default_passes"], Json({"Z", "interior"}));
+
+  // As bulbfarm 0.3 left it: no default_passes. Frame 1 is rendered again, with every pass.
+  job_json.erase("default_passes");
+  test::write_file(job + "/job.json", job_json.dump(2));
+  fs::remove(job + "/records/small.0001.json");
+  r = test::bulbfarm("resume " + quote(job) + " --workers 1 --no-video");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const std::vector<std::string> ten = {"A", "B", "G", "N.X", "N.Y", "N.Z", "R", "Z", "iterations", "steps"};
+  EXPECT_EQ(exr_channels(job + "/frames/small.0001.exr"), ten);
+  EXPECT_EQ(exr_channels(job + "/frames/small.0000.exr"), rgbaz) << "a done frame is left alone";
+  r = test::bulbfarm("verify " + quote(job) + " --deep");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  r = test::bulbfarm("status " + quote(job));
+  EXPECT_NE(r.out.find("Z auto, N auto, steps auto, iterations auto; PNG"), std::string::npos) << r.out;
+}
+
 TEST(OutputOptions, WithoutPngsTheVideoIsMadeFromTheExrs) {
   TempDir dir;
   const std::string timeline = timeline_with_output(dir, Json{{"png", false}});
@@ -377,8 +442,8 @@ TEST(OutputOptions, CheckShowsTheOutputOptions) {
   const auto defaults = test::bulbfarm("check " + quote(kSmall));
   EXPECT_NE(
       defaults.out.find(
-          "files: EXR rle, RGBA half, Z auto, N auto, steps auto, iterations auto; PNG on (exact display "
-          "transform: too few pixels to pay for the tables)"),
+          "files: EXR zip, RGBA half, Z auto, interior auto (where cut faces are coloured); PNG on (exact "
+          "display transform: too few pixels to pay for the tables)"),
       std::string::npos)
       << defaults.out;
   // The default's choice goes by the whole job's pixels: 8 frames of 1280x720 are enough, 7 are not.
@@ -388,6 +453,17 @@ TEST(OutputOptions, CheckShowsTheOutputOptions) {
         "check " + quote(timeline_with_output(
                        dir, Json{{"width", 1280}, {"height", 720}, {"frames", {0, last}}}, "sized.json")));
     EXPECT_NE(sized.out.find(expected), std::string::npos) << last << "\n" << sized.out;
+  }
+  // The presets.
+  for (const auto& [preset, passes] :
+       {std::pair{"beauty", "RGBA half; PNG"},
+        std::pair{"compositing", "RGBA half, Z auto, N auto, interior auto"},
+        std::pair{"all", "RGBA half, Z auto, N auto, steps auto, iterations auto, interior auto"}}) {
+    const auto r = test::bulbfarm(
+        "check " + quote(timeline_with_output(dir, Json{{"passes", preset}}, std::string(preset) + ".json")));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find(std::string("files: EXR zip, ") + passes), std::string::npos) << preset << "\n"
+                                                                                       << r.out;
   }
   const auto tables = test::bulbfarm(
       "check " + quote(timeline_with_output(dir, Json{{"display_transform", "lut"}}, "lut.json")));
@@ -446,6 +522,10 @@ TEST(OutputOptions, BadValuesExitTwoNamingTheFieldWithDidYouMean) {
        "unknown pass 'iteratons'", "did you mean 'iterations'?"},
       {"unknown storage", Json{{"passes", {{"Z", "halve"}}}}, "/output/passes/Z", "'halve' is not one of",
        "did you mean 'half'?"},
+      {"unknown preset", Json{{"passes", "compositng"}}, "/output/passes", "'compositng' is not one of",
+       "did you mean 'compositing'?"},
+      {"passes of the wrong type", Json{{"passes", 3}}, "/output/passes",
+       "expected a preset name, an array of pass names or an object", "compositing"},
       {"zlib level out of range", Json{{"exr", {{"compression", "zip"}, {"level", 12}}}}, "/output/exr/level",
        "12", "level"},
       {"DWA level out of range", Json{{"exr", {{"compression", "dwab"}, {"level", 50000}}}},

@@ -250,7 +250,7 @@ void expect_a_picture(const Scene& s) {
   for (const std::string& target : available_simd_targets()) {
     const Film film = render_frame(s, 0, RenderOptions{1, target});
     for (int c = 0; c < Film::kChannelCount; ++c)
-      for (int y = 0; y < film.height; ++y)
+      for (int y = 0; y < film.height && film.has(static_cast<Film::Channel>(c)); ++y)
         for (int x = 0; x < film.width; ++x) {
           const float v = film.at(static_cast<Film::Channel>(c), x, y);
           ASSERT_TRUE(c == Film::kZ ? v >= 0 : std::isfinite(v) && (c > Film::kB || v >= 0))
@@ -291,6 +291,10 @@ TEST(Render, GoldenFrameHashIsPinned) {
   s.output.samples = 2;
   const Film film = render_frame(s, 0, RenderOptions{2, "scalar"});
   EXPECT_EQ(film_pixel_hash(film), "91E51616960A829A442521391E8197ACA240CBDB");
+  // What the default EXR stores of it (R, G, B, A and Z since pixel hash version 3): the hash a job's
+  // record holds.
+  EXPECT_EQ(film_pixel_hash(film, exr_layout(film, ExrSettings{})),
+            "F8E990C65EEF9C27857EBF66D5AED4D2909DA92C");
 }
 
 }  // namespace

@@ -67,9 +67,9 @@ int main(int argc, char** argv) {
         png_seconds / render);
 
     constexpr PassStorage kOff = PassStorage::kOff, kAuto = PassStorage::kAuto, kFloat = PassStorage::kFloat;
-    const Selection selections[] = {{"every pass float", {kFloat, kFloat, kFloat, kFloat}},
-                                    {"every pass auto", {kAuto, kAuto, kAuto, kAuto}},
-                                    {"Z only", {kFloat, kOff, kOff, kOff}}};
+    const Selection selections[] = {{"every pass float", {kFloat, kFloat, kFloat, kFloat, kFloat}},
+                                    {"every pass auto", {kAuto, kAuto, kAuto, kAuto, kAuto}},
+                                    {"Z only (the default)", {kFloat, kOff, kOff, kOff, kOff}}};
     const ExrCompression methods[] = {ExrCompression::kNone, ExrCompression::kRle, ExrCompression::kZips,
                                       ExrCompression::kZip,  ExrCompression::kPiz, ExrCompression::kB44a,
                                       ExrCompression::kDwaa, ExrCompression::kDwab};
@@ -98,10 +98,25 @@ int main(int argc, char** argv) {
     // The default output per frame (write_exr with the defaults, then write_png: what a default attempt
     // publishes) against the render and against the floor's parts.
     std::printf(
-        "default output (RLE, every pass auto, PNG) against its floor, %d threads, best of %d; floor parts: "
-        "float->half, RLE encode, proving decode, SHA-1s, display tables\n",
+        "default output (the default EXR, then the PNG) against its floor, %d threads, best of %d; floor "
+        "parts: "
+        "float->half, EXR encode, proving decode, SHA-1s, display tables\n",
         threads, repetitions);
-    double render_sum = 0, output_sum = 0, floor_sum = 0;
+    double render_sum = 0, output_sum = 0, floor_sum = 0, png_bytes = 0;
+    // The lossless methods on every floor frame with the default passes: what the default method is chosen
+    // by.
+    struct Method {
+      ExrCompression compression;
+      int level;  // 0: OpenEXR's default
+    };
+    const Method lossless[] = {{ExrCompression::kNone, 0}, {ExrCompression::kRle, 0},
+                               {ExrCompression::kZips, 0}, {ExrCompression::kZip, 1},
+                               {ExrCompression::kZip, 0},  {ExrCompression::kZip, 9},
+                               {ExrCompression::kPiz, 0}};
+    struct MethodSums {
+      double write = 0, check = 0, bytes = 0;
+    };
+    MethodSums sums[std::size(lossless)];
     for (const int f : floor_frames) {
       const auto start = Clock::now();
       const Film frame_film = render_frame(timeline.evaluate(f), f, RenderOptions{threads}, nullptr);
@@ -121,10 +136,31 @@ int main(int argc, char** argv) {
       render_sum += frame_render;
       output_sum += output;
       floor_sum += floor.sum();
+      png_bytes += static_cast<double>(std::filesystem::file_size(png));
+      for (size_t m = 0; m < std::size(lossless); ++m) {
+        ExrSettings settings;
+        settings.compression = lossless[m].compression;
+        settings.level = lossless[m].level;
+        sums[m].write += best_of(repetitions, [&] { write_exr(frame_film, meta, exr, settings); });
+        sums[m].check += best_of(repetitions, [&] { exr_pixel_hash(exr); });
+        sums[m].bytes += static_cast<double>(std::filesystem::file_size(exr));
+      }
     }
+    const double n = static_cast<double>(floor_frames.size());
     std::printf("  all %zu frames: output %.1f%% of the render, its floor %.1f%%; output / floor %.2f\n",
                 floor_frames.size(), 100 * output_sum / render_sum, 100 * floor_sum / render_sum,
                 output_sum / floor_sum);
+    std::printf(
+        "lossless methods with the default passes, means over the %zu frames (write: encode, proving decode, "
+        "hash, seal, publish; check: verify --deep's decode and hash); PNG %.2f MB a frame\n",
+        floor_frames.size(), png_bytes / n / 1e6);
+    for (size_t m = 0; m < std::size(lossless); ++m)
+      std::printf(
+          "  %-5s %-8s write %.3f s  check %.3f s  write + check %.3f s  %5.2f MB  (%.2f of RLE's size)\n",
+          compression_name(lossless[m].compression),
+          lossless[m].level > 0 ? ("level " + std::to_string(lossless[m].level)).c_str() : "",
+          sums[m].write / n, sums[m].check / n, (sums[m].write + sums[m].check) / n, sums[m].bytes / n / 1e6,
+          sums[m].bytes / sums[1].bytes);
     std::filesystem::remove(exr);
     std::filesystem::remove(png);
   });

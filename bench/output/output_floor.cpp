@@ -38,7 +38,7 @@ OutputFloor measure_output_floor(const Film& film, int repetitions) {
   });
 
   Imf::Header header(film.width, film.height);
-  header.compression() = Imf::RLE_COMPRESSION;
+  set_exr_compression(header, settings);
   Imf::FrameBuffer source;
   const size_t width = static_cast<size_t>(film.width);
   size_t bytes_per_pixel = 0;

@@ -3,6 +3,7 @@
 // output benchmark times the same calls (bench/output/output_floor.cpp).
 #pragma once
 
+#include <ImfHeader.h>
 #include <ImfIO.h>
 
 #include <cstdint>
@@ -11,7 +12,12 @@
 #include <utility>
 #include <vector>
 
+#include "renderer/scene/scene.h"
+
 namespace bulbfarm {
+
+// The header's compression method and level as `settings` ask (defined in image_io.cpp).
+void set_exr_compression(Imf::Header& header, const ExrSettings& settings);
 
 // The EXR is encoded into memory, then written with one checked write: a full disk is reported (OpenEXR's
 // ~OutputFile writes the line offset table and swallows errors, so its own file stream could publish a

@@ -89,8 +89,13 @@ const char* const kWriteHint = "check that the directory exists, is writable and
 void check_film(const Film& film) {
   if (film.width <= 0 || film.height <= 0) throw failure("cannot write an empty film");
   const size_t n = static_cast<size_t>(film.width) * film.height;
-  for (const auto& plane : film.planes)
-    if (plane.size() != n) throw failure("film planes do not match its size (internal error)");
+  for (int c = 0; c < Film::kChannelCount; ++c) {
+    const size_t size = film.planes[c].size();
+    const bool optional = c >= Film::kBaseChannelCount && size == 0;
+    if (size != n && !optional) throw failure("film planes do not match its size (internal error)");
+  }
+  if (film.has(Film::kInteriorPeriod) != film.has(Film::kInteriorAttraction))
+    throw failure("a film has half of the interior pass (internal error)");
 }
 
 // Rows per strip when streaming the film (PNG, film hash): a strip's buffers stay around a megabyte.
@@ -256,10 +261,24 @@ Imf::Compression imf_compression(ExrCompression compression) {
   return Imf::ZIP_COMPRESSION;
 }
 
-// The passes' channels: Z is one, N three (N.X, N.Y, N.Z), steps and iterations one each.
+}  // namespace
+
+void set_exr_compression(Imf::Header& header, const ExrSettings& settings) {
+  header.compression() = imf_compression(settings.compression);
+  if (settings.compression == ExrCompression::kZip || settings.compression == ExrCompression::kZips)
+    header.zipCompressionLevel() = settings.level > 0 ? static_cast<int>(settings.level) : kDefaultZipLevel;
+  else if (settings.level > 0 &&
+           (settings.compression == ExrCompression::kDwaa || settings.compression == ExrCompression::kDwab))
+    header.dwaCompressionLevel() = static_cast<float>(settings.level);
+}
+
+namespace {
+
+// The passes' channels: Z is one, N three (N.X, N.Y, N.Z), steps and iterations one each, interior two.
 Pass pass_of_channel(int channel) {
   if (channel == Film::kZ) return Pass::kZ;
   if (channel <= Film::kNZ) return Pass::kN;
+  if (channel >= Film::kInteriorPeriod) return Pass::kInterior;
   return channel == Film::kSteps ? Pass::kSteps : Pass::kIterations;
 }
 
@@ -405,7 +424,9 @@ std::string ocio_config_path() {
 ExrSettings legacy_exr_settings() {
   ExrSettings legacy;
   legacy.compression = ExrCompression::kZip;
+  legacy.level = 4;  // OpenEXR's default, which 0.2 used
   for (PassStorage& storage : legacy.passes) storage = PassStorage::kFloat;
+  legacy.passes[static_cast<int>(Pass::kInterior)] = PassStorage::kOff;  // 0.2 had no interior pass
   return legacy;
 }
 
@@ -421,6 +442,7 @@ ExrLayout exr_layout(const Film& film, const ExrSettings& settings) {
       layout[c] = ChannelType::kHalf;
       continue;
     }
+    if (!film.has(static_cast<Film::Channel>(c))) continue;  // kOmitted: a pass this frame does not have
     switch (settings.passes[static_cast<int>(pass_of_channel(c))]) {
       case PassStorage::kOff:
         layout[c] = ChannelType::kOmitted;
@@ -438,9 +460,13 @@ ExrLayout exr_layout(const Film& film, const ExrSettings& settings) {
   // kAuto decides per pass, not per channel: N's three channels share one type.
   for (int p = 0; p < kPassCount; ++p) {
     if (settings.passes[p] != PassStorage::kAuto) continue;
-    bool exact = true;
+    bool exact = true, present = false;
     for (int c = Film::kZ; c < Film::kChannelCount; ++c)
-      if (static_cast<int>(pass_of_channel(c)) == p) exact = exact && plane_exact_in_half(film, c);
+      if (static_cast<int>(pass_of_channel(c)) == p && film.has(static_cast<Film::Channel>(c))) {
+        present = true;
+        exact = exact && plane_exact_in_half(film, c);
+      }
+    if (!present) continue;
     for (int c = Film::kZ; c < Film::kChannelCount; ++c)
       if (static_cast<int>(pass_of_channel(c)) == p)
         layout[c] = exact ? ChannelType::kHalf : ChannelType::kFloat;
@@ -482,7 +508,9 @@ std::string hash_exr_pixels(Imf::InputFile& in, const std::string& name, int ver
                             ExpectedPixels* expected = nullptr) {
   const Imf::Header& header = in.header();
   std::vector<int> stored;
-  for (int c = 0; c < Film::kChannelCount; ++c) {
+  // Versions 1 and 2 knew only the ten base channels (a file of theirs has no others).
+  const int known = version <= 2 ? Film::kBaseChannelCount : Film::kChannelCount;
+  for (int c = 0; c < known; ++c) {
     if (header.channels().findChannel(Film::kChannels[c])) {
       stored.push_back(c);
     } else if (version == 1 || rounds_through_half(c)) {
@@ -528,13 +556,7 @@ WrittenExr write_exr(const Film& film, const FrameMetadata& meta, const std::str
   const ExrLayout& layout = written.layout;
 
   Imf::Header header(film.width, film.height);
-  header.compression() = imf_compression(settings.compression);
-  if (settings.level > 0) {
-    if (settings.compression == ExrCompression::kZip || settings.compression == ExrCompression::kZips)
-      header.zipCompressionLevel() = static_cast<int>(settings.level);
-    else if (settings.compression == ExrCompression::kDwaa || settings.compression == ExrCompression::kDwab)
-      header.dwaCompressionLevel() = static_cast<float>(settings.level);
-  }
+  set_exr_compression(header, settings);
   for (int c = 0; c < Film::kChannelCount; ++c)
     if (layout[c] != ChannelType::kOmitted)
       header.channels().insert(Film::kChannels[c],

@@ -54,7 +54,7 @@ bool is_lossy(ExrCompression compression);
 // What write_exr published, both computed from the very bytes it renamed into place.
 struct WrittenExr {
   ExrLayout layout{};
-  std::string pixel_sha1;  // the pixel hash (below) of the file's decoded pixels, version 2
+  std::string pixel_sha1;  // the pixel hash (below) of the file's decoded pixels, kPixelHashVersion
   std::string seal;        // exr_seal (below) of the file's bytes and pixel_sha1
 };
 
@@ -89,7 +89,7 @@ std::vector<float> display_rgb(const Film& film, const DisplayOptions& display =
 std::string image_extension(const std::string& path);
 
 // Writes whichever the extension says (.exr with `exr`, or .png); anything else is bad input. Returns the
-// pixel hash of what the file stores (an EXR's, version 2), or of the film's full layout for a PNG.
+// pixel hash of what the file stores (an EXR's, kPixelHashVersion), or of the film's full layout for a PNG.
 std::string write_image(const Film& film, const FrameMetadata& meta, const DisplayOptions& display,
                         const std::string& path, const ExrSettings& exr = legacy_exr_settings());
 
@@ -101,28 +101,28 @@ Film read_exr_rgba(const std::string& path);
 // `bulbfarm verify` compare it), so it is defined here in full and never changes silently. Records say which
 // version they hold (farm/record.h, "pixel_hash_version"; a record without it holds version 1).
 //
-// Version 2 (bulbfarm 0.3, with output options): the SHA-1, as 40 upper-case hex digits, of these bytes:
+// Version 3 (bulbfarm 0.4: the interior pass; RGBA and Z by default): the SHA-1, as 40 upper-case hex
+// digits, of these bytes:
 //   rows top to bottom, in each row pixels left to right, for each pixel the channels of Film::kChannels
-//   that the file stores (R, G, B, A always; then whichever of Z, N.X, N.Y, N.Z, steps, iterations it
-//   has), in that order, each as the little-endian IEEE float32 of the value the file decodes to; R, G, B
-//   and A rounded to half (round to nearest even) first.
+//   that the file stores (R, G, B, A always; then whichever of Z, N.X, N.Y, N.Z, steps, iterations,
+//   interior.period, interior.attraction it has), in that order, each as the little-endian IEEE float32 of
+//   the value the file decodes to; R, G, B and A rounded to half (round to nearest even) first.
 // So it is defined over what the file stores: a half pass hashes its half values, and a lossy compression
 // (b44a, dwaa, dwab) hashes the decoded pixels, not the film that was given to the encoder. Decoding is a
 // pure function of the file's bytes, so the same file always has the same hash on every machine.
 //
-// Version 1 (bulbfarm 0.2): the same bytes with all ten channels required. bulbfarm 0.2 wrote all ten
-// (R, G, B, A half, the rest float), and on any file with all ten channels the two versions are the same
-// bytes and so the same digest: every version-1 digest (old records, golden files) is still valid, and
-// film_pixel_hash(film) of a render has not changed. The rounding of R, G, B, A through half is a no-op on
-// bulbfarm's files (they store them as half) and keeps that equality for files other tools wrote as float.
+// Version 2 (bulbfarm 0.3, with output options): the same, over the first ten of those channels only (no
+// interior pass existed). On every file without the interior channels (every file of bulbfarm 0.3) versions
+// 2 and 3 are the same bytes and so the same digest. The version moved on so that a bulbfarm 0.3 reading
+// a 0.4 record says it does not know the version, instead of calling a file with an interior pass corrupt.
 //
 // Nothing else is hashed (no size, no attributes, no compression). Equivalently: OIIO's
 // computePixelHashSHA1(buf, "", ROI::All(), blocksize 0) of the interleaved float buffer of those channels.
 // From an EXR, in Python (Debian: python3-openimageio and python3-numpy, under /usr/bin/python3):
 //   import OpenImageIO as oiio, hashlib, numpy as np
 //   exr = oiio.ImageInput.open(path); spec = exr.spec()
-//   names = [n for n in ["R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "steps", "iterations"]
-//            if n in spec.channelnames]
+//   names = [n for n in ["R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "steps", "iterations",
+//                        "interior.period", "interior.attraction"] if n in spec.channelnames]
 //   pixels = exr.read_image(0, 0, 0, spec.nchannels, "float")[:, :, [spec.channelindex(n) for n in names]]
 //   print(hashlib.sha1(np.ascontiguousarray(pixels, "<f4").tobytes()).hexdigest().upper())
 // (the half channels are exact as float). The functions below stream the image in strips of rows; the
@@ -132,7 +132,7 @@ Film read_exr_rgba(const std::string& path);
 // The file's bytes are hashed too, in the seal below, but only to prove cheaply that a file is still the
 // one whose pixels were hashed at publication: file bytes are not reproducible (attributes name the build),
 // so they are never an identity across builds or machines.
-constexpr int kPixelHashVersion = 2;
+constexpr int kPixelHashVersion = 3;
 
 // The seal of an EXR and its pixel hash: the SHA-1 (40 lower-case hex digits) of the file's bytes followed
 // by the 40 characters of `pixel_sha1`; in a shell, `(cat FILE; printf %s PIXEL_SHA1) | sha1sum`. write_exr
@@ -147,7 +147,7 @@ std::string film_pixel_hash(const Film& film);
 std::string film_pixel_hash(const Film& film, const ExrLayout& layout);
 // The hash of an EXR's decoded pixels (channels by name; channels not in Film::kChannels are ignored).
 // Unreadable or truncated: Error(kFailure); R, G, B or A missing (version 1: any of the ten):
-// Error(kBadInput). `version` is 1 or 2.
+// Error(kBadInput). `version` is 1, 2 or 3.
 std::string exr_pixel_hash(const std::string& path, int version = kPixelHashVersion);
 
 }  // namespace bulbfarm

@@ -48,25 +48,58 @@ struct Film {
   // R,G,B,A: filtered over the pixel's samples (alpha = coverage). Z: camera distance of the pixel's first
   // sample (infinity where it missed). N.X/N.Y/N.Z: world normal of the first sample (0 where it missed).
   // steps / iterations: sphere-tracing steps and DE iterations summed over the pixel's samples.
-  static constexpr const char* kChannels[] = {"R",   "G",   "B",   "A",     "Z",
-                                              "N.X", "N.Y", "N.Z", "steps", "iterations"};
-  static constexpr int kChannelCount = 10;
-  enum Channel { kR, kG, kB, kA, kZ, kNX, kNY, kNZ, kSteps, kIterations };
+  // interior.period / interior.attraction (the interior pass): where the first sample lies on a cut face
+  // coloured by period (docs/interior.md), the period of the cycle its orbit is attracted to and the
+  // cycle's attraction rate (0 at a component's centre, toward 1 at its wall); a cut face with no cycle
+  // found is period 0, attraction 1; every other pixel 0, 0. Only films of frames that colour cut faces
+  // have these two planes (the others leave them empty: has(kInteriorPeriod) is false).
+  static constexpr const char* kChannels[] = {"R",
+                                              "G",
+                                              "B",
+                                              "A",
+                                              "Z",
+                                              "N.X",
+                                              "N.Y",
+                                              "N.Z",
+                                              "steps",
+                                              "iterations",
+                                              "interior.period",
+                                              "interior.attraction"};
+  static constexpr int kChannelCount = 12;
+  // The channels every film has (all of bulbfarm 0.2's EXRs, and the pixel hash's versions 1 and 2).
+  static constexpr int kBaseChannelCount = 10;
+  enum Channel {
+    kR,
+    kG,
+    kB,
+    kA,
+    kZ,
+    kNX,
+    kNY,
+    kNZ,
+    kSteps,
+    kIterations,
+    kInteriorPeriod,
+    kInteriorAttraction
+  };
 
   std::vector<float, FilmAllocator<float>> planes[kChannelCount];
 
   Film() = default;
-  Film(int w, int h) : width(w), height(h) {  // all zero
-    for (auto& p : planes) p.assign(static_cast<size_t>(w) * h, 0.0f);
+  // All zero; the interior planes only with `interior`.
+  Film(int w, int h, bool interior = false) : width(w), height(h) {
+    for (int c = 0; c < channel_count(interior); ++c) planes[c].assign(static_cast<size_t>(w) * h, 0.0f);
   }
   // Every value undefined until written; for producers that write every pixel of every plane.
-  static Film uninitialized(int w, int h) {
+  static Film uninitialized(int w, int h, bool interior = false) {
     Film f;
     f.width = w;
     f.height = h;
-    for (auto& p : f.planes) p.resize(static_cast<size_t>(w) * h);
+    for (int c = 0; c < channel_count(interior); ++c) f.planes[c].resize(static_cast<size_t>(w) * h);
     return f;
   }
+  static constexpr int channel_count(bool interior) { return interior ? kChannelCount : kBaseChannelCount; }
+  bool has(Channel c) const { return !planes[c].empty(); }
   float& at(Channel c, int x, int y) { return planes[c][static_cast<size_t>(y) * width + x]; }
   float at(Channel c, int x, int y) const { return planes[c][static_cast<size_t>(y) * width + x]; }
 };

@@ -502,12 +502,22 @@ Vec3d palette_color(const Material& m, double trap) {
   return m.palette[i] * (1 - f) + m.palette[i + 1] * f;
 }
 
-// A cut face's colour from the code the tracer leaves in its trap (kernel/trace.h: cut_face_code):
-// the period's colour, from full at the component's centre to a quarter at its wall; no cycle found
-// (the set's boundary region, where orbits have not settled) is near black.
-Vec3d cut_face_color(const Material& m, double code) {
+// What the tracer leaves in a cut face's trap (kernel/trace.h: cut_face_code, -(1 + period + rate)):
+// the period of the cycle (0: none found) and its attraction rate.
+struct CutFaceOrbit {
+  double period, rate;
+};
+CutFaceOrbit decode_cut_face(double code) {
   const double v = -code - 1;  // period + rate
-  const double period = std::floor(v), rate = v - period;
+  const double period = std::floor(v);
+  return {period, v - period};
+}
+bool is_cut_face(double trap) { return trap < kCutFaceTrap + 0.5; }
+
+// A cut face's colour: the period's colour, from full at the component's centre to a quarter at its wall;
+// no cycle found (the set's boundary region, where orbits have not settled) is near black.
+Vec3d cut_face_color(const Material& m, double code) {
+  const auto [period, rate] = decode_cut_face(code);
   if (period < 1) return {0.03, 0.03, 0.03};
   const size_t k = static_cast<size_t>(period - 1) % m.interior_palette.size();
   return m.interior_palette[k] * (1 - 0.75 * rate);
@@ -532,9 +542,8 @@ Sample compose_linear(const Scene& scene, const Frame& f, const GBuffer<T>& g, s
   const Vec3d n{g.nx[i], g.ny[i], g.nz[i]};
   const size_t obj = std::min(static_cast<size_t>(g.object[i]), f.materials.size() - 1);
   const Material& m = *f.materials[obj];
-  const Vec3d albedo = g.trap[i] < T(kCutFaceTrap) + T(0.5) && !m.interior_palette.empty()
-                           ? cut_face_color(m, g.trap[i])
-                           : palette_color(m, g.trap[i]);
+  const Vec3d albedo = is_cut_face(g.trap[i]) && !m.interior_palette.empty() ? cut_face_color(m, g.trap[i])
+                                                                             : palette_color(m, g.trap[i]);
   Vec3d c = hadamard(scene.render.ambient, albedo) * g.ao[i];
   for (size_t li = 0; li < scene.lights.size(); ++li) {
     const Light& light = scene.lights[li];
@@ -653,6 +662,15 @@ void render_tile(const Scene& scene, const Frame& f, const KernelEntry& k, int f
     film.at(Film::kNZ, x, y) = static_cast<float>(g.nz[i]);
     film.at(Film::kSteps, x, y) = static_cast<float>(steps);
     film.at(Film::kIterations, x, y) = static_cast<float>(iters);
+    if (film.has(Film::kInteriorPeriod)) {
+      CutFaceOrbit orbit{0, 0};
+      if (hit0 && is_cut_face(g.trap[i])) {
+        orbit = decode_cut_face(g.trap[i]);
+        if (orbit.period < 1) orbit = {0, 1};  // no cycle found: at the wall, as far as the pass can say
+      }
+      film.at(Film::kInteriorPeriod, x, y) = static_cast<float>(orbit.period);
+      film.at(Film::kInteriorAttraction, x, y) = static_cast<float>(orbit.rate);
+    }
   }
 }
 
@@ -729,7 +747,8 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
   f.kernel.settings.time_primary_march = options.time_primary_march;
   f.kernel.settings.record_primary_march = options.record_primary_march;
   const int w = scene.output.width, h = scene.output.height;
-  Film film = Film::uninitialized(w, h);  // every tile writes all of its pixels
+  // Every tile writes all of its pixels; the interior pass's planes where cut faces are coloured by period.
+  Film film = Film::uninitialized(w, h, f.kernel.colours_cut_faces);
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   std::mutex counters_mutex;
   KernelCounters total;

@@ -21,18 +21,34 @@ enum class ExrCompression { kNone, kRle, kZips, kZip, kPiz, kB44a, kDwaa, kDwab 
 // steps and iterations up to 2048), float otherwise; Z and N are never exact in half, so kAuto keeps them
 // float unless half is asked for.
 enum class PassStorage { kOff, kAuto, kHalf, kFloat };
-// The optional passes, in the order of their channels in Film::kChannels.
-enum class Pass { kZ, kN, kSteps, kIterations };
-constexpr int kPassCount = 4;
-constexpr const char* kPassNames[kPassCount] = {"Z", "N", "steps", "iterations"};
+// The optional passes, in the order of their channels in Film::kChannels. The interior pass is written only
+// by frames that colour cut faces by period (their films have its planes); elsewhere asking for it is a
+// no-op.
+enum class Pass { kZ, kN, kSteps, kIterations, kInterior };
+constexpr int kPassCount = 5;
+constexpr const char* kPassNames[kPassCount] = {"Z", "N", "steps", "iterations", "interior"};
+
+// The default passes (issue 25's decision): Z and, where the frame has it, the interior pass. bulbfarm 0.3
+// wrote every pass by default; jobs it made keep that default (farm/job.h, output_defaults).
+constexpr PassStorage kDefaultPasses[kPassCount] = {PassStorage::kAuto, PassStorage::kOff, PassStorage::kOff,
+                                                    PassStorage::kOff, PassStorage::kAuto};
+constexpr PassStorage kAllPasses[kPassCount] = {PassStorage::kAuto, PassStorage::kAuto, PassStorage::kAuto,
+                                                PassStorage::kAuto, PassStorage::kAuto};
+
+constexpr int kDefaultZipLevel = 1;  // bulbfarm's, not OpenEXR's 4 (below)
 
 struct ExrSettings {
-  ExrCompression compression = ExrCompression::kRle;
+  // The default, ZIP at zlib level 1, measured on the main job's frames with the default passes: 0.66 of
+  // RLE's size for 0.1 s more a frame, where OpenEXR's level 4 saves another 4% for 0.04 s (docs/farm.md).
+  ExrCompression compression = ExrCompression::kZip;
   // zip, zips: zlib level 1-9; dwaa, dwab: OpenEXR's DWA quantisation level (> 0, larger is smaller and
-  // coarser). 0: OpenEXR's default (zlib 4, DWA 45). Other methods have no level.
+  // coarser). 0: the method's default, kDefaultZipLevel for zlib, OpenEXR's 45 for DWA. Other methods have
+  // no level.
   double level = 0;
-  PassStorage passes[kPassCount] = {PassStorage::kAuto, PassStorage::kAuto, PassStorage::kAuto,
-                                    PassStorage::kAuto};
+  PassStorage passes[kPassCount] = {kDefaultPasses[0], kDefaultPasses[1], kDefaultPasses[2],
+                                    kDefaultPasses[3], kDefaultPasses[4]};
+  // Whether output.passes named the passes (false: the defaults above, which a job may replace by its own).
+  bool passes_given = false;
   friend bool operator==(const ExrSettings&, const ExrSettings&) = default;
 };
 

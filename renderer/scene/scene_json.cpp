@@ -2,6 +2,8 @@
 // "unknown field" check (with did-you-mean) are uniform; cross-field rules (camera, CSG, frames) are here.
 #include "renderer/scene/scene_json.h"
 
+#include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -252,34 +254,55 @@ ExrSettings parse_exr(JsonReader& output, ExrSettings exr) {
   return exr;
 }
 
-// output.passes: an array of pass names (each stored "auto"), or an object from pass name to storage.
-// Passes not named are not written; R, G, B, A always are.
+// The presets of output.passes: "beauty" R, G, B, A alone; "compositing" with Z, N and the interior pass;
+// "all" every pass (bulbfarm 0.3's default).
+constexpr std::pair<const char*, std::array<PassStorage, kPassCount>> kPassPresets[] = {
+    {"beauty",
+     {PassStorage::kOff, PassStorage::kOff, PassStorage::kOff, PassStorage::kOff, PassStorage::kOff}},
+    {"compositing",
+     {PassStorage::kAuto, PassStorage::kAuto, PassStorage::kOff, PassStorage::kOff, PassStorage::kAuto}},
+    {"all", {kAllPasses[0], kAllPasses[1], kAllPasses[2], kAllPasses[3], kAllPasses[4]}}};
+
+// output.passes: a preset's name, an array of pass names (each stored "auto"), or an object from pass name
+// to storage. Passes not named are not written; R, G, B, A always are.
 void parse_passes(JsonReader& output, ExrSettings& exr) {
   if (!output.has("passes")) return;
+  exr.passes_given = true;
+  const std::string pointer = output.pointer() + "/passes";
+  const Json& passes = output.doc().root().at(Json::json_pointer(pointer));
+  if (!passes.is_string() && !passes.is_array() && !passes.is_object())
+    throw output.doc().error_at(pointer, "expected a preset name, an array of pass names or an object",
+                                "e.g. \"passes\": \"compositing\", [\"Z\", \"N\"] or {\"Z\": \"half\"}");
+  if (passes.is_string()) {
+    const std::string preset = output.choice("passes", "", {"beauty", "compositing", "all"});
+    for (const auto& [name, storages] : kPassPresets)
+      if (preset == name) std::copy(storages.begin(), storages.end(), exr.passes);
+    return;
+  }
   const std::vector<std::string> names(std::begin(kPassNames), std::end(kPassNames));
-  const auto pass_index = [&](const std::string& pointer, const std::string& name, bool at_key) {
+  const auto pass_index = [&](const std::string& at, const std::string& name, bool at_key) {
     for (int p = 0; p < kPassCount; ++p)
       if (name == kPassNames[p]) return p;
     const std::string message = "unknown pass '" + name + "'";
     const std::string hint =
-        suggestion_hint(name, names, "the passes are") + " (R, G, B and A are always written)";
-    if (at_key) throw Error::at(output.doc().key_location(pointer), pointer, message, hint);
-    throw output.doc().error_at(pointer, message, hint);
+        suggestion_hint(name, names, "the passes are") +
+        " (R, G, B and A are always written; presets: \"beauty\", \"compositing\", \"all\")";
+    if (at_key) throw Error::at(output.doc().key_location(at), at, message, hint);
+    throw output.doc().error_at(at, message, hint);
   };
   for (PassStorage& storage : exr.passes) storage = PassStorage::kOff;
   if (!output.is_object("passes")) {
-    for (const std::string& pointer : output.array("passes")) {
-      const Json& v = output.doc().root().at(Json::json_pointer(pointer));
-      if (!v.is_string()) throw output.doc().error_at(pointer, "expected a pass name (a string)");
-      PassStorage& storage = exr.passes[pass_index(pointer, v.get<std::string>(), false)];
+    for (const std::string& item : output.array("passes")) {
+      const Json& v = output.doc().root().at(Json::json_pointer(item));
+      if (!v.is_string()) throw output.doc().error_at(item, "expected a pass name (a string)");
+      PassStorage& storage = exr.passes[pass_index(item, v.get<std::string>(), false)];
       if (storage != PassStorage::kOff)
-        throw output.doc().error_at(pointer, "pass '" + v.get<std::string>() + "' is listed twice");
+        throw output.doc().error_at(item, "pass '" + v.get<std::string>() + "' is listed twice");
       storage = PassStorage::kAuto;
     }
     return;
   }
   auto r = output.object("passes", "the passes");
-  const Json& passes = output.doc().root().at(Json::json_pointer(r->pointer()));
   for (const auto& item : passes.items()) {
     const int p = pass_index(r->pointer() + "/" + pointer_token(item.key()), item.key(), true);
     const std::string storage = r->choice(item.key(), "auto", {"auto", "half", "float"});
@@ -591,7 +614,8 @@ std::string describe_output_files(const OutputSettings& o) {
   text += ", RGBA half";
   for (int p = 0; p < kPassCount; ++p)
     if (o.exr.passes[p] != PassStorage::kOff)
-      text += std::string(", ") + kPassNames[p] + " " + pass_storage_name(o.exr.passes[p]);
+      text += std::string(", ") + kPassNames[p] + " " + pass_storage_name(o.exr.passes[p]) +
+              (p == static_cast<int>(Pass::kInterior) ? " (where cut faces are coloured)" : "");
   const bool auto_choice = o.display_transform == OutputSettings::DisplayTransform::kAuto;
   text += !o.png                   ? "; PNG off (the video is made from the EXRs)"
           : uses_display_tables(o) ? "; PNG on (display tables)"
