@@ -36,7 +36,15 @@ void run_find_zoom(FindZoomArgs a) {
   a.plan.progress = [](int level, int levels, const std::string& line) {
     std::fprintf(stderr, "find-zoom: level %d/%d: %s\n", level, levels, line.c_str());
   };
+  ZoomPlanReport report;
+  a.plan.report = &report;
   const Json plan = plan_zoom(source, a.plan);
+  if (!report.watchable)
+    std::fprintf(stderr,
+                 "find-zoom: warning: no path keeps every level's view within coverage 0.22-0.88 and "
+                 "coherence below 0.62 (%d views looked at); wrote each level's best region. Check it with "
+                 "'bulbfarm look %s', or try another --seed\n",
+                 report.probes, a.out.c_str());
   const std::string text = pretty_json(plan);
   try {  // what `check` would say of it: anything but ok is a bug of the finder
     (void)Timeline::from_text(text, a.out);

@@ -287,7 +287,12 @@ TEST(FindZoom, AFractalWithDefaultIterationsGetsItsRampToo) {
 
 TEST(FindZoom, ItsFramesKeepTheEdgeOfTheFractalInView) {
   const Timeline view = Timeline::load(kSource + "/timelines/bulb-view.json");
-  const Timeline plan = Timeline::from_text(plan_zoom(view, small_plan(3)).dump(), "plan.json");
+  ZoomPlanOptions o = small_plan(3);
+  ZoomPlanReport report;
+  o.report = &report;
+  const Timeline plan = Timeline::from_text(plan_zoom(view, o).dump(), "plan.json");
+  EXPECT_TRUE(report.watchable) << "the search found a path of watchable views";
+  EXPECT_GT(report.probes, 0);
   for (int f = 0; f <= plan.last_frame(); f += 3) {
     Scene s = plan.evaluate(f);
     s.output.width = 128;
@@ -345,14 +350,14 @@ TEST(FindZoom, ItZoomsIntoTheFractalNotThePlainShapeBesideIt) {
   std::get<Csg>(end.objects[0].node).children.erase(std::get<Csg>(end.objects[0].node).children.begin());
   end.camera.position = end.camera.target;
   EXPECT_GT(view_distance(end), 0.1 * final_distance) << "the zoom ends on the sphere";
-  // What --allow-plain does, and the rule prevents: the sphere's edge, a flat gradient.
+  // --allow-plain lets the regions lie on the sphere; the search still takes only watchable views, and the
+  // sphere's edge (one flat gradient) is not one, so the path stays watchable.
   o.allow_plain = true;
+  ZoomPlanReport report;
+  o.report = &report;
   const Json plain = plan_zoom(view, o);
-  EXPECT_NE(plain.dump(), plan.dump());
-  const Timeline into_plain = Timeline::from_text(plain.dump(), "plain.json");
-  EXPECT_GT(
-      measure_look(render_frame(into_plain.evaluate(o.frames - 1), o.frames - 1, RenderOptions{})).coherence,
-      0.65);
+  EXPECT_TRUE(report.watchable);
+  EXPECT_LT(worst_coherence(plain), 0.65);
 }
 
 TEST(FindZoomCli, ASceneWithoutAFractalInViewIsExit2UnlessPlainShapesAreAllowed) {

@@ -62,7 +62,7 @@ void measure(const Args& a) {
               a.scenes, a.frames, a.depth);
   std::printf("%6s %8s %6s %14s %14s  %s\n", "seed", "plan s", "check", "coverage", "coherence max",
               "verdict");
-  int counted = 0, planned = 0, checked = 0, within = 0, skipped = 0, invalid = 0;
+  int counted = 0, planned = 0, checked = 0, within = 0, within_after_start = 0, skipped = 0, invalid = 0;
   double cov_lo = 1, cov_hi = 0, coh_hi = 0;
   for (uint64_t seed = 1; counted < a.scenes && seed < 100000; ++seed) {
     fuzz::Choices choices(seed);
@@ -82,6 +82,8 @@ void measure(const Args& a) {
     o.frames = a.frames;
     o.depth = a.depth;
     o.threads = a.threads;
+    ZoomPlanReport report;
+    o.report = &report;
     const auto start = std::chrono::steady_clock::now();
     Json plan;
     try {
@@ -108,34 +110,41 @@ void measure(const Args& a) {
                   plan_seconds, "no", "-", "-", e.what());
       continue;
     }
-    double lo = 1, hi = 0, coh = 0;
+    double lo = 1, hi = 0, coh = 0, frame0 = 0;
+    bool later_ok = true;  // frames 10, 20, ...: past the scene's own view
     for (int f = 0; f < a.frames; f += 10) {
       Scene s = zoom->evaluate(f);
       s.output.width = 160;
       s.output.height = 90;
       s.output.samples = 1;
       const FrameLook look = measure_look(render_frame(s, f, RenderOptions{a.threads}));
+      if (f == 0) frame0 = look.coverage;
+      if (f > 0) later_ok = later_ok && look.coverage >= 0.2 && look.coverage <= 0.9 && look.coherence < 0.65;
       lo = std::min(lo, look.coverage);
       hi = std::max(hi, look.coverage);
       coh = std::max(coh, look.coherence);
     }
     const bool ok = lo >= 0.2 && hi <= 0.9 && coh < 0.65;
     within += ok;
+    within_after_start += later_ok;
     cov_lo = std::min(cov_lo, lo);
     cov_hi = std::max(cov_hi, hi);
     coh_hi = std::max(coh_hi, coh);
     char coverage[32];
     std::snprintf(coverage, sizeof coverage, "%.2f-%.2f", lo, hi);
-    std::printf("%6llu %8.1f %6s %14s %14.2f  %s\n", static_cast<unsigned long long>(seed), plan_seconds,
-                "ok", coverage, coh, ok ? "within" : "outside");
+    std::printf("%6llu %8.1f %6s %14s %14.2f  %s (search: %s, %d probes; frame 0: coverage %.2f%s)\n",
+                static_cast<unsigned long long>(seed), plan_seconds, "ok", coverage, coh,
+                ok ? "within" : "outside", report.watchable ? "watchable path" : "greedy fallback",
+                report.probes, frame0, !ok && later_ok ? ", frames 10 on within" : "");
     std::fflush(stdout);
   }
   std::printf(
       "%d scenes with a fractal in view (%d seeds skipped: no fractal in view, or the camera inside a "
       "surface; %d invalid on purpose): %d "
-      "planned, %d pass check, %d keep coverage in 0.2-0.9 and coherence below 0.65 on every 10th frame; "
-      "coverage %.2f-%.2f, coherence at most %.2f\n",
-      counted, skipped, invalid, planned, checked, within, cov_lo, cov_hi, coh_hi);
+      "planned, %d pass check, %d keep coverage in 0.2-0.9 and coherence below 0.65 on every 10th frame "
+      "(%d on every 10th frame after frame 0, the scene's own view); coverage %.2f-%.2f, coherence at most "
+      "%.2f\n",
+      counted, skipped, invalid, planned, checked, within, within_after_start, cov_lo, cov_hi, coh_hi);
 }
 
 }  // namespace

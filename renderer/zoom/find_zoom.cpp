@@ -182,6 +182,7 @@ constexpr double kClearance = 0.1;
 // centre ray meets the surface).
 struct ProbeResult {
   double coverage = 0;
+  double coherence = 0;  // of the whole view, as `look` measures a frame
   std::vector<Candidate> ranked;
   int on_plain = 0;  // candidates refused because their centre ray met a plain shape
 };
@@ -195,7 +196,9 @@ ProbeResult rank_regions(const Scene& output, const Scene& probe, const Level& l
   const Vec3d up = normalized(probe.camera.up);
   constexpr int kGrid = 9;
   ProbeResult result;
-  result.coverage = measure_look(film).coverage;
+  const FrameLook look = measure_look(film);
+  result.coverage = look.coverage;
+  result.coherence = look.coherence;
   Scene fractals = probe;
   fractals.objects = fractals_only(probe.objects);
   std::vector<Candidate>& ranked = result.ranked;
@@ -289,8 +292,13 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
                     "move camera.position out of the objects (bulbfarm render FILE and look)");
   const double d0 = t0 ? *t0 : start;
   std::vector<Level> path{{scene.camera.position + start_dir * d0, start_dir, d0}};
-  // Greedy with one level of look-ahead: of the best few regions, the one whose own best region scores
-  // highest as well, so that the path does not walk into a view with no way on (all surface, say).
+  // A depth-first search over levels. At each level the best few regions are looked at one level ahead
+  // (the next view rendered whole) and ranked by their own score, the next view's coverage and the best
+  // score on from there. A region is taken only if the view it leads to is watchable (coverage within
+  // kCoverage, coherence below kCoherence, and a way on); where none is, the search backs up a level and
+  // takes that level's next region. The views between levels are interpolations of these, so a path of
+  // watchable levels makes watchable frames. The search is bounded (kMaxProbes views); if it finds no such
+  // path it returns the greedy one (each level's best region, as if every view were watchable) and says so.
   auto ranked_at = [&](const Level& level, int k) {
     return rank_regions(scene, probe_scene(scene, level, level.distance / d0, o), level, k,
                         level.distance / step, o);
@@ -298,42 +306,104 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
   auto next_level = [&](const Level& level, const Candidate& c) {
     return Level{level.camera() + c.dir * c.t, c.dir, level.distance / step};
   };
-  constexpr size_t kLookAhead = 4;
-  for (int k = 0; k < levels; ++k) {
-    const Level& level = path.back();
-    const ProbeResult here = ranked_at(level, k);
-    const std::vector<Candidate>& ranked = here.ranked;
-    std::optional<Candidate> c;
-    double best_total = -std::numeric_limits<double>::infinity();
-    for (size_t i = 0; i < ranked.size() && i < kLookAhead; ++i) {
+  constexpr size_t kLookAhead = 6;
+  constexpr double kCoverage[2] = {0.22, 0.88}, kCoherence = 0.62;
+  const int max_probes = 12 * levels + 24;
+  struct Option {
+    Candidate region;
+    double total;
+    bool watchable;
+  };
+  struct Step {
+    Level level;
+    std::vector<Option> options;  // best first
+    size_t taken = 0;
+  };
+  int probes = 0;
+  // The options at `level` (index k): its best regions, each with the view it leads to scored.
+  auto options_at = [&](const Level& level, int k, const ProbeResult& here) {
+    std::vector<Option> options;
+    for (size_t i = 0; i < here.ranked.size() && i < kLookAhead; ++i) {
       // The next view itself, whole: its coverage is what the frames there will show.
-      const ProbeResult after = ranked_at(next_level(level, ranked[i]), k + 1);
+      const ProbeResult after = ranked_at(next_level(level, here.ranked[i]), k + 1);
+      ++probes;
       const double view_term = 1 - 2 * std::fabs(after.coverage - 0.5);
-      const double total = ranked[i].score + 2 * view_term - (view_term < 0.25 ? 5 : 0) +
+      const double total = here.ranked[i].score + 2 * view_term - (view_term < 0.25 ? 5 : 0) +
                            (after.ranked.empty() ? -10.0 : after.ranked.front().score);
-      if (total > best_total) {
-        best_total = total;
-        c = ranked[i];
-      }
+      const bool way_on = k + 1 == levels || !after.ranked.empty();
+      const bool watchable = after.coverage >= kCoverage[0] && after.coverage <= kCoverage[1] &&
+                             after.coherence < kCoherence && way_on;
+      options.push_back({here.ranked[i], total, watchable});
     }
-    if (!c && k == 0 && here.on_plain > 0)
+    std::stable_sort(options.begin(), options.end(),
+                     [](const Option& a, const Option& b) { return a.total > b.total; });
+    return options;
+  };
+  const ProbeResult first = ranked_at(path.back(), 0);
+  if (first.ranked.empty()) {
+    if (first.on_plain > 0)
       throw bad_input(
           "no fractal in view: the camera's probe rays meet only plain shapes (spheres, boxes)",
           "point the camera at the fractal (bulbfarm render FILE and look), or pass --allow-plain "
           "to zoom into a plain shape's surface");
-    if (!c)
-      throw bad_input(
-          k == 0 ? "no surface in view: no probe ray of the scene's camera meets the fractal"
-                 : "the zoom lost the surface at level " + std::to_string(k) + " (distance " +
-                       significant(level.distance, 3) + ")",
-          k == 0 ? "point the camera at the fractal (bulbfarm render FILE and look)" : "try another --seed");
-    path.push_back(next_level(level, *c));
-    if (o.progress)
-      o.progress(k + 1, levels,
-                 "distance " + significant(path.back().distance, 3) + ", region (" + significant(c->u, 3) +
-                     ", " + significant(c->v, 3) + "), coverage " + significant(c->coverage, 3) +
-                     ", coherence " + significant(c->coherence, 3) + ", depth breaks " +
-                     significant(c->breaks, 3) + ", score " + significant(c->score, 3));
+    throw bad_input("no surface in view: no probe ray of the scene's camera meets the fractal",
+                    "point the camera at the fractal (bulbfarm render FILE and look)");
+  }
+  std::vector<Step> steps{{path.back(), options_at(path.back(), 0, first)}};
+  // The greedy path, kept while the search runs: the fallback.
+  std::vector<Level> greedy;
+  bool found = false;
+  while (!steps.empty() && probes <= max_probes) {
+    Step& at = steps.back();
+    const int k = static_cast<int>(steps.size()) - 1;
+    while (at.taken < at.options.size() && !at.options[at.taken].watchable) ++at.taken;
+    if (at.taken == at.options.size()) {
+      steps.pop_back();  // no watchable way on from here: back up and take the level above's next
+      if (!steps.empty()) ++steps.back().taken;
+      continue;
+    }
+    const Level next = next_level(at.level, at.options[at.taken].region);
+    if (k + 1 == levels) {
+      found = true;
+      break;
+    }
+    const ProbeResult there = ranked_at(next, k + 1);
+    ++probes;
+    steps.push_back({next, options_at(next, k + 1, there)});
+  }
+  std::vector<Candidate> regions;  // regions[k] leads from path[k] to path[k + 1]
+  if (found) {
+    path.clear();
+    for (const Step& st : steps) {
+      path.push_back(st.level);
+      regions.push_back(st.options[st.taken].region);
+    }
+    path.push_back(next_level(steps.back().level, regions.back()));
+  } else {
+    // No watchable path within the bound: each level's best region.
+    for (int k = 0; k < levels; ++k) {
+      const Level& level = path.back();
+      const ProbeResult here = k == 0 ? first : ranked_at(level, k);
+      const std::vector<Option> options = options_at(level, k, here);
+      if (options.empty())
+        throw bad_input("the zoom lost the surface at level " + std::to_string(k) + " (distance " +
+                            significant(level.distance, 3) + ")",
+                        "try another --seed");
+      regions.push_back(options.front().region);
+      path.push_back(next_level(level, regions.back()));
+    }
+  }
+  if (o.report) {
+    o.report->watchable = found;
+    o.report->probes = probes;
+  }
+  for (size_t k = 0; k < regions.size() && o.progress; ++k) {
+    const Candidate& c = regions[k];
+    o.progress(static_cast<int>(k) + 1, levels,
+               "distance " + significant(path[k + 1].distance, 3) + ", region (" + significant(c.u, 3) +
+                   ", " + significant(c.v, 3) + "), coverage " + significant(c.coverage, 3) + ", coherence " +
+                   significant(c.coherence, 3) + ", depth breaks " + significant(c.breaks, 3) + ", score " +
+                   significant(c.score, 3));
   }
 
   // The path between levels: the target's offset from the final target in units of the level's distance,

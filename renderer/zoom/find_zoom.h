@@ -19,6 +19,12 @@
 
 namespace bulbfarm {
 
+// What the search found (plan_zoom fills it when ZoomPlanOptions::report is set).
+struct ZoomPlanReport {
+  bool watchable = false;  // every level's view within the coverage and coherence bounds (find_zoom.cpp)
+  int probes = 0;          // views rendered to look ahead
+};
+
 struct ZoomPlanOptions {
   double depth = 1e-5;  // end distance / start distance, in [kMinZoomDepth, 1)
   int frames = 300;     // >= 2
@@ -30,6 +36,7 @@ struct ZoomPlanOptions {
   bool allow_plain = false;
   // Called after each level with (level, levels, a line describing it).
   std::function<void(int, int, const std::string&)> progress;
+  ZoomPlanReport* report = nullptr;
 };
 
 inline constexpr double kMinZoomDepth = 1e-12;  // double precision holds about 16 digits of a coordinate
