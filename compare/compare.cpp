@@ -91,14 +91,14 @@ std::string file_of(const FrameFiles& f, const std::string& ext) { return ext ==
 std::string describe_side(const Side& s) { return std::string(kind_name(s.kind)) + " " + s.path; }
 
 // The exact tier's hash of one side's frame; empty when the side has no bulbfarm pixel hash for it (a PNG,
-// an EXR without bulbfarm's ten channels).
+// an EXR without R, G, B and A).
 std::string side_hash(const Side& side, const FrameFiles& f, const std::string& ext) {
   if (side.kind == Side::Kind::kHashFile) return f.golden_hash;
   if (ext != ".exr") return {};
   try {
     return exr_pixel_hash(f.exr);
   } catch (const Error& e) {
-    if (e.code() == ExitCode::kBadInput) return {};  // not all ten channels: compare pixels instead
+    if (e.code() == ExitCode::kBadInput) return {};  // no R, G, B, A: compare pixels instead
     throw;
   }
 }

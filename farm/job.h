@@ -2,7 +2,8 @@
 //
 //   DIR/job.json                 frozen timeline JSON + its content hash + bulbfarm version + settings
 //                                + deliverables (what a run makes besides the frames) + the passes
-//                                written where the timeline names none (default_passes)
+//                                written where the timeline names none (default_passes; a job without
+//                                it keeps bulbfarm 0.3's output defaults: every pass but interior, RLE)
 //   DIR/frames/NAME.####.exr     scene-linear EXR with passes;  NAME.####.png  display-referred (OCIO)
 //   DIR/records/NAME.####.json   the frame record (record.h); a frame is done iff it matches the files
 //   DIR/logs/NAME.####.attempt-K.log   one log per frame attempt
@@ -109,6 +110,7 @@ class Job {
   int width_ = 0, height_ = 0;
   OutputSettings output_;  // the frozen timeline's, with default_passes_ where it names no passes
   PassStorage default_passes_[kPassCount] = {};
+  bool made_before_default_passes_ = false;  // by bulbfarm 0.3: its output defaults (job.cpp)
 };
 
 // What differs between two timeline documents, one line per change ("/output/width: 48 -> 64",

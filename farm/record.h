@@ -32,7 +32,8 @@ struct FrameRecord {
   std::string exr;  // file names inside frames/
   std::string png;
   std::string pixel_sha1;  // exr_pixel_hash of the EXR (image_io.h), of version pixel_hash_version
-  // 1: all ten channels (records without the field: bulbfarm 0.2); 2: the channels the file stores.
+  // 1: all ten channels (records without the field: bulbfarm 0.2); 2: the ten base channels the file
+  // stores; 3: every channel it stores, the interior pass's too.
   int pixel_hash_version = 1;
   std::string exr_seal;     // exr_seal (image_io.h) of the EXR at publication; empty in version-1 records
   std::string png_sha1;     // SHA-1 of the PNG file's bytes (integrity, not identity across builds)

@@ -70,7 +70,7 @@ run_job() {
 }
 
 # The output bulbfarm 0.2 wrote, as output options: the "before" of section 5.
-legacy_output='"exr": {"compression": "zip"}, "passes": {"Z": "float", "N": "float", "steps": "float", "iterations": "float"}, "png": true, '
+legacy_output='"exr": {"compression": "zip", "level": 4}, "passes": {"Z": "float", "N": "float", "steps": "float", "iterations": "float"}, "png": true, '
 with_legacy_output() { sed "s/\"output\": {/\"output\": {$legacy_output/" "$1" >"$2"; }
 
 # bookkeeping LABEL TIMELINE FRAMES WORKERS THREADS -> one line: before and after, wall x workers / render

@@ -378,8 +378,9 @@ std::vector<std::string> exr_channels(const std::string& path) {
 }
 
 // A new job writes R, G, B, A and Z where its timeline names no passes, records pixel hash version 3, and
-// says so in job.json. A job made before (job.json without default_passes) keeps writing every pass, so
-// that the frames it renders on resume are like the ones it already has, and they verify.
+// says so in job.json. A job made before (job.json without default_passes) keeps bulbfarm 0.3's defaults,
+// every pass (but interior) in RLE, so that the frames it renders on resume are like the ones it already
+// has, and they verify.
 TEST(OutputOptions, NewJobsWriteRgbaAndZAndOldJobsKeepTheirPasses) {
   TempDir dir;
   const std::string job = dir.file("job");
@@ -404,7 +405,14 @@ TEST(OutputOptions, NewJobsWriteRgbaAndZAndOldJobsKeepTheirPasses) {
   r = test::bulbfarm("verify " + quote(job) + " --deep");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   r = test::bulbfarm("status " + quote(job));
-  EXPECT_NE(r.out.find("Z auto, N auto, steps auto, iterations auto; PNG"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("EXR rle, RGBA half, Z auto, N auto, steps auto, iterations auto; PNG"),
+            std::string::npos)
+      << r.out;
+  const auto header = test::run("exrheader " + quote(job + "/frames/small.0001.exr"));
+  EXPECT_NE(
+      header.out.find(std::string("compression (type compression): ") + exrheader_name(ExrCompression::kRle)),
+      std::string::npos)
+      << header.out;
 }
 
 TEST(OutputOptions, WithoutPngsTheVideoIsMadeFromTheExrs) {

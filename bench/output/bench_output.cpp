@@ -85,6 +85,9 @@ int main(int argc, char** argv) {
       for (const ExrCompression method : methods) {
         ExrSettings settings;
         settings.compression = method;
+        // zlib at OpenEXR's level 4 (the figures in docs/farm.md); the default's level 1 is in the table
+        // below.
+        if (method == ExrCompression::kZip || method == ExrCompression::kZips) settings.level = 4;
         std::copy(std::begin(selection.storage), std::end(selection.storage), settings.passes);
         const double write = best_of(repetitions, [&] { write_exr(film, meta, exr, settings); });
         const double check = best_of(repetitions, [&] { exr_pixel_hash(exr); });
@@ -107,11 +110,11 @@ int main(int argc, char** argv) {
     // by.
     struct Method {
       ExrCompression compression;
-      int level;  // 0: OpenEXR's default
+      int level;  // 0: the method has none
     };
     const Method lossless[] = {{ExrCompression::kNone, 0}, {ExrCompression::kRle, 0},
-                               {ExrCompression::kZips, 0}, {ExrCompression::kZip, 1},
-                               {ExrCompression::kZip, 0},  {ExrCompression::kZip, 9},
+                               {ExrCompression::kZips, 4}, {ExrCompression::kZip, 1},
+                               {ExrCompression::kZip, 4},  {ExrCompression::kZip, 9},
                                {ExrCompression::kPiz, 0}};
     struct MethodSums {
       double write = 0, check = 0, bytes = 0;

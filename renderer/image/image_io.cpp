@@ -914,8 +914,9 @@ std::string write_image(const Film& film, const FrameMetadata& meta, const Displ
     }
     return hash.get();
   }
-  throw bad_input("cannot write '" + path + "': unsupported image type '" + ext + "'",
-                  "use a .exr file (scene-linear, all passes) or a .png file (display-referred, 8-bit sRGB)");
+  throw bad_input(
+      "cannot write '" + path + "': unsupported image type '" + ext + "'",
+      "use a .exr file (scene-linear, with passes) or a .png file (display-referred, 8-bit sRGB)");
 }
 
 std::string film_pixel_hash(const Film& film) {

@@ -41,8 +41,8 @@ void set_image_threads(int threads);
 enum class ChannelType { kOmitted, kHalf, kFloat };
 using ExrLayout = std::array<ChannelType, Film::kChannelCount>;
 
-// bulbfarm 0.2's EXR, before output options: ZIP, R,G,B,A half, the eight other channels float. The
-// default of write_exr, and the layout film_pixel_hash(film) hashes.
+// bulbfarm 0.2's EXR, before output options: ZIP (zlib level 4), R,G,B,A half, the six other channels float.
+// The default of write_exr, and the layout film_pixel_hash(film) hashes.
 ExrSettings legacy_exr_settings();
 // The layout write_exr uses for `film` under `settings`: R,G,B,A half; a pass's channels omitted, half or
 // float as asked; PassStorage::kAuto is half where half holds every value of that pass in this frame

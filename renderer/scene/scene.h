@@ -29,7 +29,7 @@ constexpr int kPassCount = 5;
 constexpr const char* kPassNames[kPassCount] = {"Z", "N", "steps", "iterations", "interior"};
 
 // The default passes (issue 25's decision): Z and, where the frame has it, the interior pass. bulbfarm 0.3
-// wrote every pass by default; jobs it made keep that default (farm/job.h, output_defaults).
+// wrote every pass by default; jobs it made keep that default (farm/job.h, default_passes).
 constexpr PassStorage kDefaultPasses[kPassCount] = {PassStorage::kAuto, PassStorage::kOff, PassStorage::kOff,
                                                     PassStorage::kOff, PassStorage::kAuto};
 constexpr PassStorage kAllPasses[kPassCount] = {PassStorage::kAuto, PassStorage::kAuto, PassStorage::kAuto,
@@ -47,8 +47,10 @@ struct ExrSettings {
   double level = 0;
   PassStorage passes[kPassCount] = {kDefaultPasses[0], kDefaultPasses[1], kDefaultPasses[2],
                                     kDefaultPasses[3], kDefaultPasses[4]};
-  // Whether output.passes named the passes (false: the defaults above, which a job may replace by its own).
+  // Whether output.passes named the passes, and output.exr the method (false: the defaults above, which a
+  // job made before them replaces by bulbfarm 0.3's: farm/job.cpp).
   bool passes_given = false;
+  bool compression_given = false;
   friend bool operator==(const ExrSettings&, const ExrSettings&) = default;
 };
 

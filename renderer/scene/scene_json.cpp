@@ -234,6 +234,7 @@ ExrSettings parse_exr(JsonReader& output, ExrSettings exr) {
                                      {"none", "rle", "zips", "zip", "piz", "b44a", "dwaa", "dwab"});
   for (const auto& [known, value] : kCompressions)
     if (name == known) exr.compression = value;
+  exr.compression_given = r->has("compression");
   if (r->has("level")) {
     const bool zlib = exr.compression == ExrCompression::kZip || exr.compression == ExrCompression::kZips;
     const bool dwa = exr.compression == ExrCompression::kDwaa || exr.compression == ExrCompression::kDwab;

@@ -297,8 +297,9 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
   // score on from there. A region is taken only if the view it leads to is watchable (coverage within
   // kCoverage, coherence below kCoherence, and a way on); where none is, the search backs up a level and
   // takes that level's next region. The views between levels are interpolations of these, so a path of
-  // watchable levels makes watchable frames. The search is bounded (kMaxProbes views); if it finds no such
-  // path it returns the greedy one (each level's best region, as if every view were watchable) and says so.
+  // watchable levels makes watchable frames. The search is bounded (about max_probes views: the bound is
+  // checked between levels); if it finds no such path it returns the greedy one (each level's best region,
+  // as if every view were watchable) and says so.
   auto ranked_at = [&](const Level& level, int k) {
     return rank_regions(scene, probe_scene(scene, level, level.distance / d0, o), level, k,
                         level.distance / step, o);
@@ -311,6 +312,7 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
   const int max_probes = 12 * levels + 24;
   struct Option {
     Candidate region;
+    ProbeResult after;  // the view it leads to (the next level's probe, reused when it is taken)
     double total;
     bool watchable;
   };
@@ -325,7 +327,7 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
     std::vector<Option> options;
     for (size_t i = 0; i < here.ranked.size() && i < kLookAhead; ++i) {
       // The next view itself, whole: its coverage is what the frames there will show.
-      const ProbeResult after = ranked_at(next_level(level, here.ranked[i]), k + 1);
+      ProbeResult after = ranked_at(next_level(level, here.ranked[i]), k + 1);
       ++probes;
       const double view_term = 1 - 2 * std::fabs(after.coverage - 0.5);
       const double total = here.ranked[i].score + 2 * view_term - (view_term < 0.25 ? 5 : 0) +
@@ -333,13 +335,14 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
       const bool way_on = k + 1 == levels || !after.ranked.empty();
       const bool watchable = after.coverage >= kCoverage[0] && after.coverage <= kCoverage[1] &&
                              after.coherence < kCoherence && way_on;
-      options.push_back({here.ranked[i], total, watchable});
+      options.push_back({here.ranked[i], std::move(after), total, watchable});
     }
     std::stable_sort(options.begin(), options.end(),
                      [](const Option& a, const Option& b) { return a.total > b.total; });
     return options;
   };
   const ProbeResult first = ranked_at(path.back(), 0);
+  ++probes;
   if (first.ranked.empty()) {
     if (first.on_plain > 0)
       throw bad_input(
@@ -349,9 +352,8 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
     throw bad_input("no surface in view: no probe ray of the scene's camera meets the fractal",
                     "point the camera at the fractal (bulbfarm render FILE and look)");
   }
-  std::vector<Step> steps{{path.back(), options_at(path.back(), 0, first)}};
-  // The greedy path, kept while the search runs: the fallback.
-  std::vector<Level> greedy;
+  const std::vector<Option> first_options = options_at(path.back(), 0, first);
+  std::vector<Step> steps{{path.back(), first_options}};
   bool found = false;
   while (!steps.empty() && probes <= max_probes) {
     Step& at = steps.back();
@@ -367,9 +369,8 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
       found = true;
       break;
     }
-    const ProbeResult there = ranked_at(next, k + 1);
-    ++probes;
-    steps.push_back({next, options_at(next, k + 1, there)});
+    std::vector<Option> options = options_at(next, k + 1, at.options[at.taken].after);
+    steps.push_back({next, std::move(options)});
   }
   std::vector<Candidate> regions;  // regions[k] leads from path[k] to path[k + 1]
   if (found) {
@@ -380,17 +381,18 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
     }
     path.push_back(next_level(steps.back().level, regions.back()));
   } else {
-    // No watchable path within the bound: each level's best region.
+    // No watchable path within the bound: each level's best region (the views each leads to are already
+    // rendered, so a level costs only its own look-ahead).
+    std::vector<Option> options = first_options;
     for (int k = 0; k < levels; ++k) {
       const Level& level = path.back();
-      const ProbeResult here = k == 0 ? first : ranked_at(level, k);
-      const std::vector<Option> options = options_at(level, k, here);
       if (options.empty())
         throw bad_input("the zoom lost the surface at level " + std::to_string(k) + " (distance " +
                             significant(level.distance, 3) + ")",
                         "try another --seed");
       regions.push_back(options.front().region);
       path.push_back(next_level(level, regions.back()));
+      if (k + 1 < levels) options = options_at(path.back(), k + 1, options.front().after);
     }
   }
   if (o.report) {

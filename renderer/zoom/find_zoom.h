@@ -5,7 +5,8 @@
 // Each level renders a small probe of the current view with the real renderer, scores candidate
 // sub-regions one zoom step smaller (coverage near one half, so the fractal's edge stays in view; spread of
 // depth and of normals; a penalty where the luminance gradients all point one way, which is what the
-// bulb's stretched regions look like), and moves toward the best: the next target is where the ray through
+// bulb's stretched regions look like), and moves toward the best whose next view is watchable, backing up a
+// level where none is (find_zoom.cpp: the search): the next target is where the ray through
 // that region's centre meets the surface, the next camera lies on that same ray (so it is in free space,
 // the ray having reached the surface unobstructed). The path between levels is a Catmull-Rom curve in log
 // distance, so the zoom runs at a constant apparent speed.
@@ -34,7 +35,8 @@ struct ZoomPlanOptions {
   int threads = 0;                            // render threads for the probes (0: all cores)
   // Zoom into any surface; by default only a fractal's (a sphere's or a box's edge is no zoom to watch).
   bool allow_plain = false;
-  // Called after each level with (level, levels, a line describing it).
+  // Called for each level of the planned path, once it is planned, with (level, levels, a line describing
+  // it).
   std::function<void(int, int, const std::string&)> progress;
   ZoomPlanReport* report = nullptr;
 };
