@@ -237,7 +237,7 @@ Job Job::from_json(const std::string& dir, const Json& j) {
   }
   // A job made before "default_passes" was recorded wrote every pass but interior where its timeline named
   // none, in RLE where it named no method.
-  job.made_before_default_passes_ = !j.contains("default_passes");
+  const bool made_before_default_passes = !j.contains("default_passes");
   for (int p = 0; p < kPassCount; ++p)
     job.default_passes_[p] = p == static_cast<int>(Pass::kInterior) ? PassStorage::kOff : kAllPasses[p];
   if (j.contains("default_passes")) {
@@ -273,7 +273,7 @@ Job Job::from_json(const std::string& dir, const Json& j) {
   ExrSettings& exr = job.output_.exr;
   if (!exr.passes_given)
     std::copy(std::begin(job.default_passes_), std::end(job.default_passes_), exr.passes);
-  if (job.made_before_default_passes_) {  // bulbfarm 0.3's other defaults: RLE, and zlib at OpenEXR's 4
+  if (made_before_default_passes) {  // bulbfarm 0.3's other defaults: RLE, and zlib at OpenEXR's 4
     if (!exr.compression_given) exr.compression = ExrCompression::kRle;
     const bool zlib = exr.compression == ExrCompression::kZip || exr.compression == ExrCompression::kZips;
     if (zlib && exr.level == 0) exr.level = 4;

@@ -110,7 +110,6 @@ class Job {
   int width_ = 0, height_ = 0;
   OutputSettings output_;  // the frozen timeline's, with default_passes_ where it names no passes
   PassStorage default_passes_[kPassCount] = {};
-  bool made_before_default_passes_ = false;  // by bulbfarm 0.3: its output defaults (job.cpp)
 };
 
 // What differs between two timeline documents, one line per change ("/output/width: 48 -> 64",
