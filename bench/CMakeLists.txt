@@ -25,3 +25,7 @@ target_link_libraries(bulbfarm_bench_find_zoom PRIVATE bulbfarm_zoom bulbfarm_fu
 # A frame inside the bulb ("interior": true) against the main job's float frames (docs/interior.md).
 add_executable(bulbfarm_bench_interior ${CMAKE_CURRENT_SOURCE_DIR}/interior/bench_interior.cpp)
 target_link_libraries(bulbfarm_bench_interior PRIVATE bulbfarm_timeline)
+# Mixed precision against double on the main job's deep frames, and a DE evaluation's cost in each
+# (docs/performance.md, "Mixed precision").
+add_executable(bulbfarm_bench_mixed ${CMAKE_CURRENT_SOURCE_DIR}/precision/bench_mixed.cpp)
+target_link_libraries(bulbfarm_bench_mixed PRIVATE bulbfarm_timeline bulbfarm_image)

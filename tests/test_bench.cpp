@@ -84,10 +84,11 @@ void check_report(const json& j, const std::string& scene_path = kStill, int fra
   // The precision the renderer's own rule picks for this frame, for the render and for the ceiling (which
   // runs on the best kernel's instruction set, at that precision's width).
   const Scene scene = bench_scene(scene_path, frame);
-  const bool in_double = renders_in_double(scene);
-  EXPECT_EQ(j["precision"], in_double ? "double" : "float");
+  const std::string precision = frame_precision(scene);
+  EXPECT_EQ(j["precision"], precision);
+  const bool in_double = precision == "double";  // mixed frames run float lanes
   const json& c = j["ceiling"];
-  EXPECT_EQ(c["precision"], j["precision"]);
+  EXPECT_EQ(c["precision"], in_double ? "double" : "float");
   const std::string isa = find_kernel(best_simd_target()).isa;
   EXPECT_EQ(c["target"], isa);
   for (const FmaTarget& t : fma_targets()) {
@@ -230,14 +231,15 @@ TEST(Bench, CappedMarchReplaySaysSo) {
   EXPECT_LT(mb["points"].get<double>(), 500 + 64);
 }
 
-// A deep frame of the zoom renders in double: the ceiling, the DE kernel and the march replay follow it.
-TEST(Bench, DeepZoomFrameIsMeasuredInDouble) {
+// A deep frame of the zoom renders mixed, in float lanes: the ceiling, the DE kernel and the march replay
+// follow it (the replay in the frame's camera-relative scene).
+TEST(Bench, DeepZoomFrameIsMeasuredMixed) {
   const test::CommandResult r =
       test::bulbfarm("bench --json --quick --width 64 --height 36 --scene " + kZoomIn + " --frame 299");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json j = json::parse(r.out);
   check_report(j, kZoomIn, 299);
-  EXPECT_EQ(j["precision"], "double");
+  EXPECT_EQ(j["precision"], "mixed");
   EXPECT_NE(j["peak_rss"]["command"].get<std::string>().find("--frame 299"), std::string::npos);
 }
 

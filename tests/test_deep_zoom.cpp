@@ -1,8 +1,9 @@
 // Deep zooms keep their look: frames of a log-linear zoom from 4 down to 4e-6 render a surface (coverage
 // within bounds, the centre pixel on the zoom target at the zoom distance) with no blocks of identical depth
 // (the artefact of running out of float precision). Automatic precision is float until the renderer's own
-// rule (renders_in_double) says the zoom needs double, and then double to the end; the frames drawn in
-// float, the deepest of them included, must agree with a double-precision render of the same frame.
+// rule (renders_in_double) says the zoom needs more, and then mixed (tests/test_mixed_precision.cpp) to the
+// end; the frames drawn in float, the deepest of them included, must agree with a double-precision render
+// of the same frame.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -151,7 +152,7 @@ TEST(DeepZoom, SurfaceKeepsItsLookDownTo1e6) {
     // Auto draws in the precision the rule names; where that is float, a double-precision render of the
     // same frame must show the same picture.
     const bool in_double = frame > deepest;
-    ASSERT_EQ(stats.precision, in_double ? "double" : "float");
+    ASSERT_EQ(stats.precision, in_double ? "mixed" : "float");
     if (in_double) continue;
     scene.render.precision = Precision::kDouble;
     RenderStats reference_stats;

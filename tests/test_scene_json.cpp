@@ -498,7 +498,7 @@ TEST(SceneJson, RenderBackgroundFogErrors) {
   expect_bad_text(head + R"("render": {"epsilon_floor": -1e-9}})",
                   {1, 63, "/render/epsilon_floor", "must be > 0"});
   expect_bad_text(head + R"("render": {"precision": "half"}})",
-                  {1, 59, "/render/precision", "'half' is not one of auto, float, double"});
+                  {1, 59, "/render/precision", "'half' is not one of auto, float, mixed, double"});
   expect_bad_text(head + R"("render": {"max_step": 10}})",
                   {1, 46, "/render/max_step", "unknown field 'max_step'", "did you mean 'max_steps'?"});
   expect_bad_text(head + R"("fog": {"density": -0.1}})", {1, 54, "/fog/density", "must be >= 0, got -0.1"});

@@ -323,8 +323,9 @@ Json run_benchmark(const BenchOptions& opt) {
   if (opt.width > 0) scene.output.width = opt.width;
   if (opt.height > 0) scene.output.height = opt.height;
   scene.output.samples = 1;  // the figures are per primary ray
-  // Deep zoom frames trace in double: the ceiling, the DE kernel and the march replay follow the frame.
-  const bool double_frame = renders_in_double(scene);
+  // Deep zoom frames trace in double (or mixed, float lanes): the ceiling, the DE kernel and the march
+  // replay follow the frame's lanes.
+  const bool double_frame = frame_precision(scene) == "double";
   const int reps = opt.quick ? 1 : std::max(1, opt.repetitions);
   const int all_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const double pixels = static_cast<double>(scene.output.width) * scene.output.height;
@@ -373,7 +374,7 @@ Json run_benchmark(const BenchOptions& opt) {
     record.record_primary_march = &march;
     render_frame(primary_only, frame, record);
   }
-  const KernelScene primary_kernel_scene = build_kernel_scene(primary_only);
+  const KernelScene primary_kernel_scene = frame_kernel_scene(primary_only);  // the points' frame
   const bool whole_march = march.stride == 1;
   const uint64_t march_iterations = march.iterations();
   const DePoints march_points(std::move(march.x), std::move(march.y), std::move(march.z), double_frame);

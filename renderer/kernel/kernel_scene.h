@@ -112,6 +112,11 @@ struct KernelSettings {
   double ao_strength = 1;
   int shadow_steps = 160;
   double shadow_world = 1e30, shadow_per_t = 0;  // unset: the scene's bounds end every shadow ray first
+  // Mixed precision (KernelScene::camera_relative): the distance error the DE's float iterations may add,
+  // as a fraction of the epsilon at the point (scene_de.h). Normals are differences of the DE half an
+  // epsilon apart, so they see this error doubled per epsilon: at 1/64 the main job's last frame had 0.4%
+  // of its pixels off double's by over 0.02, at 1/1024 0.06% (and 7% more time than 1/64).
+  double mixed_tolerance = 1.0 / 1024;
   double view_distance = 1;         // the scene DE at the camera, what relative lengths are multiples of
   bool time_primary_march = false;  // KernelCounters::primary_march_ns (see RenderOptions)
   // The benchmark's record of the primary march (see RenderOptions); written by one thread only.
@@ -131,6 +136,11 @@ struct KernelScene {
   std::vector<KernelLight> lights;
   KernelSettings settings;
   bool colours_cut_faces = false;  // a leaf's Fractal::colour_cut is set
+  // Mixed precision (render.precision "mixed"; build_frame): the march runs in float on positions relative
+  // to `origin` (the camera). Every position the tracer reads (rays, bounds, proxies, point lights) is
+  // then relative to it, and the DE adds it back in double (scene_de.h). The program keeps world frames.
+  bool camera_relative = false;
+  double origin[3] = {0, 0, 0};
 };
 
 // Structure-of-arrays batch of rays in one precision. Rays in a batch are ordered so that consecutive

@@ -57,6 +57,98 @@ HWY_INLINE DeSample<F> de_leaf(const KernelNode& node, const Vec3<F>& p) {
   return s;
 }
 
+// ---- Mixed precision (KernelScene::camera_relative) ----
+// The march runs in float lanes on points relative to the camera; each leaf is evaluated from the absolute
+// point in double (origin + rel: the float offset is exact in double), so that no digit of a deep zoom's
+// coordinates is lost. The polar power-8 bulb (the main job's) then iterates in double only until float's
+// rounding is harmless at the point's epsilon, and in float after (mandelbulb.h's bulb8_*_iterations);
+// other leaves are evaluated in double and their sample rounded to float.
+
+// A leaf's sample in double lanes W. A two-vector W runs its halves apart for formulas out of line: each
+// target compiles fractal_de for its one-vector double type, and only AVX2/AVX3 for two.
+template <class W>
+HWY_INLINE DeSample<W> de_shape_in_double(const ShapeParams& s, const Vec3<W>& p) {
+  return de_any_shape(s, p);
+}
+template <class D>
+HWY_INLINE DeSample<Simd2<D>> de_shape_in_double(const ShapeParams& s, const Vec3<Simd2<D>>& p) {
+  using V = Simd<D>;
+  const DeSample<V> a = de_any_shape(s, Vec3<V>(V{p.x.a}, V{p.y.a}, V{p.z.a}));
+  const DeSample<V> b = de_any_shape(s, Vec3<V>(V{p.x.b}, V{p.y.b}, V{p.z.b}));
+  return {{a.d.v, b.d.v}, {a.trap.v, b.trap.v}, {a.iterations.v, b.iterations.v}, {a.object.v, b.object.v}};
+}
+
+template <class F>
+HWY_INLINE Vec3<F> join_vec3(const Vec3<typename DoubleLanes<F>::W>* w) {
+  using DL = DoubleLanes<F>;
+  typename DL::W x[DL::kParts], y[DL::kParts], z[DL::kParts];
+  for (size_t i = 0; i < DL::kParts; ++i) {
+    x[i] = w[i].x;
+    y[i] = w[i].y;
+    z[i] = w[i].z;
+  }
+  return {DL::join(x), DL::join(y), DL::join(z)};
+}
+
+// The polar power-8 bulb alone, unclipped: the leaf mixed precision iterates partly in float.
+inline const Fractal* mixed_bulb8(const KernelNode& node) {
+  const auto* f = std::get_if<Fractal>(&node.shape);
+  if (!f || f->fast != Fractal::Fast::kMandelbulb || f->clip) return nullptr;
+  const Mandelbulb& b = *std::get_if<Mandelbulb>(&f->sequence[0].formula);
+  return b.power == 8 && b.polynomial() ? f : nullptr;
+}
+
+template <class F>
+HWY_INLINE DeSample<F> de_leaf_mixed(const KernelScene& scene, const KernelNode& node, const Vec3<F>& rel) {
+  using DL = DoubleLanes<F>;
+  using W = typename DL::W;
+  using T = Elem<F>;
+  const Affine<double>& a = node.xf_d;
+  const Vec3<W> origin(W(scene.origin[0]), W(scene.origin[1]), W(scene.origin[2]));
+  DeSample<F> s;
+  if (const Fractal* f = mixed_bulb8(node)) {
+    // The tolerance in the leaf's units (its distances scale to the world's by a.scale).
+    const KernelSettings& ks = scene.settings;
+    const F eps = max(F(static_cast<T>(ks.eps_per_t)) * length(rel), F(static_cast<T>(ks.eps_floor)));
+    const F tolerance = eps * F(static_cast<T>(ks.mixed_tolerance / a.scale));
+    bulb_detail::Bulb8Orbit<W> parts[DL::kParts];
+    for (size_t i = 0; i < DL::kParts; ++i) {
+      const Vec3<W> p =
+          to_leaf(node, origin + Vec3<W>(DL::part(rel.x, i), DL::part(rel.y, i), DL::part(rel.z, i)));
+      const Vec3<W> c = f->julia ? lane<W>(f->c) : p;
+      parts[i] =
+          bulb_detail::bulb8_double_iterations(f->iterations, f->bailout, p, c, DL::part(tolerance, i));
+    }
+    Vec3<W> z[DL::kParts], c[DL::kParts];
+    W dr[DL::kParts], trap[DL::kParts], iterations[DL::kParts], alive[DL::kParts];
+    for (size_t i = 0; i < DL::kParts; ++i) {
+      z[i] = parts[i].z;
+      c[i] = parts[i].c;
+      dr[i] = parts[i].dr;
+      trap[i] = parts[i].trap;
+      iterations[i] = parts[i].iterations;
+      alive[i] = parts[i].alive;
+    }
+    const bulb_detail::Bulb8Orbit<F> o(join_vec3<F>(z), join_vec3<F>(c), DL::join(dr), DL::join(trap),
+                                       DL::join(iterations), DL::join(alive));
+    s = bulb_detail::bulb8_float_iterations(f->iterations, f->bailout, o);
+  } else {
+    W d[DL::kParts], trap[DL::kParts], iterations[DL::kParts];
+    for (size_t i = 0; i < DL::kParts; ++i) {
+      const Vec3<W> p =
+          to_leaf(node, origin + Vec3<W>(DL::part(rel.x, i), DL::part(rel.y, i), DL::part(rel.z, i)));
+      const DeSample<W> sw = de_shape_in_double(node.shape, p);
+      d[i] = sw.d;
+      trap[i] = sw.trap;
+      iterations[i] = sw.iterations;
+    }
+    s = {DL::join(d), DL::join(trap), DL::join(iterations), F(T(0))};
+  }
+  if (!a.identity) s.d = s.d * F(node.xf_f.scale);
+  s.object = F(node.object_f);
+  return s;
+}
+
 template <class F>
 HWY_INLINE DeSample<F> csg_union(const DeSample<F>& a, const DeSample<F>& b) {
   return select(b.d < a.d, b, a);
@@ -104,8 +196,9 @@ HWY_INLINE DeSample<F> nothing() {
 
 // Runs the program slice [begin, end), the union of its top-level operands. iterations: the sum over
 // every leaf evaluated.
-template <class F>
-HWY_INLINE DeSample<F> program_de(const KernelNode* begin, const KernelNode* end, const Vec3<F>& p) {
+template <bool kMixed, class F>
+HWY_INLINE DeSample<F> program_de(const KernelScene& scene, const KernelNode* begin, const KernelNode* end,
+                                  const Vec3<F>& p) {
   using T = Elem<F>;
   // [0]: the union of the top-level operands so far; [i]: the running value of the i-th open CSG node.
   // Sized by the nesting limit, which build_kernel_scene enforces. A slice's first operand may join [0]
@@ -116,7 +209,11 @@ HWY_INLINE DeSample<F> program_de(const KernelNode* begin, const KernelNode* end
   F iterations(T(0));
   for (const KernelNode* node = begin; node != end; ++node) {
     if (node->kind == KernelNode::kShape) {
-      const DeSample<F> s = de_leaf(*node, p);
+      DeSample<F> s;
+      if constexpr (kMixed)
+        s = de_leaf_mixed(scene, *node, p);
+      else
+        s = de_leaf(*node, p);
       iterations = iterations + s.iterations;
       csg_fold(open[top], s, *node);
     } else if (node->kind == KernelNode::kOpen) {
@@ -131,14 +228,30 @@ HWY_INLINE DeSample<F> program_de(const KernelNode* begin, const KernelNode* end
   return result;
 }
 
+// A camera-relative scene's program, out of line: the march inlines the float program, and this one
+// beside it would share its registers (mixed frames measured as fast either way).
+template <class F>
+HWY_NOINLINE DeSample<F> program_de_mixed(const KernelScene& scene, const KernelNode* begin,
+                                          const KernelNode* end, const Vec3<F>& p) {
+  return program_de<true>(scene, begin, end, p);
+}
+
+// In a camera-relative scene, p is relative to scene.origin (float lanes only: build_frame makes a scene
+// camera-relative only for a float march).
 template <class F>
 HWY_INLINE DeSample<F> scene_de(const KernelScene& scene, const Vec3<F>& p) {
-  return program_de(scene.program.data(), scene.program.data() + scene.program.size(), p);
+  const KernelNode *begin = scene.program.data(), *end = begin + scene.program.size();
+  if constexpr (sizeof(Elem<F>) == 4)
+    if (scene.camera_relative) return program_de_mixed(scene, begin, end, p);
+  return program_de<false>(scene, begin, end, p);
 }
 
 template <class F>
 HWY_INLINE DeSample<F> root_de(const KernelScene& scene, const KernelRoot& root, const Vec3<F>& p) {
-  return program_de(scene.program.data() + root.begin, scene.program.data() + root.end, p);
+  const KernelNode *begin = scene.program.data() + root.begin, *end = scene.program.data() + root.end;
+  if constexpr (sizeof(Elem<F>) == 4)
+    if (scene.camera_relative) return program_de_mixed(scene, begin, end, p);
+  return program_de<false>(scene, begin, end, p);
 }
 
 }  // namespace bulbfarm::HWY_NAMESPACE

@@ -327,6 +327,42 @@ HWY_INLINE F ones_where(MaskOf<F> m) {
   return select(m, F(Elem<F>(1)), F(Elem<F>(0)));
 }
 
+// ---- a float lane type's lanes in double (mixed precision) ----------------------------------------------
+// DoubleLanes<F>::W holds lanes of F in double: `part(v, i)` widens part i of v (exactly), `join` rounds
+// kParts of them back to F (to nearest). A vector of floats splits into two vectors of doubles in lockstep
+// (Simd2), so the double work keeps two dependency chains in flight, as the x2 kernels do.
+template <class F>
+struct DoubleLanes {  // one ray
+  using W = double;
+  static constexpr size_t kParts = 1;
+  static HWY_INLINE W part(F v, size_t) { return static_cast<double>(v); }
+  static HWY_INLINE F join(const W* w) { return static_cast<float>(w[0]); }
+};
+#if HWY_TARGET != HWY_SCALAR  // one-lane Highway has no halves (and no kernel: per_target/trace.cpp)
+template <class D>
+struct DoubleLanes<Simd<D>> {
+  using Dd = hn::Repartition<double, D>;
+  using W = Simd2<Dd>;
+  static constexpr size_t kParts = 1;
+  static HWY_INLINE W part(Simd<D> v, size_t) {
+    const hn::Half<D> dh;
+    return {hn::PromoteTo(Dd(), hn::LowerHalf(dh, v.v)), hn::PromoteTo(Dd(), hn::UpperHalf(dh, v.v))};
+  }
+  static HWY_INLINE Simd<D> join(const W* w) {
+    const hn::Rebind<float, Dd> dh;
+    return {hn::Combine(D(), hn::DemoteTo(dh, w[0].b), hn::DemoteTo(dh, w[0].a))};
+  }
+};
+template <class D>
+struct DoubleLanes<Simd2<D>> {
+  using Half = DoubleLanes<Simd<D>>;
+  using W = typename Half::W;
+  static constexpr size_t kParts = 2;
+  static HWY_INLINE W part(Simd2<D> v, size_t i) { return Half::part(Simd<D>{i == 0 ? v.a : v.b}, 0); }
+  static HWY_INLINE Simd2<D> join(const W* w) { return {Half::join(w).v, Half::join(w + 1).v}; }
+};
+#endif
+
 }  // namespace bulbfarm::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 

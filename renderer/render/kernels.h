@@ -37,6 +37,9 @@ struct KernelEntry {
 // The kernel's view of a scene: the CSG program with world transforms and bounds, lights, settings.
 // `materials` (optional) receives each leaf's material, indexed by the leaf's object id.
 KernelScene build_kernel_scene(const Scene& scene, std::vector<const Material*>* materials = nullptr);
+// The kernel scene render_frame traces for this scene (before proxies' BVH): build_kernel_scene's, made
+// camera-relative where the frame is mixed, so the points its DE takes are relative to the camera.
+KernelScene frame_kernel_scene(const Scene& scene);
 
 // Entries this CPU supports, best first; the last is always "scalar".
 const std::vector<KernelEntry>& kernel_entries();

@@ -429,8 +429,39 @@ struct Frame {
   double gain = 1;                 // 2^exposure
   Vec3d eye, forward, right, up;
   double tan_half_fov = 0, aspect = 1;
-  bool use_double = false;
+  bool use_double = false;  // the tracer's lanes are double
+  bool mixed = false;       // float lanes on a camera-relative scene (make_camera_relative)
 };
+
+// Whether the float march can run camera-relative (KernelScene::camera_relative) on this scene: every
+// position it compares with the scene's must be relative. Several roots under proxies are compared point
+// by point with their proxies (Tracer::de_near), and a cut face's colour is an interior estimate at the
+// absolute point (Tracer::cut_face_code): those stay in double.
+bool can_march_camera_relative(const KernelScene& ks) {
+  return !ks.colours_cut_faces && (ks.proxies == KernelProxies::kOff || ks.roots.size() == 1);
+}
+
+// Makes ks camera-relative about `eye`. Centres rounded to float move by up to 2^-24 of their distance
+// from the camera, so each bound and proxy grows by 8 times that (a ray must never start past a surface
+// that a tight bound, a sphere's, touches). A root's box and cells only narrow where rays march: dropped.
+void make_camera_relative(KernelScene& ks, const Vec3d& eye) {
+  ks.camera_relative = true;
+  const double origin[3] = {eye.x, eye.y, eye.z};
+  std::copy(origin, origin + 3, ks.origin);
+  const auto relative = [&](BoundSphere& b) {
+    for (int i = 0; i < 3; ++i) b.center[i] -= origin[i];
+    const double distance = length(Vec3d{b.center[0], b.center[1], b.center[2]});
+    b.radius += 8 * 0x1p-24 * (distance + b.radius);
+  };
+  for (BoundSphere& b : ks.bounds) relative(b);
+  for (KernelRoot& root : ks.roots) {
+    relative(root.proxy);
+    root.box = false;
+    root.cells = nullptr;
+  }
+  for (KernelLight& l : ks.lights)
+    for (int i = 0; i < 3; ++i) l.position[i] -= origin[i];
+}
 
 Frame build_frame(const Scene& scene) {
   Frame f;
@@ -461,7 +492,15 @@ Frame build_frame(const Scene& scene) {
   const double coord = std::max({1.0, length(cam.position), length(cam.target)});
   const double eps_at_focus = std::max(ks.eps_per_t * focus, ks.eps_floor);
   const bool float_ok = eps_at_focus > 64 * std::numeric_limits<float>::epsilon() * coord;
-  f.use_double = rs.precision == Precision::kDouble || (rs.precision == Precision::kAuto && !float_ok);
+  // Beyond float, auto marches in float relative to the camera with the DE's first iterations in double
+  // (mixed) where the scene allows it, and in double elsewhere.
+  const bool mixed = rs.precision == Precision::kMixed || (rs.precision == Precision::kAuto && !float_ok);
+  if (mixed && can_march_camera_relative(f.kernel)) {
+    make_camera_relative(f.kernel, f.eye);
+    f.mixed = true;
+  } else {
+    f.use_double = rs.precision == Precision::kDouble || mixed;
+  }
   return f;
 }
 
@@ -622,9 +661,10 @@ void render_tile(const Scene& scene, const Frame& f, const KernelEntry& k, int f
       const Vec3d d = ray_direction(f, (x + 0.5 + jx) / w, (y + 0.5 + jy) / h);
       const size_t j = s * np + i;
       dirs[j] = d;
-      rays.ox[j] = static_cast<T>(f.eye.x);
-      rays.oy[j] = static_cast<T>(f.eye.y);
-      rays.oz[j] = static_cast<T>(f.eye.z);
+      const Vec3d origin = f.mixed ? Vec3d{0, 0, 0} : f.eye;  // a camera-relative scene's rays start at 0
+      rays.ox[j] = static_cast<T>(origin.x);
+      rays.oy[j] = static_cast<T>(origin.y);
+      rays.oz[j] = static_cast<T>(origin.z);
       rays.dx[j] = static_cast<T>(d.x);
       rays.dy[j] = static_cast<T>(d.y);
       rays.dz[j] = static_cast<T>(d.z);
@@ -694,7 +734,17 @@ Frame frame_without_proxies(const Scene& scene) {
 }
 }  // namespace
 
-bool renders_in_double(const Scene& scene) { return frame_without_proxies(scene).use_double; }
+KernelScene frame_kernel_scene(const Scene& scene) { return build_frame(scene).kernel; }
+
+bool renders_in_double(const Scene& scene) {
+  const Frame f = frame_without_proxies(scene);
+  return f.use_double || f.mixed;
+}
+
+std::string frame_precision(const Scene& scene) {
+  const Frame f = frame_without_proxies(scene);
+  return f.mixed ? "mixed" : f.use_double ? "double" : "float";
+}
 
 double view_distance(const Scene& scene) {
   return frame_without_proxies(scene).kernel.settings.view_distance;
@@ -794,7 +844,7 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
     stats->lane_slots = total.lane_slots;
     stats->primary_march_seconds = static_cast<double>(total.primary_march_ns) * 1e-9;
     stats->simd_target = kernel.name;
-    stats->precision = f.use_double ? "double" : "float";
+    stats->precision = f.mixed ? "mixed" : f.use_double ? "double" : "float";
     stats->view_distance = f.kernel.settings.view_distance;
     stats->proxies = f.kernel.proxies == KernelProxies::kOff      ? "off"
                      : f.kernel.proxies == KernelProxies::kBounds ? "bounds"

@@ -48,7 +48,7 @@ struct RenderStats {
   double primary_march_seconds = 0;  // thread time marching primary rays, summed (0 unless timed)
   double seconds = 0;
   std::string simd_target;   // what actually ran: "scalar", "AVX2", ...
-  std::string precision;     // "float" or "double"
+  std::string precision;     // "float", "mixed" or "double" (render.precision)
   double view_distance = 0;  // what relative lengths multiplied (scene.h: Length)
   std::string proxies;       // what render.proxies resolved to: "off", "bounds" or "cells"
   size_t proxy_roots = 0;    // roots with a proxy (0: proxies off)
@@ -65,8 +65,11 @@ struct RenderStats {
 // Throws Error(kBadInput) for an unknown --simd name or one this CPU cannot run.
 Film render_frame(const Scene& scene, int frame, const RenderOptions& options, RenderStats* stats = nullptr);
 
-// Whether render_frame traces this scene in double precision (render.precision, or auto's deep-zoom rule).
+// Whether render_frame needs more than float's coordinates for this scene (render.precision, or auto's
+// deep-zoom rule): it traces in double, or mixed (a float march relative to the camera, the DE's first
+// iterations in double). frame_precision says which: "float", "mixed" or "double", as RenderStats does.
 bool renders_in_double(const Scene& scene);
+std::string frame_precision(const Scene& scene);
 
 // The frame's view distance: the scene DE at the camera, what relative lengths multiply (scene.h: Length).
 double view_distance(const Scene& scene);

@@ -182,7 +182,10 @@ struct Fog {
   Vec3d color{0.30, 0.42, 0.62};
 };
 
-enum class Precision { kAuto, kFloat, kDouble };
+// kMixed: a float march relative to the camera, each DE iterating in double until float's rounding is
+// harmless at the point's epsilon (kernel/scene_de.h); kAuto: float, and mixed (or double where the scene
+// cannot march camera-relative) once epsilon nears float's resolution at the camera's focus.
+enum class Precision { kAuto, kFloat, kMixed, kDouble };
 
 // render.proxies: how rays meet the objects (kernel_scene.h: KernelProxies). kAuto decides from the scene
 // alone, never from timing, so that a frame stays a pure function of its input.

@@ -468,8 +468,9 @@ RenderSettings parse_render(JsonReader& top) {
     s.shadow_reach =
         parse_length(*r, "shadow_reach", Length::world(1), Length::Unit::kWorld, LengthKind::kAny);
   r->accept("shadow_reach");
-  const std::string precision = r->choice("precision", "auto", {"auto", "float", "double"});
+  const std::string precision = r->choice("precision", "auto", {"auto", "float", "mixed", "double"});
   s.precision = precision == "float"    ? Precision::kFloat
+                : precision == "mixed"  ? Precision::kMixed
                 : precision == "double" ? Precision::kDouble
                                         : Precision::kAuto;
   const std::string proxies = r->choice("proxies", "auto", {"auto", "off", "bounds", "cells"});
@@ -675,6 +676,7 @@ std::string describe_scene(const Scene& scene) {
     out << "fog: off\n";
   const RenderSettings& r = scene.render;
   const char* precision = r.precision == Precision::kFloat    ? "float"
+                          : r.precision == Precision::kMixed  ? "mixed"
                           : r.precision == Precision::kDouble ? "double"
                                                               : "auto";
   out << "render: detail " << shortest(r.detail) << ", max_steps " << r.max_steps << ", max_distance "

@@ -206,6 +206,84 @@ HWY_INLINE DeSample<F> bulb8_de(int max_iterations, double bailout, const Vec3<F
   return {bulb_distance(r2, dr), sqrt(trap), iterations, F(T(0))};
 }
 
+// ---- Mixed precision: the power-8 orbit in double while float would lose the point, then in float ----
+// Float's rounding of z_k and c at iteration k enters the distance divided by the running derivative:
+// about 2^-24 (|z_k| + |c|) / dr_k, and later iterations add less (dr grows about 8 |z|^7 per iteration).
+// Each lane iterates in double until that bound is at most its `tolerance` (a fraction of the ray's
+// epsilon: scene_de.h), then goes on in float. The switch is per lane, on its own values only, so a lane's
+// result never depends on the other lanes of its vector: every SIMD width gives the same bits.
+template <class F>
+struct Bulb8Orbit {  // an orbit in flight: its iterate, c, derivative, trap, iterations done, alive (1/0)
+  Vec3<F> z, c;
+  F dr, trap, iterations, alive;
+  // Declared, so that the Vec3 constructors run inside this target's attributes.
+  HWY_INLINE Bulb8Orbit() : dr(), trap(), iterations(), alive() {}
+  HWY_INLINE Bulb8Orbit(const Vec3<F>& z_, const Vec3<F>& c_, F dr_, F trap_, F iterations_, F alive_)
+      : z(z_), c(c_), dr(dr_), trap(trap_), iterations(iterations_), alive(alive_) {}
+};
+
+// Iterates in double (W) while a lane's bound is above its tolerance; the rest of the orbit is
+// bulb8_float_iterations'. |c| is bounded by |cx| + |cy| + |cz| (no square root on the way).
+template <class W>
+HWY_INLINE Bulb8Orbit<W> bulb8_double_iterations(int max_iterations, double bailout, const Vec3<W>& p,
+                                                 const Vec3<W>& c, W tolerance) {
+  using T = Elem<W>;
+  const W bail2(static_cast<T>(bailout * bailout));
+  const W tiny(T(1e-30)), k8(T(8)), one(T(1));
+  const W unit_roundoff(T(0x1p-24));
+  const W c_rounding = (abs(c.x) + abs(c.y) + abs(c.z)) * unit_roundoff;
+  Vec3<W> z = p;
+  W dr = one;
+  W x2 = z.x * z.x, y2 = z.y * z.y, z2 = z.z * z.z;
+  W r2 = x2 + y2 + z2;
+  W trap = r2, iterations(T(0));
+  auto alive = r2 <= bail2;
+  auto in_float = !alive;
+  for (int i = 0; i < max_iterations; ++i) {
+    const W r = max(sqrt(r2), tiny);
+    in_float = in_float | (r * unit_roundoff + c_rounding <= tolerance * dr);
+    const auto step = alive & !in_float;
+    if (!any(step)) break;
+    const Vec3<W> zp = bulb8_power(z, x2, y2, z2);
+    const W r6 = (r2 * r2) * r2;
+    z = select(step, Vec3<W>(zp.x + c.x, zp.y + c.y, zp.z + c.z), z);
+    dr = select(step, k8 * (r6 * r) * dr + one, dr);
+    x2 = z.x * z.x, y2 = z.y * z.y, z2 = z.z * z.z;
+    r2 = x2 + y2 + z2;
+    trap = select(step & (r2 < trap), r2, trap);
+    iterations = iterations + ones_where<W>(step);
+    alive = alive & (r2 <= bail2);
+  }
+  return Bulb8Orbit<W>(z, c, dr, trap, iterations, ones_where<W>(alive));
+}
+
+// The orbit's remaining iterations in float, and its distance: bulb8_de's loop from where each lane's
+// double iterations left it.
+template <class F>
+HWY_INLINE DeSample<F> bulb8_float_iterations(int max_iterations, double bailout, const Bulb8Orbit<F>& o) {
+  using T = Elem<F>;
+  const F bail2(static_cast<T>(bailout * bailout));
+  const F tiny(T(1e-30)), k8(T(8)), one(T(1)), limit(static_cast<T>(max_iterations));
+  Vec3<F> z = o.z;
+  F dr = o.dr, trap = o.trap, iterations = o.iterations;
+  F x2 = z.x * z.x, y2 = z.y * z.y, z2 = z.z * z.z;
+  F r2 = x2 + y2 + z2;
+  auto alive = (o.alive > F(T(0))) & (iterations < limit);
+  while (any(alive)) {
+    const F r = max(sqrt(r2), tiny);
+    const Vec3<F> zp = bulb8_power(z, x2, y2, z2);
+    const F r6 = (r2 * r2) * r2;
+    z = select(alive, Vec3<F>(zp.x + o.c.x, zp.y + o.c.y, zp.z + o.c.z), z);
+    dr = select(alive, k8 * (r6 * r) * dr + one, dr);
+    x2 = z.x * z.x, y2 = z.y * z.y, z2 = z.z * z.z;
+    r2 = x2 + y2 + z2;
+    trap = select(alive & (r2 < trap), r2, trap);
+    iterations = iterations + ones_where<F>(alive);
+    alive = alive & (r2 <= bail2) & (iterations < limit);
+  }
+  return {bulb_distance(r2, dr), sqrt(trap), iterations, F(T(0))};
+}
+
 template <class F>
 HWY_INLINE DeSample<F> bulb_de(const Mandelbulb& b, int max_iterations, double bailout, const Vec3<F>& p,
                                const Vec3<F>& c) {
