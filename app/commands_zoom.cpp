@@ -39,6 +39,11 @@ void run_find_zoom(FindZoomArgs a) {
   ZoomPlanReport report;
   a.plan.report = &report;
   const Json plan = plan_zoom(source, a.plan);
+  if (report.lowered_floor > 0)
+    std::fprintf(stderr,
+                 "find-zoom: render.epsilon_floor %g would flatten the last frames' detail; the timeline "
+                 "sets it to %g\n",
+                 report.scene_floor, report.lowered_floor);
   if (!report.watchable)
     std::fprintf(stderr,
                  "find-zoom: warning: no path keeps every level's view within coverage 0.22-0.88 and "

@@ -285,6 +285,36 @@ TEST(FindZoom, AFractalWithDefaultIterationsGetsItsRampToo) {
   EXPECT_GT(end.iterations, start.iterations);
 }
 
+// Past about 1e-10 the default epsilon floor (1e-12) would hold the last frames' epsilon above their
+// pixels: the plan lowers it, for its probes (without which the main job's zoom lost the surface at level
+// 17 of 20) and in the timeline, and keeps a floor that is not in the way.
+TEST(FindZoom, ADeepZoomLowersAnEpsilonFloorInItsWay) {
+  const Timeline main_job = Timeline::load(kSource + "/timelines/zoom-in.json");
+  ZoomPlanOptions o = small_plan(1);
+  o.depth = 1e-12;
+  o.probe_width = 64;
+  o.probe_height = 36;
+  ZoomPlanReport report;
+  o.report = &report;
+  const Timeline plan = Timeline::from_text(plan_zoom(main_job, o).dump(2), "plan.json");
+  EXPECT_DOUBLE_EQ(report.scene_floor, 1e-12);
+  const Scene last = plan.evaluate(15);
+  EXPECT_EQ(last.render.epsilon_floor, report.lowered_floor);
+  // A hundred times below the last frame's epsilon at the output's size, so not in its way.
+  Scene unfloored = last;
+  unfloored.render.epsilon_floor = 0;
+  const double distance = length(last.camera.target - last.camera.position);
+  EXPECT_LE(last.render.epsilon_floor, epsilon_at(unfloored, distance) / 100);
+  EXPECT_GT(last.render.epsilon_floor, epsilon_at(unfloored, distance) / 1000);
+
+  ZoomPlanReport shallow;
+  o.depth = 1e-3;
+  o.report = &shallow;
+  const Timeline kept = Timeline::from_text(plan_zoom(main_job, o).dump(2), "plan.json");
+  EXPECT_EQ(shallow.lowered_floor, 0);
+  EXPECT_EQ(kept.evaluate(15).render.epsilon_floor, 1e-12);
+}
+
 TEST(FindZoom, ItsFramesKeepTheEdgeOfTheFractalInView) {
   const Timeline view = Timeline::load(kSource + "/timelines/bulb-view.json");
   ZoomPlanOptions o = small_plan(3);

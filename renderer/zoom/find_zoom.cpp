@@ -271,7 +271,7 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
   Json base = source.evaluate_json(source.first_frame());
   if (!base.contains("render")) base["render"] = Json::object();
   if (!base["render"].contains("shadow_reach")) base["render"]["shadow_reach"] = Json{{"relative", 4}};
-  const Scene scene = parse_scene(JsonDoc::parse_text(base.dump(), source.file()));
+  Scene scene = parse_scene(JsonDoc::parse_text(base.dump(), source.file()));
   const std::vector<FractalLeaf> fractals = fractals_of(scene);
   if (fractals.empty() && !o.allow_plain)
     throw bad_input("the scene has no fractal to zoom into (only spheres and boxes)",
@@ -291,6 +291,22 @@ Json plan_zoom(const Timeline& source, const ZoomPlanOptions& o) {
     throw bad_input("the camera is inside a surface: there is no view to zoom from",
                     "move camera.position out of the objects (bulbfarm render FILE and look)");
   const double d0 = t0 ? *t0 : start;
+  // Epsilon never drops below render.epsilon_floor (1e-12 by default): past a zoom of about 1e-10 the floor
+  // would hold the last frames' epsilon, at the output's resolution, above their pixels and flatten them,
+  // and the probes' views with them. The plan lowers it to a power of ten a hundred times below that
+  // epsilon, for its probes and in the timeline it writes.
+  Scene unfloored = scene;
+  unfloored.render.epsilon_floor = 0;
+  const double end_epsilon = epsilon_at(unfloored, d0 * o.depth);
+  if (scene.render.epsilon_floor > end_epsilon / 100) {
+    const double floor = std::pow(10.0, std::floor(std::log10(end_epsilon / 100)));
+    if (o.report) {
+      o.report->scene_floor = scene.render.epsilon_floor;
+      o.report->lowered_floor = floor;
+    }
+    scene.render.epsilon_floor = floor;
+    base["render"]["epsilon_floor"] = floor;
+  }
   std::vector<Level> path{{scene.camera.position + start_dir * d0, start_dir, d0}};
   // A depth-first search over levels. At each level the best few regions are looked at one level ahead
   // (the next view rendered whole) and ranked by their own score, the next view's coverage and the best

@@ -24,6 +24,9 @@ namespace bulbfarm {
 struct ZoomPlanReport {
   bool watchable = false;  // every level's view within the coverage and coherence bounds (find_zoom.cpp)
   int probes = 0;          // views rendered to look ahead
+  // The scene's render.epsilon_floor, where it would have held the last frames' epsilon up (flattening
+  // their detail) and the plan lowered it (to lowered_floor, in the timeline written); 0 if not.
+  double scene_floor = 0, lowered_floor = 0;
 };
 
 struct ZoomPlanOptions {
