@@ -381,8 +381,8 @@ class Generator {
     if (c_.percent(25)) r["shadow_steps"] = c_.percent(10) ? 100000 : 1 + static_cast<int>(c_.below(300));
     if (c_.percent(25)) r["shadow_reach"] = length(false, 0.5, 20);
     if (c_.percent(40)) {
-      const uint32_t p = c_.below(3);
-      r["precision"] = p == 0 ? "auto" : p == 1 ? "float" : "double";
+      const uint32_t p = c_.below(4);
+      r["precision"] = p == 0 ? "auto" : p == 1 ? "float" : p == 2 ? "double" : "mixed";
     }
     return r;
   }

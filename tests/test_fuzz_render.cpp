@@ -138,6 +138,7 @@ TEST(RenderFuzz, TheGeneratorReachesEveryPartOfTheGrammar) {
                            "track of intensity",
                            "precision float",
                            "precision double",
+                           "precision mixed",
                            "precision auto",
                            "max_distance with a unit",
                            "ao_radius with a unit",

@@ -114,8 +114,8 @@ struct KernelSettings {
   double shadow_world = 1e30, shadow_per_t = 0;  // unset: the scene's bounds end every shadow ray first
   // Mixed precision (KernelScene::camera_relative): the distance error the DE's float iterations may add,
   // as a fraction of the epsilon at the point (scene_de.h). Normals are differences of the DE half an
-  // epsilon apart, so they see this error doubled per epsilon: at 1/64 the main job's last frame had 0.4%
-  // of its pixels off double's by over 0.02, at 1/1024 0.06% (and 7% more time than 1/64).
+  // epsilon apart, so they see this error doubled per epsilon: at 1/64 the main job's last frame (at
+  // 320x180) had 0.4% of its pixels off double's by over 0.02, at 1/1024 0.06%, for 7% more time.
   double mixed_tolerance = 1.0 / 1024;
   double view_distance = 1;         // the scene DE at the camera, what relative lengths are multiples of
   bool time_primary_march = false;  // KernelCounters::primary_march_ns (see RenderOptions)
