@@ -147,11 +147,17 @@ TEST(MixedPrecision, OtherShapesAreEvaluatedInDouble) {
   const Difference d = difference(mixed, reference);
   EXPECT_LE(d.mean_rgb, 1e-3);
   EXPECT_LE(d.coverage, 0.01);
-  // Both shapes are in the picture.
-  size_t sphere_pixels = 0;
+  // Both shapes are in the picture: the sphere is nearer than the bulb on part of it, and the bulb shows.
+  scene.objects.pop_back();
+  const Film bulb_alone = render_frame(scene, 299, RenderOptions{2, "auto"});
+  size_t sphere_in_front = 0, hits = 0;
   for (int y = 0; y < mixed.height; ++y)
-    for (int x = 0; x < mixed.width; ++x) sphere_pixels += mixed.at(Film::kA, x, y) > 0.5f;
-  EXPECT_GT(sphere_pixels, 0u);
+    for (int x = 0; x < mixed.width; ++x) {
+      hits += bulb_alone.at(Film::kA, x, y) > 0.5f;
+      sphere_in_front += mixed.at(Film::kZ, x, y) < 0.999f * bulb_alone.at(Film::kZ, x, y);
+    }
+  EXPECT_GT(sphere_in_front, 50u);
+  EXPECT_GT(hits, 50u);
 }
 
 // Where the scene cannot march camera-relative (cut faces coloured by an interior estimate at the
