@@ -83,8 +83,9 @@ TEST(MixedPrecision, AutoMarchesTheMainJobsDeepFramesMixed) {
   EXPECT_EQ(frame_precision(forced), "double");
 }
 
-// The figures at 1280x720 are the benchmark's (bench/README.md); here a 320x180 cut of the same
-// frames, which holds the same bounds.
+// Frames 240, 270 and 299 at 320x180, in linear values, against the bounds. The issue's own figures
+// (1280x720, display values, every 30th frame) are bulbfarm_bench_mixed's: there three of six frames
+// exceed 0.1% of pixels off by 0.02 (docs/performance.md, "Mixed precision").
 TEST(MixedPrecision, DrawsWhatDoubleDrawsOnTheMainJobsDeepFrames) {
   const Timeline t = main_job();
   RenderOptions options;
