@@ -78,18 +78,6 @@ HWY_INLINE DeSample<Simd2<D>> de_shape_in_double(const ShapeParams& s, const Vec
   return {{a.d.v, b.d.v}, {a.trap.v, b.trap.v}, {a.iterations.v, b.iterations.v}, {a.object.v, b.object.v}};
 }
 
-template <class F>
-HWY_INLINE Vec3<F> join_vec3(const Vec3<typename DoubleLanes<F>::W>* w) {
-  using DL = DoubleLanes<F>;
-  typename DL::W x[DL::kParts], y[DL::kParts], z[DL::kParts];
-  for (size_t i = 0; i < DL::kParts; ++i) {
-    x[i] = w[i].x;
-    y[i] = w[i].y;
-    z[i] = w[i].z;
-  }
-  return {DL::join(x), DL::join(y), DL::join(z)};
-}
-
 // The polar power-8 bulb alone, unclipped: the leaf mixed precision iterates partly in float.
 inline const Fractal* mixed_bulb8(const KernelNode& node) {
   const auto* f = std::get_if<Fractal>(&node.shape);
@@ -104,45 +92,43 @@ HWY_INLINE DeSample<F> de_leaf_mixed(const KernelScene& scene, const KernelNode&
   using W = typename DL::W;
   using T = Elem<F>;
   const Affine<double>& a = node.xf_d;
+  // The absolute point in the leaf's frame, in double, part by part.
   const Vec3<W> origin(W(scene.origin[0]), W(scene.origin[1]), W(scene.origin[2]));
+  Vec3<W> p[DL::kParts];
+  for (size_t i = 0; i < DL::kParts; ++i)
+    p[i] = to_leaf(node, origin + Vec3<W>(DL::part(rel.x, i), DL::part(rel.y, i), DL::part(rel.z, i)));
+  // One field of every part's double result, joined into F.
+  W field[DL::kParts];
+  const auto join = [&](auto&& get) HWY_ATTR {
+    for (size_t i = 0; i < DL::kParts; ++i) field[i] = get(i);
+    return DL::join(field);
+  };
   DeSample<F> s;
   if (const Fractal* f = mixed_bulb8(node)) {
     // The tolerance in the leaf's units (its distances scale to the world's by a.scale).
     const KernelSettings& ks = scene.settings;
     const F eps = max(F(static_cast<T>(ks.eps_per_t)) * length(rel), F(static_cast<T>(ks.eps_floor)));
     const F tolerance = eps * F(static_cast<T>(ks.mixed_tolerance / a.scale));
-    bulb_detail::Bulb8Orbit<W> parts[DL::kParts];
-    for (size_t i = 0; i < DL::kParts; ++i) {
-      const Vec3<W> p =
-          to_leaf(node, origin + Vec3<W>(DL::part(rel.x, i), DL::part(rel.y, i), DL::part(rel.z, i)));
-      const Vec3<W> c = f->julia ? lane<W>(f->c) : p;
-      parts[i] =
-          bulb_detail::bulb8_double_iterations(f->iterations, f->bailout, p, c, DL::part(tolerance, i));
-    }
-    Vec3<W> z[DL::kParts], c[DL::kParts];
-    W dr[DL::kParts], trap[DL::kParts], iterations[DL::kParts], alive[DL::kParts];
-    for (size_t i = 0; i < DL::kParts; ++i) {
-      z[i] = parts[i].z;
-      c[i] = parts[i].c;
-      dr[i] = parts[i].dr;
-      trap[i] = parts[i].trap;
-      iterations[i] = parts[i].iterations;
-      alive[i] = parts[i].alive;
-    }
-    const bulb_detail::Bulb8Orbit<F> o(join_vec3<F>(z), join_vec3<F>(c), DL::join(dr), DL::join(trap),
-                                       DL::join(iterations), DL::join(alive));
-    s = bulb_detail::bulb8_float_iterations(f->iterations, f->bailout, o);
+    bulb_detail::Bulb8Orbit<W> o[DL::kParts];
+    for (size_t i = 0; i < DL::kParts; ++i)
+      o[i] = bulb_detail::bulb8_double_iterations(f->iterations, f->bailout, p[i],
+                                                  f->julia ? lane<W>(f->c) : p[i], DL::part(tolerance, i));
+    const Vec3<F> z(join([&](size_t i) HWY_ATTR { return o[i].z.x; }),
+                    join([&](size_t i) HWY_ATTR { return o[i].z.y; }),
+                    join([&](size_t i) HWY_ATTR { return o[i].z.z; }));
+    const Vec3<F> c(join([&](size_t i) HWY_ATTR { return o[i].c.x; }),
+                    join([&](size_t i) HWY_ATTR { return o[i].c.y; }),
+                    join([&](size_t i) HWY_ATTR { return o[i].c.z; }));
+    const bulb_detail::Bulb8Orbit<F> in_float(z, c, join([&](size_t i) HWY_ATTR { return o[i].dr; }),
+                                              join([&](size_t i) HWY_ATTR { return o[i].trap; }),
+                                              join([&](size_t i) HWY_ATTR { return o[i].iterations; }),
+                                              join([&](size_t i) HWY_ATTR { return o[i].alive; }));
+    s = bulb_detail::bulb8_float_iterations(f->iterations, f->bailout, in_float);
   } else {
-    W d[DL::kParts], trap[DL::kParts], iterations[DL::kParts];
-    for (size_t i = 0; i < DL::kParts; ++i) {
-      const Vec3<W> p =
-          to_leaf(node, origin + Vec3<W>(DL::part(rel.x, i), DL::part(rel.y, i), DL::part(rel.z, i)));
-      const DeSample<W> sw = de_shape_in_double(node.shape, p);
-      d[i] = sw.d;
-      trap[i] = sw.trap;
-      iterations[i] = sw.iterations;
-    }
-    s = {DL::join(d), DL::join(trap), DL::join(iterations), F(T(0))};
+    DeSample<W> d[DL::kParts];
+    for (size_t i = 0; i < DL::kParts; ++i) d[i] = de_shape_in_double(node.shape, p[i]);
+    s = {join([&](size_t i) HWY_ATTR { return d[i].d; }), join([&](size_t i) HWY_ATTR { return d[i].trap; }),
+         join([&](size_t i) HWY_ATTR { return d[i].iterations; }), F(T(0))};
   }
   if (!a.identity) s.d = s.d * F(node.xf_f.scale);
   s.object = F(node.object_f);
@@ -236,22 +222,24 @@ HWY_NOINLINE DeSample<F> program_de_mixed(const KernelScene& scene, const Kernel
   return program_de<true>(scene, begin, end, p);
 }
 
-// In a camera-relative scene, p is relative to scene.origin (float lanes only: build_frame makes a scene
-// camera-relative only for a float march).
+// The program slice [begin, end) of the scene at p. In a camera-relative scene p is relative to
+// scene.origin (float lanes only: build_frame makes a scene camera-relative only for a float march).
+template <class F>
+HWY_INLINE DeSample<F> slice_de(const KernelScene& scene, uint32_t begin, uint32_t end, const Vec3<F>& p) {
+  const KernelNode* nodes = scene.program.data();
+  if constexpr (sizeof(Elem<F>) == 4)
+    if (scene.camera_relative) return program_de_mixed(scene, nodes + begin, nodes + end, p);
+  return program_de<false>(scene, nodes + begin, nodes + end, p);
+}
+
 template <class F>
 HWY_INLINE DeSample<F> scene_de(const KernelScene& scene, const Vec3<F>& p) {
-  const KernelNode *begin = scene.program.data(), *end = begin + scene.program.size();
-  if constexpr (sizeof(Elem<F>) == 4)
-    if (scene.camera_relative) return program_de_mixed(scene, begin, end, p);
-  return program_de<false>(scene, begin, end, p);
+  return slice_de(scene, 0, static_cast<uint32_t>(scene.program.size()), p);
 }
 
 template <class F>
 HWY_INLINE DeSample<F> root_de(const KernelScene& scene, const KernelRoot& root, const Vec3<F>& p) {
-  const KernelNode *begin = scene.program.data() + root.begin, *end = scene.program.data() + root.end;
-  if constexpr (sizeof(Elem<F>) == 4)
-    if (scene.camera_relative) return program_de_mixed(scene, begin, end, p);
-  return program_de<false>(scene, begin, end, p);
+  return slice_de(scene, root.begin, root.end, p);
 }
 
 }  // namespace bulbfarm::HWY_NAMESPACE
