@@ -7,7 +7,6 @@
 #include <memory>
 #include <string>
 #include <utility>
-#include <vector>
 
 namespace bulbfarm {
 
@@ -18,27 +17,24 @@ namespace bulbfarm {
 void* allocate_film_memory(size_t bytes);
 void free_film_memory(void* p, size_t bytes) noexcept;
 
-// The film's allocator: resize() leaves floats uninitialised, because the renderer writes every pixel and
-// zeroing ~40 MB per 1080p frame first was a measurable share of a frame's time.
-template <class T>
-struct FilmAllocator {
-  using value_type = T;
-  FilmAllocator() = default;
-  template <class U>
-  FilmAllocator(const FilmAllocator<U>&) noexcept {}
-  T* allocate(size_t n) { return static_cast<T*>(allocate_film_memory(n * sizeof(T))); }
-  void deallocate(T* p, size_t n) noexcept { free_film_memory(p, n * sizeof(T)); }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    if constexpr (sizeof...(Args) > 0)
-      ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-    else
-      ::new (static_cast<void*>(p)) U;
-  }
-  template <class U>
-  bool operator==(const FilmAllocator<U>&) const noexcept {
-    return true;
-  }
+// A film's channel plane: a view of `size` floats inside the film's one block (Film owns the memory).
+class FilmPlane {
+ public:
+  float* data() { return data_; }
+  const float* data() const { return data_; }
+  size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  float& operator[](size_t i) { return data_[i]; }
+  float operator[](size_t i) const { return data_[i]; }
+  float* begin() { return data_; }
+  float* end() { return data_ + size_; }
+  const float* begin() const { return data_; }
+  const float* end() const { return data_ + size_; }
+
+ private:
+  friend struct Film;
+  float* data_ = nullptr;
+  size_t size_ = 0;
 };
 
 struct Film {
@@ -83,25 +79,34 @@ struct Film {
     kInteriorAttraction
   };
 
-  std::vector<float, FilmAllocator<float>> planes[kChannelCount];
+  // The planes lie in one block, channel after channel, plane c at c x width x height floats from the
+  // first: so R, G, B, A are one width x height x 4 array with a constant channel stride, which Python
+  // views without a copy (python/, Frame.rgba). A film without the interior planes has none of their memory.
+  FilmPlane planes[kChannelCount];
 
   Film() = default;
   // All zero; the interior planes only with `interior`.
-  Film(int w, int h, bool interior = false) : width(w), height(h) {
-    for (int c = 0; c < channel_count(interior); ++c) planes[c].assign(static_cast<size_t>(w) * h, 0.0f);
+  Film(int w, int h, bool interior = false);
+  // Every value undefined until written; for producers that write every pixel of every plane (zeroing
+  // ~40 MB per 1080p frame first was a measurable share of a frame's time).
+  static Film uninitialized(int w, int h, bool interior = false);
+  Film(const Film& other);
+  Film& operator=(const Film& other);
+  Film(Film&& other) noexcept { swap(other); }
+  Film& operator=(Film&& other) noexcept {
+    Film(std::move(other)).swap(*this);
+    return *this;
   }
-  // Every value undefined until written; for producers that write every pixel of every plane.
-  static Film uninitialized(int w, int h, bool interior = false) {
-    Film f;
-    f.width = w;
-    f.height = h;
-    for (int c = 0; c < channel_count(interior); ++c) f.planes[c].resize(static_cast<size_t>(w) * h);
-    return f;
-  }
+  ~Film() { free_film_memory(block_, block_floats_ * sizeof(float)); }
+  void swap(Film& other) noexcept;
   static constexpr int channel_count(bool interior) { return interior ? kChannelCount : kBaseChannelCount; }
   bool has(Channel c) const { return !planes[c].empty(); }
   float& at(Channel c, int x, int y) { return planes[c][static_cast<size_t>(y) * width + x]; }
   float at(Channel c, int x, int y) const { return planes[c][static_cast<size_t>(y) * width + x]; }
+
+ private:
+  float* block_ = nullptr;  // every plane's memory (allocate_film_memory)
+  size_t block_floats_ = 0;
 };
 
 // What a frame's files say about where they came from (EXR attributes, records).
