@@ -822,6 +822,7 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
     tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const tbb::blocked_range<int>& range) {
       KernelCounters local;
       for (int tile = range.begin(); tile != range.end(); ++tile) {
+        if (options.cancel && options.cancel->load(std::memory_order_relaxed)) break;
         const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
         if (f.use_double)
           render_tile<double>(scene, f, kernel, frame, x0, y0, film, local);
@@ -835,6 +836,8 @@ Film render_frame(const Scene& scene, int frame, const RenderOptions& options, R
       total.add(local);  // integer sums: order does not matter
     });
   });
+  if (options.cancel && options.cancel->load())
+    throw Error(ExitCode::kInterrupted, "the render was interrupted");
   if (stats) {
     stats->rays = static_cast<uint64_t>(w) * h * scene.output.samples;
     stats->de_evaluations = total.de_evaluations;

@@ -2,6 +2,7 @@
 // threads, tile order and the SIMD path never change a pixel.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -25,6 +26,9 @@ struct RenderOptions {
   // Called with the fraction of tiles done (about every 2%), from whichever render thread finished the
   // tile: it must be thread-safe. Never affects pixels.
   std::function<void(double)> progress;
+  // If set, checked before each tile (a tile takes milliseconds): once true, the remaining tiles are skipped
+  // and render_frame throws Error(kInterrupted). Python's KeyboardInterrupt sets it (python/).
+  const std::atomic<bool>* cancel = nullptr;
   // Measure the thread time spent marching primary rays (RenderStats::primary_march_seconds), for the
   // benchmark: two clock reads per packet, about 3% of a scalar frame, so off unless asked for.
   bool time_primary_march = false;
@@ -62,7 +66,8 @@ struct RenderStats {
   double cell_build_seconds = 0;  // what building them took
 };
 
-// Throws Error(kBadInput) for an unknown --simd name or one this CPU cannot run.
+// Throws Error(kBadInput) for an unknown --simd name or one this CPU cannot run, Error(kInterrupted) when
+// options.cancel stops it.
 Film render_frame(const Scene& scene, int frame, const RenderOptions& options, RenderStats* stats = nullptr);
 
 // Whether render_frame needs more than float's coordinates for this scene (render.precision, or auto's
