@@ -1,15 +1,12 @@
 // `bulbfarm render` (one frame to an EXR or PNG) and `bulbfarm check` (validate, summarise).
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 
 #include "app/commands.h"
 #include "base/error.h"
+#include "farm/still.h"
 #include "renderer/image/image_io.h"
-#include "renderer/render/build_fingerprint.h"
-#include "renderer/render/renderer.h"
-#include "renderer/scene/scene_json.h"
 #include "renderer/shapes/fractal.h"
 #include "renderer/timeline/timeline.h"
 
@@ -27,63 +24,30 @@ struct RenderArgs {
   std::string display, view;
 };
 
-// The user's cache for derived data that a one-off render would otherwise rebuild every time (the display
-// tables): $XDG_CACHE_HOME/bulbfarm, else ~/.cache/bulbfarm; empty (no cache) if neither is set.
-std::string user_cache_dir() {
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg == '/')
-    return std::string(xdg) + "/bulbfarm";
-  if (const char* home = std::getenv("HOME"); home && *home == '/')
-    return std::string(home) + "/.cache/bulbfarm";
-  return {};
-}
-
 void run_render(const RenderArgs& a) {
   const Timeline timeline = Timeline::load(a.file);
-  const int frame = a.frame >= 0 ? a.frame : timeline.first_frame();
-  // As `run --frames` does: a frame past the timeline's keys would render its last pose without a word.
-  if (frame < timeline.first_frame() || frame > timeline.last_frame())
-    throw bad_input("frame " + std::to_string(frame) + " is outside the timeline's output.frames [" +
-                        std::to_string(timeline.first_frame()) + ", " +
-                        std::to_string(timeline.last_frame()) + "]",
-                    "choose --frame within " + std::to_string(timeline.first_frame()) + "-" +
-                        std::to_string(timeline.last_frame()));
-  // The overrides edit the frame's JSON, not the Scene, so that the EXR's scene hash is the one of the
-  // scene that is rendered (the same as a file asking for that size itself).
-  Json scene_json;
-  const Scene scene = timeline.evaluate_edited(
-      frame,
-      [&](Json& j) {
-        for (const auto& [key, value] :
-             {std::pair{"width", a.width}, std::pair{"height", a.height}, std::pair{"samples", a.samples}})
-          if (value > 0) j["output"][key] = value;
-        if (!a.proxies.empty()) j["render"]["proxies"] = a.proxies;
-      },
-      &scene_json);
+  const DisplayOptions display = farm::still_display(a.display, a.view);
+  farm::StillRequest request;
+  request.frame = a.frame;
+  request.width = a.width;
+  request.height = a.height;
+  request.samples = a.samples;
+  request.proxies = a.proxies;
+  request.threads = a.threads;
+  request.simd = a.simd;
   const std::string out = a.out.empty() ? std::filesystem::path(a.file).stem().string() + ".png" : a.out;
-
-  DisplayOptions display{a.display, a.view};
-  display.exact = !uses_display_tables(scene.output);
-  display.lut_cache = user_cache_dir();
-  // A bad --display or --view is refused before the render, and also where the output is an EXR, which has
-  // no display transform to use it (issue 27: it was ignored without a word).
-  if (!a.display.empty() || !a.view.empty()) check_display(display);
-
-  RenderStats stats;
   set_image_threads(a.threads);
-  const Film film = render_frame(scene, frame, RenderOptions{a.threads, a.simd}, &stats);
-  FrameMetadata meta;
-  meta.frame = frame;
-  meta.fps = scene.output.fps;
-  meta.scene_hash = json_sha1(scene_json);
-  meta.build_fingerprint = build_fingerprint(stats.simd_target, stats.precision);
-  const std::string stored_hash = write_image(film, meta, display, out, scene.output.exr);
-  std::printf("rendered frame %d (%dx%d, %d spp) in %.2f s [%s, %s, proxies %s] -> %s\n", frame,
+  const farm::Still still = farm::render_still(timeline, request);
+  const std::string stored_hash = farm::write_still(still, display, out);
+  const Scene& scene = still.scene;
+  const RenderStats& stats = still.stats;
+  std::printf("rendered frame %d (%dx%d, %d spp) in %.2f s [%s, %s, proxies %s] -> %s\n", still.frame,
               scene.output.width, scene.output.height, scene.output.samples, stats.seconds,
               stats.simd_target.c_str(), stats.precision.c_str(), stats.proxies.c_str(), out.c_str());
   // The render's own hash (all ten channels, as golden files and `compare` know it), and, for an EXR written
   // with other output options, the hash of what that file stores (what a job's record would hold).
   // write_image returns that very hash for a PNG (hashing the film again costs a tenth of a small render).
-  const std::string render_hash = image_extension(out) == ".png" ? stored_hash : film_pixel_hash(film);
+  const std::string render_hash = image_extension(out) == ".png" ? stored_hash : film_pixel_hash(still.film);
   std::printf("pixel sha1 %s\n", render_hash.c_str());
   if (stored_hash != render_hash) std::printf("file pixel sha1 %s (%s)\n", stored_hash.c_str(), out.c_str());
 }
