@@ -31,77 +31,92 @@ bool same_hex(const std::string& a, const std::string& b) {
 
 }  // namespace
 
-void print_status(const std::string& job_dir, std::FILE* out, std::FILE* warnings) {
+JobStatus job_status(const std::string& job_dir, std::vector<std::string>* warnings) {
   const Job job = Job::open(job_dir);
+  JobStatus st;
+  st.dir = job.dir();
+  st.timeline = job.source();
+  st.frames = job.settings().frames.to_string();
+  st.width = job.width();
+  st.height = job.height();
+  st.fps = job.fps();
+  st.files = job.frames_dir() + "/" + job.name() + ".####.{exr,png}";
+  st.output = describe_output_files(job.output());
   const std::vector<int> frames = job.frames();
+  st.frame_count = static_cast<int>(frames.size());
 
   // The journal says which frames ran out of attempts; the files say which are done.
-  std::vector<std::string> journal_problems;
   std::map<int, JournalEvent> last_outcome;
-  for (const Json& e : read_job_journals(job.dir(), &journal_problems)) {
+  for (const Json& e : read_job_journals(job.dir(), warnings)) {
     const std::optional<JournalEvent> event = journal_event_of(e);
     if ((event == JournalEvent::kFrameDone || event == JournalEvent::kFrameFailed) && e.contains("frame"))
       last_outcome[e.at("frame").get<int>()] = *event;
   }
-  for (const std::string& problem : journal_problems)
-    std::fprintf(warnings, "bulbfarm: warning: %s\n", problem.c_str());
 
   // Done means what it means for verify and resume: the EXR proven to hold the record's pixels (by its
   // byte digest, or decoded and re-hashed; record.h). A record alone proves nothing (it may be truncated,
   // edited, or another frame's).
   const std::vector<FrameCheck> checks = check_frames(job, frames);
-  std::vector<int> done, failed, not_done;
-  std::vector<std::string> why_not_done;
-  double total_seconds = 0, max_seconds = 0;
-  uint64_t max_rss = 0;
   for (size_t i = 0; i < frames.size(); ++i) {
     const int frame = frames[i];
     const FrameCheck& check = checks[i];
     if (check.done) {
-      done.push_back(frame);
-      total_seconds += check.record->render_seconds;
-      max_seconds = std::max(max_seconds, check.record->render_seconds);
-      max_rss = std::max(max_rss, check.record->peak_rss_kb);
+      st.done.push_back(frame);
+      st.render_seconds += check.record->render_seconds;
+      st.slowest_seconds = std::max(st.slowest_seconds, check.record->render_seconds);
+      st.peak_rss_kb = std::max(st.peak_rss_kb, check.record->peak_rss_kb);
       continue;
     }
-    (last_outcome.count(frame) && last_outcome.at(frame) == JournalEvent::kFrameFailed ? failed : not_done)
-        .push_back(frame);
-    if (check.reason != "no record")
-      why_not_done.push_back("frame " + std::to_string(frame) + ": " + check.reason);
+    if (last_outcome.count(frame) && last_outcome.at(frame) == JournalEvent::kFrameFailed) {
+      const auto logs = job.attempt_logs(frame);
+      st.failed.push_back({frame, static_cast<int>(logs.size()), logs.empty() ? std::string() : logs.back()});
+    } else {
+      st.not_done.push_back(frame);
+    }
+    if (check.reason != "no record") st.why_not_done[frame] = check.reason;
   }
-
-  std::fprintf(out, "job:      %s\n", job.dir().c_str());
-  std::fprintf(out, "timeline: %s\n", job.source().c_str());
-  std::fprintf(out, "frames:   %s (%zu), %dx%d at %g fps, files %s/%s.####.{exr,png}\n",
-               job.settings().frames.to_string().c_str(), frames.size(), job.width(), job.height(), job.fps(),
-               job.frames_dir().c_str(), job.name().c_str());
-  std::fprintf(out, "files:    %s\n", describe_output_files(job.output()).c_str());
-  std::fprintf(out, "state:    %zu done, %zu failed, %zu not done (each EXR checked against its record)\n",
-               done.size(), failed.size(), not_done.size());
-  for (int frame : failed) {
-    const auto logs = job.attempt_logs(frame);
-    std::fprintf(out, "failed:   frame %d after %zu attempt(s), last log %s\n", frame, logs.size(),
-                 logs.empty() ? "(none)" : logs.back().c_str());
-  }
-  if (!not_done.empty()) std::fprintf(out, "not done: %s\n", describe_frames(not_done).c_str());
-  for (const std::string& why : why_not_done) std::fprintf(out, "          %s\n", why.c_str());
-  if (!done.empty())
-    std::fprintf(out, "render:   %.2f s in all, %.3f s mean, %.3f s slowest; peak RSS up to %.1f MiB\n",
-                 total_seconds, total_seconds / done.size(), max_seconds, max_rss / 1024.0);
-  // Frames on Slurm: what squeue says of the tasks of live submissions (frames done are shown above).
+  // Frames on Slurm: what squeue says of the tasks of live submissions (frames done are left out).
   for (const auto& [frame, state] : slurm_frame_states(job.dir()))
-    if (std::find(done.begin(), done.end(), frame) == done.end())
-      std::fprintf(out, "slurm:    frame %d %s\n", frame, state.c_str());
-  const int holder = lock_holder(job.lock_path());
-  if (holder)
-    std::fprintf(out, "farm:     running (pid %d)\n", holder);
-  else
-    std::fprintf(out, "farm:     not running%s\n",
-                 done.size() == frames.size() ? "" : " ('bulbfarm resume' continues)");
+    if (std::find(st.done.begin(), st.done.end(), frame) == st.done.end()) st.slurm[frame] = state;
+  st.farm_pid = lock_holder(job.lock_path());
   for (const char* ext : {".mp4", ".mov"}) {
     const std::string video = job.video_dir() + "/" + job.name() + ext;
-    if (file_exists(video)) std::fprintf(out, "video:    %s\n", video.c_str());
+    if (file_exists(video)) st.videos.push_back(video);
   }
+  return st;
+}
+
+void print_status(const std::string& job_dir, std::FILE* out, std::FILE* warnings) {
+  std::vector<std::string> problems;
+  const JobStatus st = job_status(job_dir, &problems);
+  for (const std::string& problem : problems)
+    std::fprintf(warnings, "bulbfarm: warning: %s\n", problem.c_str());
+
+  std::fprintf(out, "job:      %s\n", st.dir.c_str());
+  std::fprintf(out, "timeline: %s\n", st.timeline.c_str());
+  std::fprintf(out, "frames:   %s (%d), %dx%d at %g fps, files %s\n", st.frames.c_str(), st.frame_count,
+               st.width, st.height, st.fps, st.files.c_str());
+  std::fprintf(out, "files:    %s\n", st.output.c_str());
+  std::fprintf(out, "state:    %zu done, %zu failed, %zu not done (each EXR checked against its record)\n",
+               st.done.size(), st.failed.size(), st.not_done.size());
+  for (const JobStatus::Failed& f : st.failed)
+    std::fprintf(out, "failed:   frame %d after %d attempt(s), last log %s\n", f.frame, f.attempts,
+                 f.last_log.empty() ? "(none)" : f.last_log.c_str());
+  if (!st.not_done.empty()) std::fprintf(out, "not done: %s\n", describe_frames(st.not_done).c_str());
+  for (const auto& [frame, why] : st.why_not_done)
+    std::fprintf(out, "          frame %d: %s\n", frame, why.c_str());
+  if (!st.done.empty())
+    std::fprintf(out, "render:   %.2f s in all, %.3f s mean, %.3f s slowest; peak RSS up to %.1f MiB\n",
+                 st.render_seconds, st.render_seconds / st.done.size(), st.slowest_seconds,
+                 st.peak_rss_kb / 1024.0);
+  for (const auto& [frame, state] : st.slurm)
+    std::fprintf(out, "slurm:    frame %d %s\n", frame, state.c_str());
+  if (st.farm_pid)
+    std::fprintf(out, "farm:     running (pid %d)\n", st.farm_pid);
+  else
+    std::fprintf(out, "farm:     not running%s\n",
+                 static_cast<int>(st.done.size()) == st.frame_count ? "" : " ('bulbfarm resume' continues)");
+  for (const std::string& video : st.videos) std::fprintf(out, "video:    %s\n", video.c_str());
 }
 
 std::map<std::string, std::string> parse_golden(const std::string& text, const std::string& file_name) {

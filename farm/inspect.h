@@ -1,11 +1,38 @@
 // Looking at a job without rendering: `bulbfarm status`, `verify`, `hashes`.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace bulbfarm::farm {
+
+// How a job stands, as `bulbfarm status` prints it (and Python's Job.status() returns it).
+struct JobStatus {
+  std::string dir, timeline;
+  std::string frames;  // the job's frame selection, "A-B" or "A-BxSTEP"
+  int frame_count = 0, width = 0, height = 0;
+  double fps = 0;
+  std::string files;   // "DIR/frames/NAME.####.{exr,png}"
+  std::string output;  // what each frame's files hold (passes, compression)
+  std::vector<int> done, not_done;
+  struct Failed {
+    int frame = 0;
+    int attempts = 0;
+    std::string last_log;  // empty: none
+  };
+  std::vector<Failed> failed;                      // frames whose last attempt in the journal failed
+  std::map<int, std::string> why_not_done;         // frames that left a trace: why they do not count as done
+  std::map<int, std::string> slurm;                // frames not done -> squeue's state of their task
+  double render_seconds = 0, slowest_seconds = 0;  // of the frames done, from their records
+  uint64_t peak_rss_kb = 0;
+  int farm_pid = 0;  // the process holding the job's lock; 0: no farm runs it
+  std::vector<std::string> videos;
+};
+// Journal lines that are not events are skipped, each with a line naming PATH:LINE on `warnings`.
+JobStatus job_status(const std::string& job_dir, std::vector<std::string>* warnings);
 
 // Counts (done: the EXR proven to hold the record's pixels, as verify and resume decide), failed frames with
 // their logs, why frames that left a trace are not done, whether a farm runs it, the video. Journal lines

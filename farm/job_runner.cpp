@@ -226,9 +226,11 @@ void run_job(const RunRequest& request) {
   SchedulerResult result;
   if (!to_render.empty()) {
     ProgressView progress(out, request.terminal, static_cast<int>(frames.size()), already_done);
-    progress.on_tick([&report, &progress](bool changed) {
+    progress.on_tick([&report, &progress, &request](bool changed) {
       const std::string warning = report.poll(changed);
       if (!warning.empty()) progress.event("warning: " + warning);
+      if (changed && request.on_progress)
+        request.on_progress(progress.done(), progress.failed(), progress.total());
     });
     progress.draw({});  // the first tick: the page at the start
     try {

@@ -2,6 +2,7 @@
 // re-hashing), farm it out, report, and assemble the video once every frame verifies.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,6 +26,9 @@ struct RunRequest {
   std::optional<bool> video, prores;
   std::optional<bool> report;  // keep DIR/report/index.html current (report_refresh.h)
   bool terminal = false;       // progress bar instead of log lines
+  // Called on the run's thread whenever a frame finished or failed: (frames done, failed, in the job). It
+  // must not throw (the workers would be left running); to stop the run it raises SIGINT, as Ctrl-C does.
+  std::function<void(int done, int failed, int total)> on_progress;
 };
 
 // The part of a run before any frame is rendered, shared by every backend: the timeline loaded (bad input

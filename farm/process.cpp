@@ -134,7 +134,17 @@ int exit_code_of(int status) {
   return -1;
 }
 
+namespace {
+std::string& tools_dir() {
+  static std::string dir;
+  return dir;
+}
+}  // namespace
+
+void set_tools_dir(const std::string& dir) { tools_dir() = dir; }
+
 std::string executable_beside_this(const std::string& name) {
+  if (!tools_dir().empty()) return tools_dir() + "/" + name;
   std::vector<char> buf(4096);
   const ssize_t n = ::readlink("/proc/self/exe", buf.data(), buf.size() - 1);
   if (n <= 0) throw failure(std::string("cannot find this executable's directory: ") + std::strerror(errno));

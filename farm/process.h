@@ -42,9 +42,12 @@ ProcessResult run_tool(const std::string& program, const std::vector<std::string
 // The exit code of a wait status: WEXITSTATUS, or 128 + the signal.
 int exit_code_of(int status);
 
-// The path of the executable `name` in this executable's directory (bulbfarm-compare and bulbfarm-report,
-// the parts that load OpenImageIO, sit beside bulbfarm). Throws Error(kFailure) if /proc/self/exe is
-// unreadable; whether the file exists is the caller's question.
+// The path of the executable `name` in bulbfarm's directory: this executable's (bulbfarm-compare and
+// bulbfarm-report, the parts that load OpenImageIO, sit beside bulbfarm), or the one set_tools_dir named.
+// Throws Error(kFailure) if /proc/self/exe is unreadable; whether the file exists is the caller's question.
 std::string executable_beside_this(const std::string& name);
+// For a process that is not bulbfarm (the Python module in python3): where bulbfarm's executables are, for
+// the workers, the Slurm tasks and the report a job starts. Empty: this executable's directory.
+void set_tools_dir(const std::string& dir);
 
 }  // namespace bulbfarm::farm

@@ -40,6 +40,8 @@ class ProgressView {
   double frames_per_minute() const;
   std::string eta_text() const;
   int done() const { return done_; }
+  int failed() const { return failed_; }
+  int total() const { return total_; }
 
  private:
   void clear_bar();

@@ -121,7 +121,7 @@ std::string parsable_id(const std::string& out) {
   return line.substr(0, line.find(';'));
 }
 
-std::string self_exe() { return fs::read_symlink("/proc/self/exe").string(); }
+std::string self_exe() { return executable_beside_this("bulbfarm"); }
 
 // Every submission of a job, oldest first.
 std::vector<Json> submissions(const std::string& job_dir) {
