@@ -30,6 +30,14 @@ else()
 endif()
 
 option(BULBFARM_TESTS "Build the tests" ON)
+option(BULBFARM_PYTHON "Build the Python module, build/python/bulbfarm (pybind11; docs/python.md)" ON)
+if(BULBFARM_PYTHON)
+  # The module is a shared object made of the layers' static libraries, so all code is position
+  # independent; without semantic interposition a library's calls of its own functions stay direct (as in
+  # an executable), so PIC costs the kernels nothing.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
 option(BULBFARM_BENCH "Build the benchmark" ON)
 option(BULBFARM_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; every target gets coverage)" OFF)
 # scripts/test.sh --sanitize builds with address,undefined; thread works for the farm (see docs/testing.md).
@@ -58,6 +66,9 @@ add_subdirectory(report)
 add_subdirectory(bench)
 add_subdirectory(app)
 add_subdirectory(fuzz)
+if(BULBFARM_PYTHON)
+  add_subdirectory(python)
+endif()
 if(BULBFARM_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -13,6 +13,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev
   ffmpeg python3 python3-jsonschema
+  python3-dev pybind11-dev python3-numpy python3-pytest  # the Python module (python/) and its tests
   clang
   chromium chromium-driver  # the job report's browser tests: headless Chromium driven over WebDriver
   slurm-wlm munge iproute2  # iproute2: ss, for scripts/slurm-cluster.sh's free ports
@@ -39,4 +40,9 @@ generator=(-G Ninja)
 [ -f "$here/build/CMakeCache.txt" ] && generator=()
 cmake -S "$here" -B "$here/build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$here/build" -j "$jobs"
-echo "setup: built $here/build/app/bulbfarm"
+# `import bulbfarm` from any directory: a .pth file in the user site of Debian's python3 (the interpreter
+# whose NumPy was installed above) names this checkout's build/python.
+site=$(/usr/bin/python3 -m site --user-site)
+mkdir -p "$site"
+echo "$here/build/python" > "$site/bulbfarm.pth"
+echo "setup: built $here/build/app/bulbfarm; python3 imports bulbfarm from $here/build/python"

@@ -2,7 +2,8 @@
 # The project's test command (README, CI): set up (idempotent), build, run every test through ctest.
 #   scripts/test.sh [CTEST ARGS]             GCC release build in build/, every test
 #   scripts/test.sh --sanitize [CTEST ARGS]  Clang with AddressSanitizer + UBSan in build-sanitize/, every
-#                                            test but the Slurm ones (a cluster's daemons run the workers);
+#                                            test but the Slurm ones (a cluster's daemons run the workers)
+#                                            and the Python module's (python3 is not built with ASan);
 #                                            fails on any sanitizer report from any process, workers included
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -22,7 +23,7 @@ build="$here/build-sanitize"
 generator=(-G Ninja)
 [ -f "$build/CMakeCache.txt" ] && generator=()
 cmake -S "$here" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DBULBFARM_SANITIZE=address,undefined -DBULBFARM_BENCH=OFF -DBULBFARM_SIMD=baseline
+  -DBULBFARM_SANITIZE=address,undefined -DBULBFARM_BENCH=OFF -DBULBFARM_SIMD=baseline -DBULBFARM_PYTHON=OFF
 cmake --build "$build" -j "$jobs"
 
 # Reports go to files, one per process, because a worker's report would otherwise reach only its log and

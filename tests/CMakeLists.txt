@@ -67,3 +67,14 @@ add_test(NAME test_layers_refuse_an_upward_include
 set_tests_properties(test_layers_refuse_an_upward_include PROPERTIES WILL_FAIL TRUE
   FAIL_REGULAR_EXPRESSION "none up a layer")
 set_tests_properties(test_layers test_layers_refuse_an_upward_include PROPERTIES LABELS test_layers)
+# The Python module (python/) with pytest, against the CLI of the same build: one ctest entry per file, so
+# that they run in parallel with the rest.
+if(BULBFARM_PYTHON)
+  foreach(file frames jobs)
+    add_test(NAME test_python_${file}
+             COMMAND ${BULBFARM_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${file}.py)
+    set_tests_properties(test_python_${file} PROPERTIES TIMEOUT 300 LABELS test_python COST 20
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;BULBFARM_EXE=$<TARGET_FILE:bulbfarm>")
+  endforeach()
+endif()
