@@ -77,7 +77,8 @@ JobStatus job_status(const std::string& job_dir, std::vector<std::string>* warni
   }
   // Frames on Slurm: what squeue says of the tasks of live submissions (frames done are left out).
   for (const auto& [frame, state] : slurm_frame_states(job.dir()))
-    if (std::find(st.done.begin(), st.done.end(), frame) == st.done.end()) st.slurm[frame] = state;
+    if (std::find(st.done.begin(), st.done.end(), frame) == st.done.end())
+      st.slurm.emplace_back(frame, state);
   st.farm_pid = lock_holder(job.lock_path());
   for (const char* ext : {".mp4", ".mov"}) {
     const std::string video = job.video_dir() + "/" + job.name() + ext;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace bulbfarm::farm {
@@ -25,7 +26,7 @@ struct JobStatus {
   };
   std::vector<Failed> failed;                      // frames whose last attempt in the journal failed
   std::map<int, std::string> why_not_done;         // frames that left a trace: why they do not count as done
-  std::map<int, std::string> slurm;                // frames not done -> squeue's state of their task
+  std::vector<std::pair<int, std::string>> slurm;  // frames not done, squeue's state of their task
   double render_seconds = 0, slowest_seconds = 0;  // of the frames done, from their records
   uint64_t peak_rss_kb = 0;
   int farm_pid = 0;  // the process holding the job's lock; 0: no farm runs it

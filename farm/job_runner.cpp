@@ -226,11 +226,14 @@ void run_job(const RunRequest& request) {
   SchedulerResult result;
   if (!to_render.empty()) {
     ProgressView progress(out, request.terminal, static_cast<int>(frames.size()), already_done);
-    progress.on_tick([&report, &progress, &request](bool changed) {
+    std::pair<int, int> told{progress.done(), 0};  // (done, failed) as on_progress last heard it
+    progress.on_tick([&report, &progress, &request, &told](bool changed) {
       const std::string warning = report.poll(changed);
       if (!warning.empty()) progress.event("warning: " + warning);
-      if (changed && request.on_progress)
-        request.on_progress(progress.done(), progress.failed(), progress.total());
+      if (request.on_progress && std::pair{progress.done(), progress.failed()} != told) {
+        told = {progress.done(), progress.failed()};
+        request.on_progress(told.first, told.second, progress.total());
+      }
     });
     progress.draw({});  // the first tick: the page at the start
     try {

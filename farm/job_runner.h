@@ -26,8 +26,9 @@ struct RunRequest {
   std::optional<bool> video, prores;
   std::optional<bool> report;  // keep DIR/report/index.html current (report_refresh.h)
   bool terminal = false;       // progress bar instead of log lines
-  // Called on the run's thread whenever a frame finished or failed: (frames done, failed, in the job). It
-  // must not throw (the workers would be left running); to stop the run it raises SIGINT, as Ctrl-C does.
+  // Called on the run's thread when frames finished or failed: (frames done, failed, in the job; on Slurm
+  // failed is 0: the finishing job judges). It must not throw (the workers would be left running); to stop
+  // the run it raises SIGINT, as Ctrl-C does.
   std::function<void(int done, int failed, int total)> on_progress;
 };
 

@@ -335,6 +335,7 @@ void run_on_slurm(const RunRequest& request, const SlurmOptions& options) {
         } catch (const std::exception&) {
         }
         progress.frame_done(frame, 0, seconds);
+        if (request.on_progress) request.on_progress(progress.done(), 0, progress.total());
       }
     progress.draw({});
     // The finishing job can vanish without a report (scancel from elsewhere, a node lost): ask Slurm now

@@ -16,6 +16,8 @@
 #include "farm/process.h"
 #include "farm/slurm.h"
 #include "python/bindings.h"
+#include "renderer/scene/scene_json.h"
+#include "renderer/timeline/timeline.h"
 
 namespace bulbfarm::python {
 namespace {
@@ -67,7 +69,8 @@ farm::SlurmOptions slurm_options(const py::object& options) {
       throw bad_input("unknown Slurm option '" + name + "'",
                       "the options are partition, max_running, time_limit, mem, chunk and sbatch_args");
   }
-  if (s.max_running < 0 || s.chunk < 0) throw bad_input("max_running and chunk must be 1 or more");
+  if (s.max_running < 0 || s.chunk < 0)
+    throw bad_input("max_running and chunk must be 0 (no limit, auto) or more");
   return s;
 }
 
@@ -91,6 +94,8 @@ void run_farm(farm::RunRequest request, const RunArgs& a) {
   if (a.workers && *a.workers < 1)
     throw bad_input("workers must be 1 or more, got " + std::to_string(*a.workers));
   if (a.retries < 0) throw bad_input("retries must be 0 or more, got " + std::to_string(a.retries));
+  if (!(a.frame_timeout >= 0) || !(a.stall_timeout >= 0))
+    throw bad_input("frame_timeout and stall_timeout must be 0 (automatic, never) or more seconds");
   if (a.backend != "local" && a.backend != "slurm")
     throw bad_input("backend must be local or slurm, got '" + a.backend + "'");
   const farm::SlurmOptions slurm = slurm_options(a.slurm);
@@ -109,6 +114,15 @@ void run_farm(farm::RunRequest request, const RunArgs& a) {
                   "build it (scripts/setup.sh) before running a job");
   request.scheduler.worker_exe = exe;
 
+  // The farm's InterruptGuard owns SIGINT and SIGTERM while it runs, process-wide: two runs at once would
+  // restore each other's handlers out of order and stop each other.
+  static std::atomic<bool> running{false};
+  if (running.exchange(true))
+    throw bad_input("another job runs in this process", "run one job at a time per Python process");
+  struct Done {
+    ~Done() { running = false; }
+  } done;
+
   PyObject *type = nullptr, *value = nullptr, *traceback = nullptr;  // the callback's exception
   if (!a.progress.is_none()) {
     const py::object callback = a.progress;
@@ -124,19 +138,23 @@ void run_farm(farm::RunRequest request, const RunArgs& a) {
       }
     };
   }
+  // The callback's exception is the one raised, however the farm then ended: it is why the run stopped.
+  auto raise_callbacks = [&] {
+    if (!type) return;
+    PyErr_Restore(type, value, traceback);
+    throw py::error_already_set();
+  };
   try {
     py::gil_scoped_release release;
     if (a.backend == "slurm")
       farm::run_on_slurm(request, slurm);
     else
       farm::run_job(request);
-  } catch (const Error& e) {
-    if (type && e.code() == ExitCode::kInterrupted) {
-      PyErr_Restore(type, value, traceback);
-      throw py::error_already_set();
-    }
+  } catch (const Error&) {
+    raise_callbacks();
     throw;
   }
+  raise_callbacks();
 }
 
 py::dict status_of(const std::string& dir) {
@@ -184,8 +202,9 @@ constexpr const char* kRunDoc =
     "'time_limit', 'mem', 'chunk', 'sbatch_args'}), then makes the video, as `bulbfarm run` does. "
     "workers None: cores / threads_per_worker. frames: 'A-B' or 'A-BxSTEP' (None: output.frames). video, "
     "prores, report None: what the job remembers. progress(done, failed, total) is called as frames "
-    "finish; an exception from it stops the run as Ctrl-C does (KeyboardInterrupt; the job resumes). "
-    "Raises FramesFailed when frames failed (the rest is done).";
+    "finish or fail; an exception from it stops the run as Ctrl-C does (workers stopped, the job resumes) "
+    "and is raised once the farm has stopped. Ctrl-C raises KeyboardInterrupt. Raises FramesFailed when "
+    "frames failed (the rest is done). One job runs at a time in a process.";
 
 }  // namespace
 
@@ -203,10 +222,15 @@ void bind_job(py::module_& m) {
              const std::string& backend, const py::object& slurm, const py::object& progress) {
             farm::RunRequest request;
             if (py::isinstance<Timeline>(timeline)) {
-              request.timeline_path = timeline.cast<const Timeline&>().file();
-              if (!std::filesystem::is_regular_file(request.timeline_path))
-                throw bad_input("this Timeline was not read from a file, and a job keeps its timeline's file",
-                                "write it out (json.dump(timeline.to_dict(), f)) and pass the path");
+              // A job freezes its timeline's file, so the Timeline must still be what its file holds.
+              const Timeline& t = timeline.cast<const Timeline&>();
+              request.timeline_path = t.file();
+              if (!std::filesystem::is_regular_file(t.file()) ||
+                  json_sha1(JsonDoc::parse_file(t.file()).root()) != t.content_hash())
+                throw bad_input(
+                    "this Timeline is not what a file holds (made from a dict or text, or its file "
+                    "changed since), and a job keeps its timeline's file",
+                    "write it out (json.dump(timeline.to_dict(), f)) and pass the path");
             } else {
               request.timeline_path = path_of(timeline);
             }

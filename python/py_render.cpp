@@ -172,8 +172,12 @@ void bind_render(py::module_& m) {
           "pixel_hash",
           [](Frame& f) {
             if (!f.pixel_hash) {
-              py::gil_scoped_release release;
-              f.pixel_hash = film_pixel_hash(f.still.film);
+              std::string hash;
+              {
+                py::gil_scoped_release release;
+                hash = film_pixel_hash(f.still.film);
+              }
+              f.pixel_hash = hash;  // with the GIL: two threads may ask at once
             }
             return *f.pixel_hash;
           },

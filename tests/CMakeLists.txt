@@ -74,7 +74,11 @@ if(BULBFARM_PYTHON)
     add_test(NAME test_python_${file}
              COMMAND ${BULBFARM_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${file}.py)
-    set_tests_properties(test_python_${file} PROPERTIES TIMEOUT 300 LABELS test_python COST 20
+    set(labels test_python)
+    if(file STREQUAL "jobs")
+      list(APPEND labels test_slurm)  # one of its tests starts a private Slurm cluster
+    endif()
+    set_tests_properties(test_python_${file} PROPERTIES TIMEOUT 300 LABELS "${labels}" COST 20
       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;BULBFARM_EXE=$<TARGET_FILE:bulbfarm>")
   endforeach()
 endif()

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "renderer/image/image_io.h"
+#include "renderer/image/look.h"
 #include "renderer/render/renderer.h"
 #include "renderer/timeline/timeline.h"
 
@@ -24,52 +25,6 @@ Scene small(Scene s, int width, int height) {
   s.output.height = height;
   s.output.samples = 1;
   return s;
-}
-
-struct Difference {
-  double mean_rgb = 0;   // mean |dR| + |dG| + |dB| over 3, linear
-  double over_0_02 = 0;  // fraction of pixels with a channel off by more than 0.02
-  // Angles between normals where both hit the same sheet, degrees: the largest, and the 99.9th percentile
-  // (the largest is a pixel where the DE's gradient nearly vanishes, a cusp, and either direction is noise).
-  double normal_angle = 0, normal_angle_p999 = 0;
-  double coverage = 0;  // fraction of pixels hit in one and not the other
-};
-
-Difference difference(const Film& a, const Film& b) {
-  Difference d;
-  size_t over = 0, mismatch = 0;
-  std::vector<double> angles;
-  for (int y = 0; y < a.height; ++y) {
-    for (int x = 0; x < a.width; ++x) {
-      double worst = 0;
-      for (Film::Channel c : {Film::kR, Film::kG, Film::kB}) {
-        const double e = std::fabs(double(a.at(c, x, y)) - double(b.at(c, x, y)));
-        d.mean_rgb += e / 3;
-        worst = std::max(worst, e);
-      }
-      over += worst > 0.02;
-      const bool ha = a.at(Film::kA, x, y) > 0.5f, hb = b.at(Film::kA, x, y) > 0.5f;
-      mismatch += ha != hb;
-      // The same sheet: depths within 0.1% (a grazing pixel may land on another sheet behind).
-      const double za = double(a.at(Film::kZ, x, y)), zb = double(b.at(Film::kZ, x, y));
-      if (ha && hb && std::fabs(za - zb) <= 1e-3 * zb) {
-        double dot = 0;
-        for (Film::Channel c : {Film::kNX, Film::kNY, Film::kNZ})
-          dot += double(a.at(c, x, y)) * double(b.at(c, x, y));
-        angles.push_back(std::acos(std::clamp(dot, -1.0, 1.0)) * 180 / M_PI);
-      }
-    }
-  }
-  std::sort(angles.begin(), angles.end());
-  if (!angles.empty()) {
-    d.normal_angle = angles.back();
-    d.normal_angle_p999 = angles[angles.size() * 999 / 1000];
-  }
-  const double n = double(a.width) * a.height;
-  d.mean_rgb /= n;
-  d.over_0_02 = over / n;
-  d.coverage = mismatch / n;
-  return d;
 }
 
 TEST(MixedPrecision, AutoMarchesTheMainJobsDeepFramesMixed) {
@@ -99,15 +54,15 @@ TEST(MixedPrecision, DrawsWhatDoubleDrawsOnTheMainJobsDeepFrames) {
     const Film reference = render_frame(scene, frame, options, &double_stats);
     ASSERT_EQ(mixed_stats.precision, "mixed");
     ASSERT_EQ(double_stats.precision, "double");
-    const Difference d = difference(mixed, reference);
+    const FilmDifference d = film_difference(mixed, reference, false);
     std::printf(
         "frame %d: mean |dRGB| %.3g, over 0.02 %.3g, coverage %.3g, normals' angle p99.9 %.3g deg, "
         "largest %.3g deg\n",
-        frame, d.mean_rgb, d.over_0_02, d.coverage, d.normal_angle_p999, d.normal_angle);
+        frame, d.mean_rgb, d.over_0_02, d.coverage, d.angle_p999, d.angle_max);
     EXPECT_LE(d.mean_rgb, 1e-3);
     EXPECT_LE(d.over_0_02, 1e-3);
     EXPECT_LE(d.coverage, 1e-3);
-    EXPECT_LT(d.normal_angle_p999, 8.0);
+    EXPECT_LT(d.angle_p999, 8.0);
     // The march takes about the steps double takes: not a surface found late or early everywhere.
     EXPECT_NEAR(double(mixed_stats.de_evaluations) / double(double_stats.de_evaluations), 1.0, 0.05);
   }
@@ -145,7 +100,7 @@ TEST(MixedPrecision, OtherShapesAreEvaluatedInDouble) {
     EXPECT_EQ(film_pixel_hash(render_frame(scene, 299, RenderOptions{2, target})), hash) << target;
   scene.render.precision = Precision::kDouble;
   const Film reference = render_frame(scene, 299, RenderOptions{2, "auto"});
-  const Difference d = difference(mixed, reference);
+  const FilmDifference d = film_difference(mixed, reference, false);
   EXPECT_LE(d.mean_rgb, 1e-3);
   EXPECT_LE(d.coverage, 0.01);
   // Both shapes are in the picture: the sphere is nearer than the bulb on part of it, and the bulb shows.

@@ -18,6 +18,7 @@
 #include "base/measure.h"
 #include "base/run_cli.h"
 #include "renderer/image/image_io.h"
+#include "renderer/image/look.h"
 #include "renderer/render/renderer.h"
 #include "renderer/timeline/timeline.h"
 
@@ -42,49 +43,6 @@ Measured measure(const Scene& scene, int frame, int threads, int repetitions) {
     if (s < best.seconds) best = {s, stats, std::move(film)};
   }
   return best;
-}
-
-struct Difference {
-  double mean_rgb = 0, over_0_02 = 0, coverage = 0, angle_p999 = 0, angle_max = 0;
-};
-
-Difference difference(const Film& a, const Film& b) {
-  const std::vector<float> da = display_rgb(a), db = display_rgb(b);
-  Difference d;
-  size_t over = 0, mismatch = 0;
-  std::vector<double> angles;
-  for (int y = 0; y < a.height; ++y) {
-    for (int x = 0; x < a.width; ++x) {
-      const size_t i = 3 * (static_cast<size_t>(y) * a.width + x);
-      double worst = 0;
-      for (int c = 0; c < 3; ++c) {
-        const double e = std::fabs(static_cast<double>(da[i + c]) - static_cast<double>(db[i + c]));
-        d.mean_rgb += e / 3;
-        worst = std::max(worst, e);
-      }
-      over += worst > 0.02;
-      const bool ha = a.at(Film::kA, x, y) > 0.5f, hb = b.at(Film::kA, x, y) > 0.5f;
-      mismatch += ha != hb;
-      const double za = static_cast<double>(a.at(Film::kZ, x, y)),
-                   zb = static_cast<double>(b.at(Film::kZ, x, y));
-      if (ha && hb && std::fabs(za - zb) <= 1e-3 * zb) {  // one sheet: depths within 0.1%
-        double dot = 0;
-        for (Film::Channel c : {Film::kNX, Film::kNY, Film::kNZ})
-          dot += static_cast<double>(a.at(c, x, y)) * static_cast<double>(b.at(c, x, y));
-        angles.push_back(std::acos(std::clamp(dot, -1.0, 1.0)) * 180 / M_PI);
-      }
-    }
-  }
-  const double n = static_cast<double>(a.width) * a.height;
-  d.mean_rgb /= n;
-  d.over_0_02 = over / n;
-  d.coverage = mismatch / n;
-  std::sort(angles.begin(), angles.end());
-  if (!angles.empty()) {
-    d.angle_p999 = angles[angles.size() * 999 / 1000];
-    d.angle_max = angles.back();
-  }
-  return d;
 }
 
 }  // namespace
@@ -125,14 +83,14 @@ int main(int argc, char** argv) {
       const Measured fl = measure(scene, f, threads, 1);
       scene.render.precision = Precision::kDouble;
       const Measured dbl = measure(scene, f, threads, 1);
-      const Difference d = difference(fl.film, dbl.film);
+      const FilmDifference d = film_difference(fl.film, dbl.film, true);
       std::printf(
           "the last float frame, %d, against double: mean |dRGB| %.2e, %.4f%% off by > 0.02, "
           "coverage %.4f%%, normals p99.9 %.3f°, largest %.1f°\n",
           f, d.mean_rgb, 100 * d.over_0_02, 100 * d.coverage, d.angle_p999, d.angle_max);
     }
     std::vector<double> float_per_de, mixed_per_de, double_per_de, speedup;
-    Difference worst;
+    FilmDifference worst;
     std::printf("%5s %8s %8s %7s %7s %10s %10s %9s %10s %10s\n", "frame", "mixed s", "double s", "DE m/d",
                 "speedup", "mean dRGB", ">0.02", "coverage", "angle p999", "angle max");
     for (size_t k = 0; k < std::max(deep.size(), shallow.size()); ++k) {
@@ -152,7 +110,7 @@ int main(int argc, char** argv) {
       mixed_per_de.push_back(mixed.per_de());
       double_per_de.push_back(dbl.per_de());
       speedup.push_back(dbl.seconds / mixed.seconds);
-      const Difference d = difference(mixed.film, dbl.film);
+      const FilmDifference d = film_difference(mixed.film, dbl.film, true);
       worst.mean_rgb = std::max(worst.mean_rgb, d.mean_rgb);
       worst.over_0_02 = std::max(worst.over_0_02, d.over_0_02);
       worst.coverage = std::max(worst.coverage, d.coverage);

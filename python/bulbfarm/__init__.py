@@ -9,6 +9,7 @@
 Everything here runs the code the `bulbfarm` command runs; its errors are the CLI's, as exceptions.
 """
 import json as _json
+import os as _os
 
 from ._bulbfarm import Frame, Job, Timeline, __version__, build, render, simd_targets, tools_dir
 from ._errors import Error, Failure, FramesFailed, TimelineError
@@ -45,7 +46,7 @@ def report(job, *, out=None, verify=False, golden=None):
     """
     from . import _reports
 
-    return _reports.report(job.dir if isinstance(job, Job) else str(job), out, verify, golden)
+    return _reports.report(job.dir if isinstance(job, Job) else _os.fspath(job), out, verify, golden)
 
 
 def _job_report(self, *, out=None, verify=False, golden=None):

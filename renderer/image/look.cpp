@@ -1,5 +1,6 @@
 #include "renderer/image/look.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace bulbfarm {
@@ -51,6 +52,52 @@ FrameLook measure_look(const Film& film, const DisplayOptions& display) {
   look.dark_fraction = n ? static_cast<double>(dark) / static_cast<double>(n) : 0;
   look.coherence = gradient_coherence(luma, {0, 0, luma.width, luma.height});
   return look;
+}
+
+FilmDifference film_difference(const Film& a, const Film& b, bool display) {
+  std::vector<float> rgb_a, rgb_b;
+  if (display) {
+    rgb_a = display_rgb(a);
+    rgb_b = display_rgb(b);
+  }
+  auto rgb = [&](const Film& f, const std::vector<float>& shown, int x, int y, int c) {
+    return static_cast<double>(display ? shown[3 * (static_cast<size_t>(y) * f.width + x) + c]
+                                       : f.at(static_cast<Film::Channel>(Film::kR + c), x, y));
+  };
+  FilmDifference d;
+  size_t over = 0, mismatch = 0;
+  std::vector<double> angles;
+  for (int y = 0; y < a.height; ++y) {
+    for (int x = 0; x < a.width; ++x) {
+      double worst = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double e = std::fabs(rgb(a, rgb_a, x, y, c) - rgb(b, rgb_b, x, y, c));
+        d.mean_rgb += e / 3;
+        worst = std::max(worst, e);
+      }
+      over += worst > 0.02;
+      const bool ha = a.at(Film::kA, x, y) > 0.5f, hb = b.at(Film::kA, x, y) > 0.5f;
+      mismatch += ha != hb;
+      const double za = static_cast<double>(a.at(Film::kZ, x, y)),
+                   zb = static_cast<double>(b.at(Film::kZ, x, y));
+      if (ha && hb && std::fabs(za - zb) <= 1e-3 * zb) {  // one sheet: a grazing pixel may meet another
+        double dot = 0;
+        for (Film::Channel c : {Film::kNX, Film::kNY, Film::kNZ})
+          dot += static_cast<double>(a.at(c, x, y)) * static_cast<double>(b.at(c, x, y));
+        angles.push_back(std::acos(std::clamp(dot, -1.0, 1.0)) * 180 / M_PI);
+      }
+    }
+  }
+  const double n = static_cast<double>(a.width) * a.height;
+  d.mean_rgb /= n;
+  d.over_0_02 = over / n;
+  d.coverage = mismatch / n;
+  std::sort(angles.begin(), angles.end());
+  if (!angles.empty()) {
+    d.angle_p999 = angles[angles.size() * 999 / 1000];
+    d.angle_max = angles.back();
+  }
+  return d;
 }
 
 }  // namespace bulbfarm

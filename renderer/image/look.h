@@ -39,4 +39,16 @@ inline constexpr double kDarkLuminance = 0.02;
 
 FrameLook measure_look(const Film& film, const DisplayOptions& display = {});
 
+// How far two renders of one frame are apart (mixed precision against double: its test and its benchmark).
+struct FilmDifference {
+  double mean_rgb = 0;   // mean |dR| + |dG| + |dB| over 3
+  double over_0_02 = 0;  // share of pixels with a channel off by more than 0.02
+  // Angles between normals where both hit the same sheet (depths within 0.1%), degrees: the 99.9th
+  // percentile and the largest (a pixel where the DE's gradient nearly vanishes, a cusp: either is noise).
+  double angle_p999 = 0, angle_max = 0;
+  double coverage = 0;  // share of pixels covered (alpha > 0.5) in one and not the other
+};
+// RGB compared as scene-linear values, or (`display`) as write_png shows them, display-encoded in [0, 1].
+FilmDifference film_difference(const Film& a, const Film& b, bool display);
+
 }  // namespace bulbfarm

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import bulbfarm
-from conftest import cli
+from conftest import cli, read_png
 
 
 def cli_hash(exe, timeline, tmp_path, *args):
@@ -68,13 +68,17 @@ def test_display_is_the_pngs_rgb(root, tmp_path):
     frame = bulbfarm.render(root / "timelines/still.json", width=96, height=54)
     rgb = frame.display()
     assert rgb.shape == (54, 96, 3) and rgb.dtype == np.uint8
+    frame.write(tmp_path / "f.png")
+    w, h, n, pixels = read_png(tmp_path / "f.png")
+    png = np.frombuffer(pixels, np.uint8).reshape(h, w, n)
+    assert (w, h) == (96, 54) and np.array_equal(rgb, png[..., :3])
     covered = frame.rgba[..., 3] > 0
-    assert rgb[covered].mean() > 10
+    assert rgb[covered].mean() > 10 and rgb[covered].mean() > rgb[~covered].mean()
     with pytest.raises(bulbfarm.TimelineError, match="bogus"):
         frame.display(view="bogus")
 
 
-def test_timelines_from_files_text_and_dicts(root):
+def test_timelines_from_files_text_and_dicts(root, tmp_path):
     path = root / "timelines/zoom-in.json"
     tl = bulbfarm.Timeline.load(path)
     assert tl.file == str(path)
@@ -88,11 +92,12 @@ def test_timelines_from_files_text_and_dicts(root):
     first, last = tl.scene(0), tl.scene(299)
     assert "tracks" not in first and "zoom" not in first
     assert first["camera"]["position"] != last["camera"]["position"]
-    # A frame of a dict renders the same as its file.
+    # A dict renders as its file does.
     small = {"output": {"width": 64, "height": 36}, **{k: d[k] for k in ("camera", "objects")}}
-    a = bulbfarm.render(small)
-    b = bulbfarm.render(bulbfarm.Timeline.from_dict(small))
-    assert a.pixel_hash == b.pixel_hash
+    (tmp_path / "small.json").write_text(json.dumps(small))
+    from_file = bulbfarm.render(tmp_path / "small.json").pixel_hash
+    assert bulbfarm.render(small).pixel_hash == from_file
+    assert bulbfarm.render(bulbfarm.Timeline.from_dict(small)).pixel_hash == from_file
 
 
 def test_timeline_errors_are_the_clis(exe, tmp_path):
@@ -147,15 +152,37 @@ def test_ctrl_c_stops_a_render_within_half_a_second(root):
         sent.append(time.monotonic())
         signal.pthread_kill(threading.main_thread().ident, signal.SIGINT)
 
-    threading.Thread(target=interrupt).start()
+    interrupter = threading.Thread(target=interrupt)
+    interrupter.start()
     start = time.monotonic()
-    with pytest.raises(KeyboardInterrupt):
-        bulbfarm.render(root / "timelines/still.json", width=1920, height=1080, samples=16)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            bulbfarm.render(root / "timelines/still.json", width=1920, height=1080, samples=16)
+    finally:
+        interrupter.join()  # a SIGINT after the test would stop the whole session
     stopped = time.monotonic()
     assert sent, "the render ended before the signal was sent"
     print(f"KeyboardInterrupt {stopped - sent[0]:.3f} s after SIGINT")
     assert stopped - sent[0] < 0.5
     assert stopped - start < 5
+
+
+def test_the_gil_is_released_while_a_frame_renders(root):
+    # While one thread renders, this one runs Python: with the GIL held it could not until the render ended.
+    done = threading.Event()
+    ticks = []
+
+    def work():
+        bulbfarm.render(root / "timelines/still.json", width=640, height=360, samples=4, threads=1)
+        done.set()
+
+    worker = threading.Thread(target=work)
+    worker.start()
+    while not done.is_set():
+        ticks.append(time.monotonic())
+        time.sleep(0.005)
+    worker.join()
+    assert len(ticks) >= 10, f"only {len(ticks)} ticks while the render ran"
 
 
 def test_two_threads_render_at_once_with_the_same_pixels(root):

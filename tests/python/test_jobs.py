@@ -45,7 +45,7 @@ def test_a_job_killed_and_resumed_from_python_ends_with_the_clis_hashes(small, c
     # Resumed in this process: only what is not done is rendered, and the hashes are the CLI's.
     progress = []
     bulbfarm.Job(job).resume(workers=2, progress=lambda *p: progress.append(p))
-    assert progress[0][0] == len(status["done"]) + 1 and progress[-1] == (6, 0, 6)
+    assert progress[0][0] > len(status["done"]) and progress[-1] == (6, 0, 6)
     assert bulbfarm.Job(job).hashes() == cli_job[1]
     status = bulbfarm.Job(job).status()
     assert status["done"] == list(range(6)) and status["not_done"] == [] and status["failed"] == []
@@ -56,21 +56,28 @@ def test_ctrl_c_stops_a_run_as_on_the_command_line(small, cli_job, tmp_path):
     job = bulbfarm.Job(tmp_path / "job")
 
     def interrupt_once_three_are_done():
-        while len(job.status()["done"]) < 3 if (tmp_path / "job/job.json").exists() else True:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            if (tmp_path / "job/job.json").exists() and len(job.status()["done"]) >= 3:
+                break
             time.sleep(0.05)
         signal.pthread_kill(threading.main_thread().ident, signal.SIGINT)
 
     os.environ["BULBFARM_FAULT"] = "slow-frame=3:seconds=60"
+    interrupter = threading.Thread(target=interrupt_once_three_are_done)
     try:
-        threading.Thread(target=interrupt_once_three_are_done).start()
+        interrupter.start()
         start = time.monotonic()
         with pytest.raises(KeyboardInterrupt):
             job.run(small, workers=1, video=False, report=False)
     finally:
         del os.environ["BULBFARM_FAULT"]
+        interrupter.join()
     assert time.monotonic() - start < 30  # not the slow frame's 60 s
-    # Python's own handler is back, and the farm recorded an interrupted run that resumes.
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    # Python's own handler is back (a SIGINT raises here again), and the run resumes.
+    with pytest.raises(KeyboardInterrupt):
+        signal.raise_signal(signal.SIGINT)
+        time.sleep(1)
     status = job.status()
     assert 3 <= len(status["done"]) < 6 and status["running_pid"] is None
     job.resume()
@@ -103,6 +110,11 @@ def test_errors_of_jobs_are_the_clis(exe, small, tmp_path):
         job.run(small, backend="cloud")
     with pytest.raises(ValueError, match="unknown Slurm option 'queue'"):
         job.run(small, backend="slurm", slurm={"queue": "x"})
+    with pytest.raises(ValueError, match="stall_timeout"):
+        job.run(small, stall_timeout=-1)
+    # A job keeps its timeline's file: a Timeline from a dict is not one (nor one whose file changed).
+    with pytest.raises(bulbfarm.TimelineError, match="not what a file holds"):
+        job.run(bulbfarm.Timeline.from_dict(bulbfarm.Timeline.load(small).to_dict()))
     # A frame that fails every attempt: FramesFailed (exit 3), the other frames done.
     os.environ["BULBFARM_FAULT"] = "fail-frame=2"
     try:
@@ -122,7 +134,7 @@ def test_errors_of_jobs_are_the_clis(exe, small, tmp_path):
 
 def test_verify_compare_and_report(exe, small, cli_job, tmp_path):
     job = bulbfarm.Job(tmp_path / "job")
-    job.run(small, video=False, report=False)
+    job.run(bulbfarm.Timeline.load(small), video=False, report=False)  # a Timeline read from its file
     assert "match" in job.verify()
     result = bulbfarm.compare(job.dir, cli_job[0])
     assert result["summary"]["frames"] == 6 and result["summary"]["identical"] == 6
@@ -134,7 +146,7 @@ def test_verify_compare_and_report(exe, small, cli_job, tmp_path):
     exr.write_bytes(bytes(data))
     with pytest.raises(bulbfarm.FramesFailed) as caught:
         job.verify()
-    assert "4" in str(caught.value)
+    assert "small.0004" in str(caught.value)
     with pytest.raises(bulbfarm.FramesFailed):
         bulbfarm.compare(job.dir, cli_job[0], check=True)
     summary = job.report()
