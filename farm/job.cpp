@@ -7,6 +7,7 @@
 #include "base/build_info.h"
 #include "farm/files.h"
 #include "farm/json_text.h"
+#include "renderer/image/image_io.h"
 
 namespace bulbfarm::farm {
 
@@ -130,10 +131,10 @@ int Job::next_attempt(int frame) const {
 uint64_t Job::frame_bytes_estimate() const {
   // EXR: R, G, B, A half and the passes' channels float, uncompressed; PNG: 4 bytes per pixel; plus headers
   // and the record.
-  static constexpr uint64_t kPassChannels[kPassCount] = {1, 3, 1, 1, 2};
   uint64_t bytes_per_pixel = 4 * 2 + (output_.png ? 4 : 0);
   for (int p = 0; p < kPassCount; ++p)
-    if (output_.exr.passes[p] != PassStorage::kOff) bytes_per_pixel += 4 * kPassChannels[p];
+    if (output_.exr.passes[p] != PassStorage::kOff)
+      bytes_per_pixel += 4 * static_cast<uint64_t>(pass_channel_count(static_cast<Pass>(p)));
   const uint64_t pixels = static_cast<uint64_t>(width_) * static_cast<uint64_t>(height_);
   return pixels * bytes_per_pixel + 64 * 1024;
 }
@@ -142,7 +143,7 @@ namespace {
 
 // The passes a job writes where its timeline names none: today's defaults for a new job; bulbfarm 0.3's
 // (every pass) for a job it made, whose job.json has no "default_passes", so that its frames stay alike.
-std::vector<std::string> pass_names(const PassStorage (&passes)[kPassCount]) {
+std::vector<std::string> pass_names(const PassSet& passes) {
   std::vector<std::string> names;
   for (int p = 0; p < kPassCount; ++p)
     if (passes[p] != PassStorage::kOff) names.push_back(kPassNames[p]);
@@ -238,12 +239,12 @@ Job Job::from_json(const std::string& dir, const Json& j) {
   // A job made before "default_passes" was recorded wrote every pass but interior where its timeline named
   // none, in RLE where it named no method.
   const bool made_before_default_passes = !j.contains("default_passes");
-  for (int p = 0; p < kPassCount; ++p)
-    job.default_passes_[p] = p == static_cast<int>(Pass::kInterior) ? PassStorage::kOff : kAllPasses[p];
+  job.default_passes_ = kAllPasses;
+  job.default_passes_[static_cast<int>(Pass::kInterior)] = PassStorage::kOff;
   if (j.contains("default_passes")) {
     const Json& d = j.at("default_passes");
     if (!d.is_array()) throw broken("\"default_passes\" must be an array of pass names");
-    for (PassStorage& storage : job.default_passes_) storage = PassStorage::kOff;
+    job.default_passes_.fill(PassStorage::kOff);
     for (const Json& name : d) {
       const auto* known =
           name.is_string() ? std::find(std::begin(kPassNames), std::end(kPassNames), name.get<std::string>())
@@ -271,8 +272,7 @@ Job Job::from_json(const std::string& dir, const Json& j) {
   job.height_ = first.output.height;
   job.output_ = first.output;
   ExrSettings& exr = job.output_.exr;
-  if (!exr.passes_given)
-    std::copy(std::begin(job.default_passes_), std::end(job.default_passes_), exr.passes);
+  if (!exr.passes_given) exr.passes = job.default_passes_;
   if (made_before_default_passes) {  // bulbfarm 0.3's other defaults: RLE, and zlib at OpenEXR's 4
     if (!exr.compression_given) exr.compression = ExrCompression::kRle;
     const bool zlib = exr.compression == ExrCompression::kZip || exr.compression == ExrCompression::kZips;
@@ -353,7 +353,7 @@ Job Job::create_or_open(const std::string& dir, const Timeline& timeline, const 
   job.created_ = utc_timestamp();
   job.created_by_version_ = version();
   job.settings_ = settings;
-  std::copy(std::begin(kDefaultPasses), std::end(kDefaultPasses), job.default_passes_);
+  job.default_passes_ = kDefaultPasses;
   const Scene first = timeline.evaluate(timeline.first_frame());
   job.name_ = first.output.name;
   job.width_ = first.output.width;

@@ -109,7 +109,7 @@ class Job {
   std::string name_;
   int width_ = 0, height_ = 0;
   OutputSettings output_;  // the frozen timeline's, with default_passes_ where it names no passes
-  PassStorage default_passes_[kPassCount] = {};
+  PassSet default_passes_ = {};
 };
 
 // What differs between two timeline documents, one line per change ("/output/width: 48 -> 64",

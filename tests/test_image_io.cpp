@@ -660,5 +660,16 @@ TEST(WriteImage, DispatchesOnTheExtension) {
   EXPECT_FALSE(fs::exists(dir.file("c.tiff")));
 }
 
+// Every channel past R, G, B, A belongs to one pass (a job's disk estimate counts them per pass).
+TEST(ImageIo, PassChannelCountsCoverEveryChannelPastRgba) {
+  const int expected[kPassCount] = {1, 3, 1, 1, 2};  // Z; N.X, N.Y, N.Z; steps; iterations; interior's two
+  int total = 0;
+  for (int p = 0; p < kPassCount; ++p) {
+    EXPECT_EQ(pass_channel_count(static_cast<Pass>(p)), expected[p]) << kPassNames[p];
+    total += pass_channel_count(static_cast<Pass>(p));
+  }
+  EXPECT_EQ(total, Film::kChannelCount - 4);
+}
+
 }  // namespace
 }  // namespace bulbfarm

@@ -296,7 +296,7 @@ TEST(Interior, TheInteriorPassHoldsEachPixelsPeriodAndAttraction) {
   const Film film = render_frame(cutaway, 0, RenderOptions{2, "scalar"});
   ASSERT_TRUE(film.has(Film::kInteriorPeriod));
   ExrSettings every_pass;
-  std::copy(std::begin(kAllPasses), std::end(kAllPasses), every_pass.passes);
+  every_pass.passes = kAllPasses;
   const ExrLayout layout = exr_layout(film, every_pass);
   const std::string ref = film_pixel_hash(film, layout);
   for (const std::string& target : available_simd_targets())

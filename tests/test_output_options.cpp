@@ -236,7 +236,7 @@ TEST(OutputOptions, PixelHashVersionsAgreeOnFilesWithAllTenChannels) {
   // lossless): both hash, under every version, to film_pixel_hash(film), the hash golden files and records
   // have always held: auto only picks half where half is exact, and the hash is over decoded values.
   ExrSettings all_auto;
-  std::copy(std::begin(kAllPasses), std::end(kAllPasses), all_auto.passes);
+  all_auto.passes = kAllPasses;
   for (const ExrSettings& s : {legacy_exr_settings(), all_auto}) {
     const WrittenExr w = write_exr(film, metadata(), dir.file("full.exr"), s);
     EXPECT_EQ(w.pixel_sha1, film_pixel_hash(film));

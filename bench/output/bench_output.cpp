@@ -33,7 +33,7 @@ using bench::best_of;
 
 struct Selection {
   const char* label;
-  PassStorage storage[kPassCount];
+  PassSet storage;
 };
 
 }  // namespace
@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
         // zlib at OpenEXR's level 4 (the figures in docs/farm.md); the default's level 1 is in the table
         // below.
         if (method == ExrCompression::kZip || method == ExrCompression::kZips) settings.level = 4;
-        std::copy(std::begin(selection.storage), std::end(selection.storage), settings.passes);
+        settings.passes = selection.storage;
         const double write = best_of(repetitions, [&] { write_exr(film, meta, exr, settings); });
         const double check = best_of(repetitions, [&] { exr_pixel_hash(exr); });
         std::printf("  %-5s write %.3f s (%.2f of ZIP float, %.2f of the render)  check %.3f s  %6.1f MB%s\n",

@@ -282,6 +282,16 @@ Pass pass_of_channel(int channel) {
   return channel == Film::kSteps ? Pass::kSteps : Pass::kIterations;
 }
 
+}  // namespace
+
+int pass_channel_count(Pass pass) {
+  int n = 0;
+  for (int c = Film::kZ; c < Film::kChannelCount; ++c) n += pass_of_channel(c) == pass;
+  return n;
+}
+
+namespace {
+
 bool plane_exact_in_half(const Film& film, int channel) {
   const auto& plane = film.planes[channel];
   return std::all_of(plane.begin(), plane.end(), [](float v) { return through_half(v) == v; });

@@ -48,6 +48,9 @@ ExrSettings legacy_exr_settings();
 // float as asked; PassStorage::kAuto is half where half holds every value of that pass in this frame
 // exactly (so the decision is a pure function of the frame), float otherwise.
 ExrLayout exr_layout(const Film& film, const ExrSettings& settings);
+// The Film channels a pass writes: Z one, N three (N.X, N.Y, N.Z), steps and iterations one each, interior
+// two.
+int pass_channel_count(Pass pass);
 // Whether the compression can change a value: b44a (half channels), dwaa and dwab.
 bool is_lossy(ExrCompression compression);
 

@@ -30,10 +30,12 @@ constexpr const char* kPassNames[kPassCount] = {"Z", "N", "steps", "iterations",
 
 // The default passes (issue 25's decision): Z and, where the frame has it, the interior pass. bulbfarm 0.3
 // wrote every pass by default; jobs it made keep that default (farm/job.h, default_passes).
-constexpr PassStorage kDefaultPasses[kPassCount] = {PassStorage::kAuto, PassStorage::kOff, PassStorage::kOff,
-                                                    PassStorage::kOff, PassStorage::kAuto};
-constexpr PassStorage kAllPasses[kPassCount] = {PassStorage::kAuto, PassStorage::kAuto, PassStorage::kAuto,
-                                                PassStorage::kAuto, PassStorage::kAuto};
+// How each pass is stored, indexed by Pass.
+using PassSet = std::array<PassStorage, kPassCount>;
+constexpr PassSet kDefaultPasses = {PassStorage::kAuto, PassStorage::kOff, PassStorage::kOff,
+                                    PassStorage::kOff, PassStorage::kAuto};
+constexpr PassSet kAllPasses = {PassStorage::kAuto, PassStorage::kAuto, PassStorage::kAuto,
+                                PassStorage::kAuto, PassStorage::kAuto};
 
 constexpr int kDefaultZipLevel = 1;  // bulbfarm's, not OpenEXR's 4 (below)
 
@@ -45,8 +47,7 @@ struct ExrSettings {
   // coarser). 0: the method's default, kDefaultZipLevel for zlib, OpenEXR's 45 for DWA. Other methods have
   // no level.
   double level = 0;
-  PassStorage passes[kPassCount] = {kDefaultPasses[0], kDefaultPasses[1], kDefaultPasses[2],
-                                    kDefaultPasses[3], kDefaultPasses[4]};
+  PassSet passes = kDefaultPasses;
   // Whether output.passes named the passes, and output.exr the method (false: the defaults above, which a
   // job made before them replaces by bulbfarm 0.3's: farm/job.cpp).
   bool passes_given = false;

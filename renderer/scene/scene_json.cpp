@@ -257,12 +257,12 @@ ExrSettings parse_exr(JsonReader& output, ExrSettings exr) {
 
 // The presets of output.passes: "beauty" R, G, B, A alone; "compositing" with Z, N and the interior pass;
 // "all" every pass (bulbfarm 0.3's default).
-constexpr std::pair<const char*, std::array<PassStorage, kPassCount>> kPassPresets[] = {
+constexpr std::pair<const char*, PassSet> kPassPresets[] = {
     {"beauty",
      {PassStorage::kOff, PassStorage::kOff, PassStorage::kOff, PassStorage::kOff, PassStorage::kOff}},
     {"compositing",
      {PassStorage::kAuto, PassStorage::kAuto, PassStorage::kOff, PassStorage::kOff, PassStorage::kAuto}},
-    {"all", {kAllPasses[0], kAllPasses[1], kAllPasses[2], kAllPasses[3], kAllPasses[4]}}};
+    {"all", kAllPasses}};
 
 // output.passes: a preset's name, an array of pass names (each stored "auto"), or an object from pass name
 // to storage. Passes not named are not written; R, G, B, A always are.
@@ -277,7 +277,7 @@ void parse_passes(JsonReader& output, ExrSettings& exr) {
   if (passes.is_string()) {
     const std::string preset = output.choice("passes", "", {"beauty", "compositing", "all"});
     for (const auto& [name, storages] : kPassPresets)
-      if (preset == name) std::copy(storages.begin(), storages.end(), exr.passes);
+      if (preset == name) exr.passes = storages;
     return;
   }
   const std::vector<std::string> names(std::begin(kPassNames), std::end(kPassNames));
