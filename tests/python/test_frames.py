@@ -26,13 +26,15 @@ def test_version_and_build_are_the_clis(exe):
 
 def test_a_render_has_the_clis_pixel_hash(exe, root, tmp_path):
     still = root / "timelines/still.json"
-    frame = bulbfarm.render(still, width=320, height=180, threads=2)
-    assert (frame.width, frame.height, frame.frame) == (320, 180, 0)
-    assert frame.pixel_hash == cli_hash(exe, still, tmp_path, "--width", 320, "--height", 180)
-    # Every SIMD path and thread count gives the same pixels, as in the CLI.
-    assert bulbfarm.render(still, width=320, height=180, threads=1, simd="scalar").pixel_hash == frame.pixel_hash
-    # What it writes is what the CLI writes: the hash of the PNG's film, and an EXR that verifies.
-    assert frame.write(tmp_path / "py.png") == frame.pixel_hash
+    frame = bulbfarm.render(still, threads=2)  # the file's own 1280x720, 4 samples
+    assert (frame.width, frame.height, frame.frame) == (1280, 720, 0)
+    assert frame.pixel_hash == cli_hash(exe, still, tmp_path)
+    # Every SIMD path and thread count gives the same pixels, as in the CLI (scalar at a size it renders fast).
+    small = bulbfarm.render(still, width=320, height=180, threads=2)
+    assert small.pixel_hash == cli_hash(exe, still, tmp_path, "--width", 320, "--height", 180)
+    assert bulbfarm.render(still, width=320, height=180, threads=1, simd="scalar").pixel_hash == small.pixel_hash
+    # What it writes is what the CLI writes: the film's hash returned, the very bytes of the PNG.
+    assert small.write(tmp_path / "py.png") == small.pixel_hash  # cli.png is the CLI's 320x180 render
     assert (tmp_path / "py.png").read_bytes() == (tmp_path / "cli.png").read_bytes()
     assert frame.stats["de_evaluations"] > 0 and frame.stats["precision"] == "float"
 
