@@ -2,8 +2,11 @@
 # The project's test command (README, CI): set up (idempotent), build, run every test through ctest.
 #   scripts/test.sh [CTEST ARGS]             GCC release build in build/, every test
 #   scripts/test.sh --sanitize [CTEST ARGS]  Clang with AddressSanitizer + UBSan in build-sanitize/, every
-#                                            test but the Slurm ones (a cluster's daemons run the workers)
-#                                            and the Python module's (python3 is not built with ASan);
+#                                            test but the Slurm ones (a cluster's daemons run the workers),
+#                                            the Python module's (python3 is not built with ASan) and three
+#                                            whose checks do not depend on the compiler, which the GCC
+#                                            suite runs (Mandelbulber2's silhouettes, the page in Chromium,
+#                                            the scene reference's freshness: 108 s of the 397 s here);
 #                                            fails on any sanitizer report from any process, workers included
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -34,7 +37,8 @@ export ASAN_OPTIONS="log_path=$logs/report:detect_leaks=1:detect_stack_use_after
 export UBSAN_OPTIONS="log_path=$logs/report:print_stacktrace=1:halt_on_error=1"
 cd "$build"
 status=0
-ctest --output-on-failure -j "$jobs" -LE '^test_slurm$' "$@" || status=$?
+ctest --output-on-failure -j "$jobs" -LE '^(test_slurm|test_mandelbulber2_match|test_report_browser|test_scene_reference)$' \
+  "$@" || status=$?
 if compgen -G "$logs/*" >/dev/null; then
   echo "test.sh: sanitizer reports in $logs:" >&2
   for report in "$logs"/*; do
