@@ -7,6 +7,7 @@
 
 #include "app/commands.h"
 #include "bench/runner/benchmark.h"
+#include "renderer/scene/limits.h"
 
 namespace bulbfarm::cli {
 namespace {
@@ -54,9 +55,9 @@ void add_bench_commands(CLI::App& app) {
   bench->add_option("--frame", args->frame, "Timeline frame to measure (default: the first frame)")
       ->check(cli::kNonNegative);
   bench->add_option("--width", args->width, "Override the bench width (default: the scene's)")
-      ->check(CLI::Range(1, 16384));
+      ->check(CLI::Range(1, kMaxImageSide));
   bench->add_option("--height", args->height, "Override the bench height (default: the scene's)")
-      ->check(CLI::Range(1, 16384));
+      ->check(CLI::Range(1, kMaxImageSide));
   bench->add_option("--repetitions", args->repetitions, "Runs per configuration (median)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));

@@ -7,6 +7,7 @@
 #include "base/error.h"
 #include "farm/still.h"
 #include "renderer/image/image_io.h"
+#include "renderer/scene/limits.h"
 #include "renderer/shapes/fractal.h"
 #include "renderer/timeline/timeline.h"
 
@@ -92,11 +93,11 @@ void add_render_commands(CLI::App& app) {
   render->add_option("--threads", args->threads, "Render threads; 0, the default: all cores")
       ->check(cli::kNonNegative);
   render->add_option("--width", args->width, "Override output.width (default: the scene's)")
-      ->check(CLI::Range(1, 16384));
+      ->check(CLI::Range(1, kMaxImageSide));
   render->add_option("--height", args->height, "Override output.height (default: the scene's)")
-      ->check(CLI::Range(1, 16384));
+      ->check(CLI::Range(1, kMaxImageSide));
   render->add_option("--samples", args->samples, "Override output.samples (default: the scene's)")
-      ->check(CLI::Range(1, 1024));
+      ->check(CLI::Range(1, kMaxSamples));
   render->add_option(
       "--simd", args->simd,
       "SIMD path: auto (the default: the best this CPU runs), scalar, or a target name (see --version)");

@@ -13,6 +13,7 @@
 #include "farm/files.h"
 #include "renderer/image/look.h"
 #include "renderer/render/renderer.h"
+#include "renderer/scene/limits.h"
 #include "renderer/timeline/timeline.h"
 #include "renderer/zoom/find_zoom.h"
 
@@ -143,10 +144,12 @@ void add_zoom_commands(CLI::App& app) {
   look->add_option("--every", lk->every,
                    "Every Nth frame, and the last (default: about ten frames spread over the timeline)")
       ->check(CLI::Range(1, 1000000));
-  look->add_option("--width", lk->width, "Width")->capture_default_str()->check(CLI::Range(1, 16384));
-  look->add_option("--height", lk->height, "Height")->capture_default_str()->check(CLI::Range(1, 16384));
+  look->add_option("--width", lk->width, "Width")->capture_default_str()->check(CLI::Range(1, kMaxImageSide));
+  look->add_option("--height", lk->height, "Height")
+      ->capture_default_str()
+      ->check(CLI::Range(1, kMaxImageSide));
   look->add_option("--samples", lk->samples, "Override output.samples (default: the scene's)")
-      ->check(CLI::Range(1, 1024));
+      ->check(CLI::Range(1, kMaxSamples));
   look->add_option("--threads", lk->threads, "Render threads; 0, the default: all cores")
       ->check(cli::kNonNegative);
   look->callback([lk] { run_look(*lk); });

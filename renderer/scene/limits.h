@@ -11,6 +11,11 @@ inline constexpr int kMaxLights = 8;
 // sized by this, because the DE is inlined into the march: no allocation per call.
 inline constexpr int kMaxCsgNesting = 16;
 
+// output.width and height, in pixels, and output.samples per pixel: also the range of every command's
+// --width, --height and --samples.
+inline constexpr int kMaxImageSide = 16384;
+inline constexpr int kMaxSamples = 1024;
+
 // output.frames and --frames stop here (10 million frames, 3.8 days at 30 fps), so that frame arithmetic
 // (last - first + 1, frame + step) never leaves int.
 inline constexpr int kMaxFrameNumber = 9'999'999;

@@ -317,9 +317,9 @@ OutputSettings parse_output(JsonReader& top) {
   OutputSettings o;
   auto r = top.object("output", "the output settings");
   if (!r) return o;
-  o.width = r->integer("width", o.width, 1, 16384);
-  o.height = r->integer("height", o.height, 1, 16384);
-  o.samples = r->integer("samples", o.samples, 1, 1024);
+  o.width = r->integer("width", o.width, 1, kMaxImageSide);
+  o.height = r->integer("height", o.height, 1, kMaxImageSide);
+  o.samples = r->integer("samples", o.samples, 1, kMaxSamples);
   o.fps = r->positive("fps", o.fps);
   const auto [first, last] = r->int_pair("frames", {o.first_frame, o.last_frame});
   if (first < 0) throw r->doc().error_at(r->pointer() + "/frames/0", "the first frame must be >= 0");
