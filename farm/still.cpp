@@ -4,6 +4,7 @@
 
 #include "base/error.h"
 #include "renderer/render/build_fingerprint.h"
+#include "renderer/scene/limits.h"
 #include "renderer/scene/scene_json.h"
 
 namespace bulbfarm::farm {
@@ -28,9 +29,9 @@ void check_override(const char* name, int value, int max) {
 }  // namespace
 
 Still render_still(const Timeline& timeline, const StillRequest& request) {
-  check_override("width", request.width, 16384);
-  check_override("height", request.height, 16384);
-  check_override("samples", request.samples, 1024);
+  check_override("width", request.width, kMaxImageSide);
+  check_override("height", request.height, kMaxImageSide);
+  check_override("samples", request.samples, kMaxSamples);
   if (request.threads < 0)
     throw bad_input("threads must be 0 (all cores) or more, got " + std::to_string(request.threads));
   if (!request.proxies.empty() && request.proxies != "auto" && request.proxies != "off" &&
@@ -75,10 +76,20 @@ DisplayOptions still_display(const std::string& display, const std::string& view
   return options;
 }
 
+namespace {
+// The tables or the exact processor, as the scene's output asks.
+DisplayOptions as_scene_chooses(const Still& still, DisplayOptions display) {
+  display.exact = !uses_display_tables(still.scene.output);
+  return display;
+}
+}  // namespace
+
 std::string write_still(const Still& still, const DisplayOptions& display, const std::string& path) {
-  DisplayOptions chosen = display;
-  chosen.exact = !uses_display_tables(still.scene.output);
-  return write_image(still.film, still.meta, chosen, path, still.scene.output.exr);
+  return write_image(still.film, still.meta, as_scene_chooses(still, display), path, still.scene.output.exr);
+}
+
+std::vector<uint8_t> still_display_codes(const Still& still, const DisplayOptions& display) {
+  return display_codes(still.film, as_scene_chooses(still, display));
 }
 
 }  // namespace bulbfarm::farm

@@ -3,8 +3,10 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "renderer/image/image_io.h"
 #include "renderer/render/film.h"
@@ -46,5 +48,7 @@ DisplayOptions still_display(const std::string& display, const std::string& view
 // the tables or the exact processor as the scene chooses). Returns the pixel hash of what the file stores
 // (write_image).
 std::string write_still(const Still& still, const DisplayOptions& display, const std::string& path);
+// The RGBA8 bytes the still's PNG would store (rows top to bottom), through the same transform.
+std::vector<uint8_t> still_display_codes(const Still& still, const DisplayOptions& display);
 
 }  // namespace bulbfarm::farm

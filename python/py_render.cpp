@@ -71,7 +71,7 @@ void run_interruptibly(std::atomic<bool>& cancel, const std::function<void()>& w
 std::shared_ptr<const Timeline> timeline_of(const py::object& source) {
   if (py::isinstance<Timeline>(source)) return source.cast<std::shared_ptr<Timeline>>();
   if (py::isinstance<py::dict>(source))
-    return std::make_shared<Timeline>(Timeline::from_text(from_python(source).dump(2), "<dict>"));
+    return std::make_shared<Timeline>(timeline_from_dict(source, "<dict>"));
   const std::string path = path_of(source);
   py::gil_scoped_release release;  // a long timeline's validation evaluates every frame
   return std::make_shared<Timeline>(Timeline::load(path));
@@ -205,9 +205,8 @@ void bind_render(py::module_& m) {
             std::vector<uint8_t> codes;
             {
               py::gil_scoped_release release;
-              DisplayOptions options = farm::still_display(display.value_or(""), view.value_or(""));
-              options.exact = !uses_display_tables(f.still.scene.output);
-              codes = display_codes(f.still.film, options);
+              codes = farm::still_display_codes(f.still,
+                                                farm::still_display(display.value_or(""), view.value_or("")));
             }
             const py::ssize_t w = f.still.film.width, h = f.still.film.height;
             py::array_t<uint8_t> rgb({h, w, py::ssize_t{3}});

@@ -6,6 +6,10 @@
 
 namespace bulbfarm::python {
 
+Timeline timeline_from_dict(const py::handle& d, const std::string& name) {
+  return Timeline::from_text(from_python(d).dump(2), name);
+}
+
 void bind_timeline(py::module_& m) {
   py::class_<Timeline, std::shared_ptr<Timeline>>(
       m, "Timeline",
@@ -20,10 +24,7 @@ void bind_timeline(py::module_& m) {
           "Parses timeline JSON text; `name` stands for the file in error messages.")
       .def_static(
           "from_dict",
-          [](const py::object& d, const std::string& name) {
-            // Indented, so that an error's line and column point at one value of the text shown.
-            return Timeline::from_text(from_python(d).dump(2), name);
-          },
+          [](const py::object& d, const std::string& name) { return timeline_from_dict(d, name); },
           py::arg("d"), py::arg("name") = "<dict>",
           "Builds a timeline from Python values (dicts, lists, numbers, strings), as its JSON would be.")
       .def_property_readonly(
